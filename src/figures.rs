@@ -1,0 +1,382 @@
+//! The paper's six panels as one composite figure, PNG and SVG, drawn with plotters and a bundled font.
+//!
+//! (a) x, (b) y, (c) φ with their references; (d) the tracking errors; (e) the applied wheel forces with their
+//! ±μN_i limits; (f) θ̂(t) with the true θ dashed. With a baseline (adaptation off) its curves are overlaid.
+
+use crate::sim::Snapshot;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// The font every figure uses, bundled so the output is the same on every machine (DejaVu Sans, see
+/// `assets/fonts/DejaVu-LICENSE.txt`).
+const FONT_BYTES: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+const FONT: &str = "sans-serif";
+
+/// Pixel size of the composite (two panels across, three down, for a printed column).
+pub const FIGURE_SIZE_PX: (u32, u32) = (1400, 1650);
+
+/// Why a figure could not be drawn.
+#[derive(Debug, thiserror::Error)]
+pub enum FigureError {
+    /// The bundled font failed to load.
+    #[error("the bundled font could not be loaded")]
+    Font,
+    /// Nothing to draw.
+    #[error("no samples to plot")]
+    Empty,
+    /// The drawing backend failed.
+    #[error("drawing the figure failed: {0}")]
+    Draw(String),
+    /// Writing the file failed.
+    #[error(transparent)]
+    Output(#[from] crate::output::atomic::OutputError),
+}
+
+/// The time series a figure needs, one entry per sample.
+#[derive(Debug, Clone, Default)]
+pub struct Series {
+    t: Vec<f64>,
+    pose: [Vec<f64>; 3],
+    desired: [Vec<f64>; 3],
+    error: [Vec<f64>; 3],
+    applied: [Vec<f64>; 4],
+    limits: [Vec<f64>; 4],
+    theta_hat: [Vec<f64>; 7],
+    theta: [Vec<f64>; 7],
+}
+
+impl Series {
+    /// Appends one sample.
+    pub fn push(&mut self, s: &Snapshot) {
+        self.t.push(s.t_s);
+        for i in 0..3 {
+            self.pose[i].push(s.pose[i]);
+            self.desired[i].push(s.desired.pose[i]);
+            self.error[i].push(s.pose_error[i]);
+        }
+        for i in 0..4 {
+            self.applied[i].push(s.applied_n[i]);
+            self.limits[i].push(s.limits_n[i]);
+        }
+        for i in 0..7 {
+            self.theta_hat[i].push(s.theta_hat[i]);
+            self.theta[i].push(s.theta[i]);
+        }
+    }
+
+    /// Number of samples.
+    pub fn len(&self) -> usize {
+        self.t.len()
+    }
+
+    /// Whether there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.t.is_empty()
+    }
+}
+
+/// What to draw.
+#[derive(Debug, Clone, Copy)]
+pub struct FigureInput<'a> {
+    /// Title above the panels.
+    pub title: &'a str,
+    /// The MRAC run.
+    pub mrac: &'a Series,
+    /// The non-adaptive baseline, overlaid when present.
+    pub baseline: Option<&'a Series>,
+}
+
+const AXIS_COLORS: [RGBColor; 3] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44)];
+const WHEEL_COLORS: [RGBColor; 4] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+];
+const THETA_COLORS: [RGBColor; 7] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+];
+const BASELINE_COLOR: RGBColor = RGBColor(120, 120, 120);
+
+fn register_font() -> Result<(), FigureError> {
+    static REGISTERED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok()
+            && plotters::style::register_font(FONT, FontStyle::Italic, FONT_BYTES).is_ok()
+    });
+    if ok { Ok(()) } else { Err(FigureError::Font) }
+}
+
+/// Draws the figure and writes `png_path` and `svg_path` atomically.
+///
+/// # Errors
+/// Font or drawing failure, no samples, or an output error.
+pub fn write_figure(input: &FigureInput<'_>, png_path: &Path, svg_path: &Path) -> Result<(), FigureError> {
+    register_font()?;
+    if input.mrac.is_empty() {
+        return Err(FigureError::Empty);
+    }
+    let (w, h) = FIGURE_SIZE_PX;
+    let mut pixels = vec![0_u8; w as usize * h as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
+        draw(&root, input).map_err(|e| FigureError::Draw(e.to_string()))?;
+        root.present().map_err(|e| FigureError::Draw(e.to_string()))?;
+    }
+    let png = encode_png(&pixels, w, h).map_err(FigureError::Draw)?;
+    crate::output::atomic::write_bytes(png_path, &png)?;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
+        draw(&root, input).map_err(|e| FigureError::Draw(e.to_string()))?;
+        root.present().map_err(|e| FigureError::Draw(e.to_string()))?;
+    }
+    crate::output::atomic::write_bytes(svg_path, svg.as_bytes())?;
+    Ok(())
+}
+
+fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, String> {
+    let mut out = Vec::new();
+    {
+        let encoder = image::codecs::png::PngEncoder::new(&mut out);
+        image::ImageEncoder::write_image(encoder, rgb, w, h, image::ExtendedColorType::Rgb8)
+            .map_err(|e| e.to_string())?;
+    }
+    Ok(out)
+}
+
+type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+
+fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, input: &FigureInput<'_>) -> DrawResult<DB> {
+    root.fill(&WHITE)?;
+    let title_h = 70;
+    let (title_area, body) = root.split_vertically(title_h);
+    let title = match input.baseline {
+        Some(_) => format!("{}  —  MRAC (colour) vs adaptation off (grey)", input.title),
+        None => input.title.to_string(),
+    };
+    title_area.draw(&Text::new(
+        title,
+        (30, 20),
+        (FONT, 34).into_font().color(&BLACK),
+    ))?;
+    let panels = body.split_evenly((3, 2));
+    let m = input.mrac;
+    let b = input.baseline;
+    // (a), (b), (c): pose and reference.
+    let labels = [("(a) x(t)", "x (m)"), ("(b) y(t)", "y (m)"), ("(c) φ(t)", "φ (rad)")];
+    let names = ["x", "y", "φ"];
+    for axis in 0..3 {
+        let mut curves = Vec::new();
+        if let Some(b) = b {
+            curves.push(Curve::solid(&b.t, &b.pose[axis], BASELINE_COLOR, "adapt off".to_string()));
+        }
+        curves.push(Curve::solid(&m.t, &m.pose[axis], AXIS_COLORS[axis], format!("{}-actual", names[axis])));
+        curves.push(Curve::dashed(&m.t, &m.desired[axis], BLACK, format!("{}-desired", names[axis])));
+        let legend = if axis == 2 { SeriesLabelPosition::LowerRight } else { SeriesLabelPosition::UpperLeft };
+        panel(&panels[axis], labels[axis].0, labels[axis].1, &curves, &[], legend)?;
+    }
+    // (d) errors.
+    let mut curves: Vec<Curve<'_>> = Vec::new();
+    if let Some(b) = b {
+        for i in 0..3 {
+            let label = if i == 0 { "adapt off".to_string() } else { String::new() };
+            curves.push(Curve::dashed(&b.t, &b.error[i], blend(AXIS_COLORS[i]), label));
+        }
+    }
+    for i in 0..3 {
+        let label = ["x − x_d (m)", "y − y_d (m)", "φ − φ_d (rad)"][i].to_string();
+        curves.push(Curve::solid(&m.t, &m.error[i], AXIS_COLORS[i], label));
+    }
+    panel(
+        &panels[3],
+        "(d) tracking errors (±5 cm dashed)",
+        "error (m, rad)",
+        &curves,
+        &[-0.05, 0.05],
+        SeriesLabelPosition::LowerRight,
+    )?;
+    // (e) applied wheel forces with limits.
+    let mut curves: Vec<Curve<'_>> = Vec::new();
+    if let Some(b) = b {
+        for i in 0..4 {
+            let label = if i == 0 { "adapt off".to_string() } else { String::new() };
+            curves.push(Curve::dashed(&b.t, &b.applied[i], blend(WHEEL_COLORS[i]), label));
+        }
+    }
+    for i in 0..4 {
+        curves.push(Curve::solid(&m.t, &m.applied[i], WHEEL_COLORS[i], format!("wheel {}", i + 1)));
+    }
+    let negated: Vec<Vec<f64>> = (0..4).map(|i| m.limits[i].iter().map(|v| -v).collect()).collect();
+    for i in 0..4 {
+        let label = if i == 0 { "±μ·N_i".to_string() } else { String::new() };
+        curves.push(Curve::dotted(&m.t, &m.limits[i], blend(WHEEL_COLORS[i]), label));
+        curves.push(Curve::dotted(&m.t, &negated[i], blend(WHEEL_COLORS[i]), String::new()));
+    }
+    panel(
+        &panels[4],
+        "(e) applied wheel forces u_s",
+        "force (N)",
+        &curves,
+        &[],
+        SeriesLabelPosition::MiddleRight,
+    )?;
+    // (f) estimates with true values dashed.
+    let mut curves: Vec<Curve<'_>> = Vec::new();
+    for i in 0..7 {
+        curves.push(Curve::dashed(&m.t, &m.theta[i], THETA_COLORS[i], String::new()));
+    }
+    for i in 0..7 {
+        curves.push(Curve::solid(&m.t, &m.theta_hat[i], THETA_COLORS[i], format!("θ{} estimate", i + 1)));
+    }
+    panel(
+        &panels[5],
+        "(f) estimates (solid), true θ (dashed)",
+        "θ (kg, kg·m², kg·m)",
+        &curves,
+        &[],
+        SeriesLabelPosition::MiddleRight,
+    )?;
+    Ok(())
+}
+
+fn blend(c: RGBColor) -> RGBColor {
+    let mix = |v: u8| ((u16::from(v) + 2 * 200) / 3) as u8;
+    RGBColor(mix(c.0), mix(c.1), mix(c.2))
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Dash {
+    Solid,
+    Dashed,
+    Dotted,
+}
+
+struct Curve<'a> {
+    t: &'a [f64],
+    v: &'a [f64],
+    color: RGBColor,
+    label: String,
+    dash: Dash,
+}
+
+impl<'a> Curve<'a> {
+    fn solid(t: &'a [f64], v: &'a [f64], color: RGBColor, label: String) -> Self {
+        Self { t, v, color, label, dash: Dash::Solid }
+    }
+    fn dashed(t: &'a [f64], v: &'a [f64], color: RGBColor, label: String) -> Self {
+        Self { t, v, color, label, dash: Dash::Dashed }
+    }
+    fn dotted(t: &'a [f64], v: &'a [f64], color: RGBColor, label: String) -> Self {
+        Self { t, v, color, label, dash: Dash::Dotted }
+    }
+}
+
+fn value_range(curves: &[Curve<'_>], extra: &[f64]) -> (f64, f64) {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for v in curves.iter().flat_map(|c| c.v.iter()).chain(extra.iter()) {
+        if v.is_finite() {
+            lo = lo.min(*v);
+            hi = hi.max(*v);
+        }
+    }
+    if !lo.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let span = (hi - lo).max(1e-3 * hi.abs().max(lo.abs())).max(1e-6);
+    let pad = 0.06 * span;
+    let mid = 0.5 * (lo + hi);
+    let half = 0.5 * span + pad;
+    (mid - half, mid + half)
+}
+
+fn panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    caption: &str,
+    y_label: &str,
+    curves: &[Curve<'_>],
+    guides: &[f64],
+    legend: SeriesLabelPosition,
+) -> DrawResult<DB> {
+    let t_max = curves
+        .iter()
+        .filter_map(|c| c.t.last().copied())
+        .fold(0.0_f64, f64::max)
+        .max(1e-3);
+    let (lo, hi) = value_range(curves, &[]);
+    let area = area.margin(8, 16, 8, 40);
+    let mut chart = ChartBuilder::on(&area)
+        .caption(caption, (FONT, 32))
+        .x_label_area_size(62)
+        .y_label_area_size(100)
+        .build_cartesian_2d(0.0..t_max, lo..hi)?;
+    chart
+        .configure_mesh()
+        .x_desc("t (s)")
+        .y_desc(y_label)
+        .axis_desc_style((FONT, 27))
+        .label_style((FONT, 24))
+        .light_line_style(RGBColor(235, 235, 235))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .x_labels(6)
+        .y_labels(6)
+        .x_label_formatter(&|v| tick_label(*v))
+        .y_label_formatter(&|v| tick_label(*v))
+        .draw()?;
+    for &g in guides {
+        if g > lo && g < hi {
+            chart.draw_series(DashedLineSeries::new(
+                [(0.0, g), (t_max, g)],
+                6,
+                6,
+                RGBColor(170, 170, 170).stroke_width(1),
+            ))?;
+        }
+    }
+    for c in curves {
+        let points = c.t.iter().copied().zip(c.v.iter().copied());
+        let style = c.color.stroke_width(3);
+        let series_anno = match c.dash {
+            Dash::Solid => chart.draw_series(LineSeries::new(points, style))?,
+            Dash::Dashed => chart.draw_series(DashedLineSeries::new(points, 14, 8, style))?,
+            Dash::Dotted => chart.draw_series(DashedLineSeries::new(points, 4, 6, c.color.stroke_width(2)))?,
+        };
+        if !c.label.is_empty() {
+            let color = c.color;
+            let dash = c.dash;
+            series_anno.label(c.label.clone()).legend(move |(x, y)| {
+                let style = color.stroke_width(3);
+                match dash {
+                    Dash::Solid => PathElement::new(vec![(x, y), (x + 28, y)], style),
+                    _ => PathElement::new(vec![(x, y), (x + 10, y)], style),
+                }
+            });
+        }
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(190, 190, 190))
+        .label_font((FONT, 22))
+        .position(legend)
+        .draw()?;
+    Ok(())
+}
+
+/// A tick label without float noise: up to four significant decimals, trailing zeros dropped, no "-0".
+fn tick_label(v: f64) -> String {
+    let text = format!("{:.4}", v);
+    let trimmed = text.trim_end_matches('0').trim_end_matches('.');
+    match trimmed {
+        "-0" | "" => "0".to_string(),
+        t => t.to_string(),
+    }
+}

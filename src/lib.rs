@@ -1,0 +1,13 @@
+//! mecanum-mrac: a four-Mecanum-wheel robot on an inclined plane under Model Reference Adaptive Control.
+//!
+//! - [`sim`]: the simulation core (plant, regressor, controller, reference, RK4, stepping API); no graphics.
+//! - [`scenario`]: scenario files (TOML), defaults, `--set` overrides, validation.
+//! - [`run`]: drives a simulation over a scenario, sampling for output; [`metrics`] summarises it.
+//! - [`output`]: atomic files and the CSV format; [`figures`]: the paper's six panels.
+
+pub mod figures;
+pub mod metrics;
+pub mod output;
+pub mod run;
+pub mod scenario;
+pub mod sim;

@@ -1,0 +1,263 @@
+//! The `mecanum-mrac` command line: argument parsing, error context and exit codes; nothing else.
+
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand};
+use mecanum_mrac::figures::{self, FigureInput, Series};
+use mecanum_mrac::output::atomic::{self, AtomicFile};
+use mecanum_mrac::output::csv;
+use mecanum_mrac::run::{self, RunSummary, Sampling};
+use mecanum_mrac::scenario::{Scenario, ScenarioError, builtin};
+use mecanum_mrac::sim::ParamError;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Exit status for invalid input (scenario, flag or value), as clap uses for usage errors.
+const EXIT_INVALID_INPUT: u8 = 2;
+/// Exit status when the simulation diverged (outputs up to the divergence were written).
+const EXIT_DIVERGED: u8 = 3;
+/// Exit status for any other failure (I/O).
+const EXIT_FAILURE: u8 = 1;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "mecanum-mrac",
+    version,
+    about = "A four-Mecanum-wheel robot on a slope under Model Reference Adaptive Control: simulate, plot, render.",
+    long_about = None,
+    after_help = "Scenarios are TOML files or built-in names (see `mecanum-mrac scenarios`). \
+                  Exit status: 0 ok, 1 I/O failure, 2 invalid input, 3 the simulation diverged."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a scenario and write its time series (CSV) and metrics (JSON).
+    Simulate(SimulateArgs),
+    /// Draw the paper's six panels for a scenario as PNG and SVG.
+    Figures(FiguresArgs),
+    /// List the built-in scenarios, or print one as TOML.
+    Scenarios(ScenariosArgs),
+}
+
+#[derive(Args, Debug)]
+struct ScenarioArgs {
+    /// A built-in scenario name (see `scenarios`) or a path to a TOML file.
+    #[arg(long, short = 's', default_value = "paper-slope")]
+    scenario: String,
+    /// Override a field by its dotted path with a TOML value, e.g. `--set terrain.slope=0.2`
+    /// or `--set controller.k=[100,100,100]`; repeatable, applied in order.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    overrides: Vec<String>,
+}
+
+#[derive(Args, Debug)]
+struct SimulateArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Output CSV path, or `-` for standard output.
+    #[arg(long, short = 'o')]
+    out: PathBuf,
+    /// Rows per simulated second; must divide 1/sim.dt evenly.
+    #[arg(long, default_value_t = 100.0)]
+    sample_hz: f64,
+    /// Also write the metrics (settling times, peaks, saturation, final errors and estimates) as JSON here.
+    #[arg(long)]
+    metrics: Option<PathBuf>,
+}
+
+#[derive(Args, Debug)]
+struct FiguresArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Directory to write `<scenario>.png` and `<scenario>.svg` into (must exist).
+    #[arg(long, short = 'o')]
+    out: PathBuf,
+    /// Overlay the non-adaptive baseline (adaptation off, θ̂ frozen at θ̂(0)).
+    #[arg(long)]
+    compare: bool,
+    /// Samples per simulated second in the plots; must divide 1/sim.dt evenly.
+    #[arg(long, default_value_t = 100.0)]
+    sample_hz: f64,
+}
+
+#[derive(Args, Debug)]
+struct ScenariosArgs {
+    /// Print this built-in scenario's TOML instead of the list.
+    #[arg(long)]
+    show: Option<String>,
+}
+
+/// An error with the exit status it deserves.
+struct Failure {
+    code: u8,
+    error: anyhow::Error,
+}
+
+impl<E: Into<anyhow::Error>> From<E> for Failure {
+    fn from(error: E) -> Self {
+        let error = error.into();
+        let invalid = error.chain().any(|cause| cause.is::<ScenarioError>() || cause.is::<ParamError>());
+        Self {
+            code: if invalid { EXIT_INVALID_INPUT } else { EXIT_FAILURE },
+            error,
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => {
+            // The viewer will live here; until then the bare command explains itself.
+            let mut help = <Cli as clap::CommandFactory>::command();
+            let _ = help.print_help();
+            Ok(())
+        }
+        Some(Command::Simulate(args)) => simulate(&args),
+        Some(Command::Figures(args)) => figures_command(&args),
+        Some(Command::Scenarios(args)) => scenarios(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(failure) => {
+            eprintln!("error: {:#}", failure.error);
+            ExitCode::from(failure.code)
+        }
+    }
+}
+
+fn load(args: &ScenarioArgs) -> Result<Scenario, Failure> {
+    let scenario = Scenario::load(&args.scenario, &args.overrides)?;
+    for warning in scenario.warnings() {
+        eprintln!("warning: {warning}");
+    }
+    Ok(scenario)
+}
+
+fn diverged(summary: &RunSummary, what: &str) -> Result<(), Failure> {
+    match &summary.divergence {
+        None => Ok(()),
+        Some(d) => Err(Failure {
+            code: EXIT_DIVERGED,
+            error: anyhow::anyhow!("{d}; {what} up to t = {} s were written", summary.metrics.end_time_s),
+        }),
+    }
+}
+
+fn metrics_json(scenario: &Scenario, summary: &RunSummary) -> Result<Vec<u8>> {
+    let value = serde_json::json!({
+        "scenario": scenario.slug,
+        "name": scenario.file.name,
+        "duration_s": scenario.duration_s,
+        "dt_s": scenario.config.dt_s,
+        "completed": summary.divergence.is_none(),
+        "divergence": summary.divergence.as_ref().map(|d| serde_json::json!({
+            "t_s": d.t_s, "quantity": d.quantity, "value": d.value.to_string(), "limit": d.limit,
+        })),
+        "metrics": summary.metrics,
+    });
+    let mut bytes = serde_json::to_vec_pretty(&value).context("serializing metrics")?;
+    bytes.push(b'\n');
+    Ok(bytes)
+}
+
+fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
+    let scenario = load(&args.scenario)?;
+    let sampling = Sampling::from_hz(args.sample_hz, scenario.config.dt_s)?;
+    if let Some(path) = &args.metrics {
+        atomic::check_target(path)?;
+    }
+    let to_stdout = args.out.as_os_str() == "-";
+    let summary = if to_stdout {
+        let stdout = std::io::stdout();
+        let mut out = std::io::BufWriter::new(stdout.lock());
+        csv::write_header(&mut out).context("writing to standard output")?;
+        let summary = run::run(&scenario, sampling, |s| -> Result<(), anyhow::Error> {
+            csv::write_row(&mut out, s).context("writing to standard output")
+        })?;
+        out.flush().context("writing to standard output")?;
+        summary
+    } else {
+        let mut file = AtomicFile::create(&args.out)?;
+        csv::write_header(file.writer()).map_err(|e| file.io_error(e))?;
+        let summary = run::run(&scenario, sampling, |s| -> Result<(), anyhow::Error> {
+            csv::write_row(file.writer(), s).map_err(|e| file.io_error(e).into())
+        })?;
+        file.commit()?;
+        summary
+    };
+    if let Some(path) = &args.metrics {
+        atomic::write_bytes(path, &metrics_json(&scenario, &summary)?)?;
+    }
+    diverged(&summary, "samples and metrics")
+}
+
+fn collect(scenario: &Scenario, sampling: Sampling) -> Result<(Series, RunSummary), Failure> {
+    let mut series = Series::default();
+    let summary = run::run(&scenario.clone(), sampling, |s| -> Result<(), anyhow::Error> {
+        series.push(s);
+        Ok(())
+    })?;
+    Ok((series, summary))
+}
+
+fn figures_command(args: &FiguresArgs) -> Result<(), Failure> {
+    let scenario = load(&args.scenario)?;
+    let sampling = Sampling::from_hz(args.sample_hz, scenario.config.dt_s)?;
+    if !args.out.is_dir() {
+        return Err(atomic::OutputError::MissingDirectory(args.out.clone()).into());
+    }
+    let (mrac, summary) = collect(&scenario, sampling)?;
+    let baseline = if args.compare {
+        let mut fixed = scenario.clone();
+        fixed.config.controller.adapt = false;
+        fixed.file.controller.adapt = false;
+        Some(collect(&fixed, sampling)?.0)
+    } else {
+        None
+    };
+    let png = args.out.join(format!("{}.png", scenario.slug));
+    let svg = args.out.join(format!("{}.svg", scenario.slug));
+    figures::write_figure(
+        &FigureInput {
+            title: &scenario.file.name,
+            mrac: &mrac,
+            baseline: baseline.as_ref(),
+        },
+        &png,
+        &svg,
+    )?;
+    eprintln!("wrote {} and {}", display(&png), display(&svg));
+    diverged(&summary, "figures")
+}
+
+fn display(path: &Path) -> String {
+    path.display().to_string()
+}
+
+fn scenarios(args: &ScenariosArgs) -> Result<(), Failure> {
+    if let Some(key) = &args.show {
+        let Some(found) = builtin::find(key) else {
+            let names: Vec<&str> = builtin::BUILTIN.iter().map(|b| b.key).collect();
+            return Err(Failure {
+                code: EXIT_INVALID_INPUT,
+                error: anyhow::anyhow!("--show {key}: no such built-in scenario (valid: {})", names.join(", ")),
+            });
+        };
+        print!("{}", found.toml);
+        return Ok(());
+    }
+    let mut out = std::io::stdout().lock();
+    for b in builtin::BUILTIN {
+        let scenario = Scenario::load(b.key, &[])?;
+        writeln!(out, "{:<14} {}", b.key, scenario.file.name).context("writing to standard output")?;
+        if let Some(description) = &scenario.file.description {
+            writeln!(out, "{:<14} {}", "", description).context("writing to standard output")?;
+        }
+    }
+    Ok(())
+}

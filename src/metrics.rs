@@ -1,0 +1,231 @@
+//! Summary numbers of a run, accumulated at every integration step: settling times, peak and saturated wheel
+//! forces, final errors and estimates, and the Lyapunov function's behaviour.
+
+use crate::sim::Snapshot;
+use crate::sim::params::WHEEL_NAMES;
+use serde::Serialize;
+
+/// Error thresholds for the settling times: 5 cm and 1 cm for x and y, 0.01 rad for φ.
+pub const SETTLE_THRESHOLDS: [(&str, usize, f64); 5] = [
+    ("x_5cm", 0, 0.05),
+    ("x_1cm", 0, 0.01),
+    ("y_5cm", 1, 0.05),
+    ("y_1cm", 1, 0.01),
+    ("phi_0.01rad", 2, 0.01),
+];
+
+/// Settling times, s: the time after which |error| stays below the threshold to the end, or `None`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SettleTimes {
+    /// x within 5 cm.
+    pub x_5cm: Option<f64>,
+    /// x within 1 cm.
+    pub x_1cm: Option<f64>,
+    /// y within 5 cm.
+    pub y_5cm: Option<f64>,
+    /// y within 1 cm.
+    pub y_1cm: Option<f64>,
+    /// φ within 0.01 rad.
+    #[serde(rename = "phi_0.01rad")]
+    pub phi_0_01rad: Option<f64>,
+}
+
+/// Per-wheel summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WheelMetrics {
+    /// Wheel number 1..4.
+    pub wheel: usize,
+    /// Its position name (front-right, ...).
+    pub name: &'static str,
+    /// Peak |u_s,i| (applied), N.
+    pub peak_abs_applied_n: f64,
+    /// Time of that peak (first occurrence), s.
+    pub peak_time_s: f64,
+    /// Peak |u_i| (commanded, before saturation), N.
+    pub peak_abs_command_n: f64,
+    /// Seconds spent saturated (steps with |u_i| > μ·N_i, times dt).
+    pub saturated_s: f64,
+    /// Friction limit μ·N_i at the end of the run, N.
+    pub limit_n: f64,
+}
+
+/// Tracking errors at the end of the run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FinalErrors {
+    /// x − x_d, m.
+    pub x_m: f64,
+    /// y − y_d, m.
+    pub y_m: f64,
+    /// φ − φ_d, rad.
+    pub phi_rad: f64,
+}
+
+/// How V = ½·sᵀHs + ½·θ̃ᵀΓ⁻¹θ̃ behaved.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LyapunovMetrics {
+    /// V(0).
+    pub initial: f64,
+    /// V at the end.
+    pub r#final: f64,
+    /// Largest rise of V over one step (≤ 0 up to integration error when no wheel saturates).
+    pub max_step_increase: f64,
+    /// Time at the end of that step, s.
+    pub max_step_increase_time_s: f64,
+    /// Largest rise over one step among steps where no wheel was saturated at either end.
+    pub max_step_increase_unsaturated: f64,
+}
+
+/// All metrics of a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    /// Time of the last computed state, s.
+    pub end_time_s: f64,
+    /// Number of states the metrics cover (steps + 1).
+    pub states: u64,
+    /// Settling times.
+    pub settle_time_s: SettleTimes,
+    /// Largest |φ − φ_d|, rad, and when.
+    pub max_abs_phi_error_rad: f64,
+    /// Time of that largest yaw error, s.
+    pub max_abs_phi_error_time_s: f64,
+    /// Wheels 1..4.
+    pub wheels: Vec<WheelMetrics>,
+    /// Errors at the end.
+    pub final_errors: FinalErrors,
+    /// θ̂ at the end.
+    pub theta_hat_final: [f64; 7],
+    /// True θ at the end (the plant may have changed during a live run).
+    pub theta_true: [f64; 7],
+    /// The Lyapunov function.
+    pub lyapunov: LyapunovMetrics,
+}
+
+/// Accumulates [`Metrics`] one snapshot at a time, in constant memory.
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    dt_s: f64,
+    states: u64,
+    /// Time of the last state violating each threshold (`None` = never).
+    last_violation_s: [Option<f64>; 5],
+    last: Option<Snapshot>,
+    last_saturated: bool,
+    peak_applied: [(f64, f64); 4],
+    peak_command: [f64; 4],
+    saturated_steps: [u64; 4],
+    max_phi_error: (f64, f64),
+    lyapunov_initial: f64,
+    max_increase: (f64, f64),
+    max_increase_unsaturated: f64,
+}
+
+impl MetricsAccumulator {
+    /// An empty accumulator for steps of `dt_s`.
+    pub fn new(dt_s: f64) -> Self {
+        Self {
+            dt_s,
+            states: 0,
+            last_violation_s: [None; 5],
+            last: None,
+            last_saturated: false,
+            peak_applied: [(0.0, 0.0); 4],
+            peak_command: [0.0; 4],
+            saturated_steps: [0; 4],
+            max_phi_error: (0.0, 0.0),
+            lyapunov_initial: f64::NAN,
+            max_increase: (f64::NEG_INFINITY, 0.0),
+            max_increase_unsaturated: f64::NEG_INFINITY,
+        }
+    }
+
+    /// Adds the next state (they must come in time order, one per step).
+    pub fn add(&mut self, s: &Snapshot) {
+        let t = s.t_s;
+        for (slot, (_, axis, threshold)) in self.last_violation_s.iter_mut().zip(SETTLE_THRESHOLDS) {
+            if s.pose_error[axis].abs() >= threshold {
+                *slot = Some(t);
+            }
+        }
+        let phi_error = s.pose_error.z.abs();
+        if phi_error > self.max_phi_error.0 {
+            self.max_phi_error = (phi_error, t);
+        }
+        let mut saturated = false;
+        for i in 0..4 {
+            let applied = s.applied_n[i].abs();
+            if applied > self.peak_applied[i].0 {
+                self.peak_applied[i] = (applied, t);
+            }
+            self.peak_command[i] = self.peak_command[i].max(s.command_n[i].abs());
+            if s.is_saturated(i) {
+                self.saturated_steps[i] += 1;
+                saturated = true;
+            }
+        }
+        match &self.last {
+            None => self.lyapunov_initial = s.lyapunov,
+            Some(prev) => {
+                let increase = s.lyapunov - prev.lyapunov;
+                if increase > self.max_increase.0 {
+                    self.max_increase = (increase, t);
+                }
+                if !saturated && !self.last_saturated {
+                    self.max_increase_unsaturated = self.max_increase_unsaturated.max(increase);
+                }
+            }
+        }
+        self.last_saturated = saturated;
+        self.last = Some(*s);
+        self.states += 1;
+    }
+
+    /// The metrics so far.
+    pub fn finish(&self) -> Metrics {
+        let end = self.last;
+        let end_time_s = end.map_or(0.0, |s| s.t_s);
+        let settle = |k: usize| match self.last_violation_s[k] {
+            None => Some(0.0),
+            Some(t) if t >= end_time_s => None,
+            Some(t) => Some(t + self.dt_s),
+        };
+        let wheels = (0..4)
+            .map(|i| WheelMetrics {
+                wheel: i + 1,
+                name: WHEEL_NAMES[i],
+                peak_abs_applied_n: self.peak_applied[i].0,
+                peak_time_s: self.peak_applied[i].1,
+                peak_abs_command_n: self.peak_command[i],
+                saturated_s: self.saturated_steps[i] as f64 * self.dt_s,
+                limit_n: end.map_or(f64::NAN, |s| s.limits_n[i]),
+            })
+            .collect();
+        let to_array = |v: Option<[f64; 7]>| v.unwrap_or([f64::NAN; 7]);
+        Metrics {
+            end_time_s,
+            states: self.states,
+            settle_time_s: SettleTimes {
+                x_5cm: settle(0),
+                x_1cm: settle(1),
+                y_5cm: settle(2),
+                y_1cm: settle(3),
+                phi_0_01rad: settle(4),
+            },
+            max_abs_phi_error_rad: self.max_phi_error.0,
+            max_abs_phi_error_time_s: self.max_phi_error.1,
+            wheels,
+            final_errors: FinalErrors {
+                x_m: end.map_or(f64::NAN, |s| s.pose_error.x),
+                y_m: end.map_or(f64::NAN, |s| s.pose_error.y),
+                phi_rad: end.map_or(f64::NAN, |s| s.pose_error.z),
+            },
+            theta_hat_final: to_array(end.map(|s| s.theta_hat.into())),
+            theta_true: to_array(end.map(|s| s.theta.into())),
+            lyapunov: LyapunovMetrics {
+                initial: self.lyapunov_initial,
+                r#final: end.map_or(f64::NAN, |s| s.lyapunov),
+                max_step_increase: self.max_increase.0,
+                max_step_increase_time_s: self.max_increase.1,
+                max_step_increase_unsaturated: self.max_increase_unsaturated,
+            },
+        }
+    }
+}

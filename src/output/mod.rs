@@ -1,0 +1,4 @@
+//! Writing results: atomic files, the CSV time series, the metrics JSON.
+
+pub mod atomic;
+pub mod csv;

@@ -1,0 +1,217 @@
+//! The scenario file format (TOML) as serde types, and the list of valid field paths.
+//!
+//! A file is merged onto the `paper-flat` defaults before it is deserialized, so every field is present here
+//! except the optional ones; the structs therefore mirror the file one to one and serialize back to a file that
+//! `simulate` and `render` reproduce exactly.
+
+use serde::{Deserialize, Serialize};
+
+/// A whole scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Human-readable title (required).
+    pub name: String,
+    /// One or two sentences on what the scenario teaches.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// The robot's body.
+    pub robot: RobotSection,
+    /// The plane it drives on.
+    pub terrain: TerrainSection,
+    /// The MRAC controller.
+    pub controller: ControllerSection,
+    /// Initial conditions.
+    pub initial: InitialSection,
+    /// The desired trajectory.
+    pub reference: ReferenceSection,
+    /// Integration settings.
+    pub sim: SimSection,
+}
+
+/// `[robot]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSection {
+    /// Mass m, kg.
+    pub mass: f64,
+    /// Inertia I_z about the vertical axis through the geometric centre c, kg·m².
+    pub inertia: f64,
+    /// l_x, m.
+    pub half_width: f64,
+    /// l_y, m.
+    pub half_length: f64,
+    /// (x_g, y_g) in the body frame, m.
+    pub cog: [f64; 2],
+    /// Wheel radius, m (drawing and wheel speeds only).
+    pub wheel_radius: f64,
+    /// `"exact"` or `"paper"`.
+    pub coriolis: CoriolisName,
+    /// Optional override of the moment arm L, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moment_arm: Option<f64>,
+}
+
+/// `[terrain]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TerrainSection {
+    /// α, rad.
+    pub slope: f64,
+    /// μ.
+    pub friction: f64,
+    /// g, m/s².
+    pub gravity: f64,
+}
+
+/// `[controller]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSection {
+    /// diag(Λ).
+    pub lambda: [f64; 3],
+    /// diag(K).
+    pub k: [f64; 3],
+    /// diag(Γ).
+    pub gamma: [f64; 7],
+    /// θ̂(0).
+    pub theta0: [f64; 7],
+    /// `"matched"` or `"printed"`.
+    pub regressor: RegressorName,
+    /// Whether θ̂ adapts.
+    pub adapt: bool,
+}
+
+/// `[initial]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSection {
+    /// (x, y, φ).
+    pub pose: [f64; 3],
+    /// (v_bx, v_by, ω), body frame.
+    pub velocity: [f64; 3],
+}
+
+/// `[reference]`: one entry per axis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReferenceSection {
+    /// x_d(t), m.
+    pub x: AxisSection,
+    /// y_d(t), m.
+    pub y: AxisSection,
+    /// φ_d(t), rad.
+    pub phi: AxisSection,
+}
+
+/// One reference axis: Σ poly[k]·t^k + Σ A·sin(w·t + p).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct AxisSection {
+    /// Polynomial coefficients, lowest power first.
+    #[serde(default)]
+    pub poly: Vec<f64>,
+    /// Sine terms `[A, w, p]`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sin: Vec<[f64; 3]>,
+}
+
+/// `[sim]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimSection {
+    /// Simulated duration, s.
+    pub duration: f64,
+    /// Fixed step, s.
+    pub dt: f64,
+}
+
+/// `robot.coriolis`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CoriolisName {
+    /// The exact skew-symmetric C.
+    Exact,
+    /// The paper's printed C.
+    Paper,
+}
+
+/// `controller.regressor`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RegressorName {
+    /// Exactly matched to the plant's C.
+    Matched,
+    /// As printed in the paper.
+    Printed,
+}
+
+/// How a field of the schema may be filled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FieldKind {
+    /// A table whose keys are checked one by one.
+    Table,
+    /// A value (number, string, array); its type is checked by serde.
+    Value,
+    /// A reference axis: a table that replaces the default as a whole rather than merging into it.
+    Axis,
+}
+
+/// Every valid field path, with its kind. Kept beside the structs above; a test checks they agree.
+pub const FIELDS: &[(&str, FieldKind)] = &[
+    ("name", FieldKind::Value),
+    ("description", FieldKind::Value),
+    ("robot", FieldKind::Table),
+    ("robot.mass", FieldKind::Value),
+    ("robot.inertia", FieldKind::Value),
+    ("robot.half_width", FieldKind::Value),
+    ("robot.half_length", FieldKind::Value),
+    ("robot.cog", FieldKind::Value),
+    ("robot.wheel_radius", FieldKind::Value),
+    ("robot.coriolis", FieldKind::Value),
+    ("robot.moment_arm", FieldKind::Value),
+    ("terrain", FieldKind::Table),
+    ("terrain.slope", FieldKind::Value),
+    ("terrain.friction", FieldKind::Value),
+    ("terrain.gravity", FieldKind::Value),
+    ("controller", FieldKind::Table),
+    ("controller.lambda", FieldKind::Value),
+    ("controller.k", FieldKind::Value),
+    ("controller.gamma", FieldKind::Value),
+    ("controller.theta0", FieldKind::Value),
+    ("controller.regressor", FieldKind::Value),
+    ("controller.adapt", FieldKind::Value),
+    ("initial", FieldKind::Table),
+    ("initial.pose", FieldKind::Value),
+    ("initial.velocity", FieldKind::Value),
+    ("reference", FieldKind::Table),
+    ("reference.x", FieldKind::Axis),
+    ("reference.x.poly", FieldKind::Value),
+    ("reference.x.sin", FieldKind::Value),
+    ("reference.y", FieldKind::Axis),
+    ("reference.y.poly", FieldKind::Value),
+    ("reference.y.sin", FieldKind::Value),
+    ("reference.phi", FieldKind::Axis),
+    ("reference.phi.poly", FieldKind::Value),
+    ("reference.phi.sin", FieldKind::Value),
+    ("sim", FieldKind::Table),
+    ("sim.duration", FieldKind::Value),
+    ("sim.dt", FieldKind::Value),
+];
+
+/// The kind of a dotted field path, or `None` if the schema has no such field.
+pub fn field_kind(path: &str) -> Option<FieldKind> {
+    FIELDS.iter().find(|(p, _)| *p == path).map(|(_, k)| *k)
+}
+
+/// The valid fields directly inside `parent` ("" for the top level), as full paths.
+pub fn children_of(parent: &str) -> Vec<&'static str> {
+    FIELDS
+        .iter()
+        .map(|(p, _)| *p)
+        .filter(|p| match p.rsplit_once('.') {
+            Some((head, _)) => head == parent,
+            None => parent.is_empty(),
+        })
+        .collect()
+}

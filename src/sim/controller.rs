@@ -1,0 +1,110 @@
+//! The MRAC law: reference velocity, filtered error s, control force u = B⁺(Y·θ̂ − K·s) and θ̂̇ = −Γ·Yᵀ·s.
+//!
+//! The controller sees the measured state and the reference, and knows only the geometry (through B), g and
+//! the structure of C; it never reads the plant's mass, CoG or slope.
+
+use super::model::{body_from_plane_dphi, plane_from_body};
+use super::params::{ControllerConfig, CoriolisModel};
+use super::reference::ReferenceSample;
+use super::regressor::{Regressor, RegressorInput, regressor};
+use nalgebra::{Matrix4x3, SVector, Vector3, Vector4};
+
+/// What the controller knows of the plant: its geometry, gravity and the form of its Coriolis matrix.
+#[derive(Debug, Clone, Copy)]
+pub struct KnownPlant<'a> {
+    /// Bᵀ(BBᵀ)⁻¹, from the known wheel layout.
+    pub wheel_from_body: &'a Matrix4x3<f64>,
+    /// g, m/s².
+    pub gravity_m_s2: f64,
+    /// Which C a matched regressor must match.
+    pub coriolis: CoriolisModel,
+}
+
+/// The measured state the controller acts on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measured {
+    /// Pose q = (x, y, φ) on the slope plane (m, m, rad).
+    pub pose: Vector3<f64>,
+    /// Body velocity v_b = (v_bx, v_by, ω) (m/s, m/s, rad/s).
+    pub velocity_b: Vector3<f64>,
+    /// Current estimate θ̂.
+    pub theta_hat: SVector<f64, 7>,
+}
+
+/// Everything the control law computes at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControlOutput {
+    /// Tracking error q̃ = q − q_d.
+    pub pose_error: Vector3<f64>,
+    /// Reference velocity v_r = Rᵀ·q̇_r in the body frame.
+    pub v_r: Vector3<f64>,
+    /// Its analytic derivative v̇_r.
+    pub v_r_dot: Vector3<f64>,
+    /// Filtered error s = v_b − v_r.
+    pub s: Vector3<f64>,
+    /// The regressor Y.
+    pub y: Regressor,
+    /// Commanded wheel forces u, N.
+    pub command_n: Vector4<f64>,
+    /// θ̂̇ (zero when adaptation is off).
+    pub theta_hat_rate: SVector<f64, 7>,
+}
+
+/// Reference velocity v_r and its derivative v̇_r (ERRATA.md, "v̇_r"): v_r = Rᵀq̇_r,
+/// v̇_r = (dRᵀ/dφ)·ω·q̇_r + Rᵀ·q̈_r with q̈_r = q̈_d − Λ·(q̇ − q̇_d) from the measured q̇ = R·v_b.
+pub fn reference_velocity(
+    lambda: &Vector3<f64>,
+    measured: &Measured,
+    desired: &ReferenceSample,
+) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    let phi = measured.pose.z;
+    let omega = measured.velocity_b.z;
+    let pose_error = measured.pose - desired.pose;
+    let plane_from_body_m = plane_from_body(phi);
+    let body_from_plane = plane_from_body_m.transpose();
+    let pose_rate = plane_from_body_m * measured.velocity_b;
+    let q_r_dot = desired.rate - lambda.component_mul(&pose_error);
+    let q_r_ddot = desired.accel - lambda.component_mul(&(pose_rate - desired.rate));
+    let v_r = body_from_plane * q_r_dot;
+    let v_r_dot = body_from_plane_dphi(phi) * q_r_dot * omega + body_from_plane * q_r_ddot;
+    (pose_error, v_r, v_r_dot)
+}
+
+/// Evaluates the control law and the adaptation law.
+pub fn control(
+    config: &ControllerConfig,
+    known: KnownPlant<'_>,
+    measured: &Measured,
+    desired: &ReferenceSample,
+) -> ControlOutput {
+    let gains = &config.gains;
+    let (pose_error, v_r, v_r_dot) = reference_velocity(&gains.lambda, measured, desired);
+    let s = measured.velocity_b - v_r;
+    let y = regressor(
+        config.regressor,
+        known.coriolis,
+        &RegressorInput {
+            phi: measured.pose.z,
+            omega: measured.velocity_b.z,
+            v_r,
+            v_r_dot,
+            gravity_m_s2: known.gravity_m_s2,
+        },
+    );
+    let body_force = y * measured.theta_hat - gains.k.component_mul(&s);
+    let command_n = known.wheel_from_body * body_force;
+    let theta_hat_rate = if config.adapt {
+        -(gains.gamma.component_mul(&(y.transpose() * s)))
+    } else {
+        SVector::zeros()
+    };
+    ControlOutput {
+        pose_error,
+        v_r,
+        v_r_dot,
+        s,
+        y,
+        command_n,
+        theta_hat_rate,
+    }
+}

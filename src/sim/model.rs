@@ -1,0 +1,178 @@
+//! The plant: H·v̇_b + C(v_b)·v_b + G_b(φ) = B·u_s on the slope, q̇ = R(φ)·v_b (ERRATA.md).
+//!
+//! [`Model`] caches everything that only depends on the parameters (H, H⁻¹, B, its pseudo-inverse, the friction
+//! limits, the true θ) so that evaluating the dynamics allocates nothing and inverts nothing.
+
+use super::params::{CoriolisModel, ParamError, PlantParams};
+use nalgebra::{Matrix3, Matrix3x4, Matrix4x3, SVector, Vector3, Vector4};
+
+/// The true parameter vector θ = [m, I_z, m·x_g, m·y_g, m·sin α, m·x_g·sin α, m·y_g·sin α].
+pub type Theta = SVector<f64, 7>;
+
+/// R(φ): maps body-frame velocities to slope-plane velocities (`plane_from_body`).
+pub fn plane_from_body(phi: f64) -> Matrix3<f64> {
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    Matrix3::new(cos_phi, -sin_phi, 0.0, sin_phi, cos_phi, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// d/dφ of Rᵀ(φ) (`body_from_plane`), used for the analytic v̇_r.
+pub fn body_from_plane_dphi(phi: f64) -> Matrix3<f64> {
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    Matrix3::new(-sin_phi, cos_phi, 0.0, -cos_phi, -sin_phi, 0.0, 0.0, 0.0, 0.0)
+}
+
+/// The wheel configuration matrix B (3×4) that maps wheel forces to the body force and torque, with moment arm L.
+pub fn wheel_to_body(moment_arm_m: f64) -> Matrix3x4<f64> {
+    let r = std::f64::consts::FRAC_1_SQRT_2;
+    let l = moment_arm_m;
+    Matrix3x4::new(-r, r, -r, r, r, r, r, r, l, -l, -l, l)
+}
+
+/// The plant with its parameter-dependent matrices precomputed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Model {
+    params: PlantParams,
+    inertia: Matrix3<f64>,
+    inertia_inv: Matrix3<f64>,
+    body_from_wheel: Matrix3x4<f64>,
+    wheel_from_body: Matrix4x3<f64>,
+    normal_n: Vector4<f64>,
+    limits_n: Vector4<f64>,
+    theta: Theta,
+}
+
+impl Model {
+    /// Builds the model for `params`.
+    ///
+    /// # Errors
+    /// The first parameter out of range (see [`PlantParams::validate`]).
+    pub fn new(params: PlantParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        let m = params.mass_kg;
+        let [x_g, y_g] = params.cog_m;
+        let inertia = Matrix3::new(
+            m,
+            0.0,
+            -m * y_g,
+            0.0,
+            m,
+            m * x_g,
+            -m * y_g,
+            m * x_g,
+            params.inertia_kg_m2,
+        );
+        let inertia_inv = inertia.try_inverse().ok_or_else(|| {
+            ParamError::new(
+                "robot.inertia",
+                params.inertia_kg_m2,
+                "makes the inertia matrix H singular",
+            )
+        })?;
+        let body_from_wheel = wheel_to_body(params.moment_arm());
+        let gram = body_from_wheel * body_from_wheel.transpose();
+        let gram_inv = gram.try_inverse().ok_or_else(|| {
+            ParamError::new(
+                "robot.moment_arm",
+                params.moment_arm(),
+                "makes B·Bᵀ singular",
+            )
+        })?;
+        let wheel_from_body = body_from_wheel.transpose() * gram_inv;
+        let normal_n = Vector4::from(params.normal_forces_n());
+        let limits_n = normal_n * params.friction;
+        let sin_a = params.slope_rad.sin();
+        let theta = Theta::from_column_slice(&[
+            m,
+            params.inertia_kg_m2,
+            m * x_g,
+            m * y_g,
+            m * sin_a,
+            m * x_g * sin_a,
+            m * y_g * sin_a,
+        ]);
+        Ok(Self {
+            params,
+            inertia,
+            inertia_inv,
+            body_from_wheel,
+            wheel_from_body,
+            normal_n,
+            limits_n,
+            theta,
+        })
+    }
+
+    /// The parameters this model was built from.
+    pub fn params(&self) -> &PlantParams {
+        &self.params
+    }
+
+    /// The inertia matrix H about the geometric centre.
+    pub fn inertia(&self) -> &Matrix3<f64> {
+        &self.inertia
+    }
+
+    /// B: wheel forces (N) to body force and torque (N, N, N·m).
+    pub fn body_from_wheel(&self) -> &Matrix3x4<f64> {
+        &self.body_from_wheel
+    }
+
+    /// Bᵀ(BBᵀ)⁻¹: the minimum-norm allocation of a body force and torque to the four wheels.
+    pub fn wheel_from_body(&self) -> &Matrix4x3<f64> {
+        &self.wheel_from_body
+    }
+
+    /// Static normal forces N_i, N.
+    pub fn normal_forces_n(&self) -> &Vector4<f64> {
+        &self.normal_n
+    }
+
+    /// Friction limits μ·N_i, N.
+    pub fn friction_limits_n(&self) -> &Vector4<f64> {
+        &self.limits_n
+    }
+
+    /// The true parameter vector θ for these parameters.
+    pub fn theta(&self) -> &Theta {
+        &self.theta
+    }
+
+    /// The Coriolis/centrifugal matrix C(ω) of the configured variant.
+    pub fn coriolis(&self, omega: f64) -> Matrix3<f64> {
+        coriolis_matrix(
+            self.params.coriolis,
+            self.params.mass_kg,
+            self.params.cog_m,
+            omega,
+        )
+    }
+
+    /// G_b(φ): minus the gravity force and torque in the body frame (it sits on the left of the dynamics).
+    pub fn gravity_body(&self, phi: f64) -> Vector3<f64> {
+        let (sin_phi, cos_phi) = phi.sin_cos();
+        let [x_g, y_g] = self.params.cog_m;
+        let weight_along_slope = self.params.mass_kg * self.params.gravity_m_s2 * self.params.slope_rad.sin();
+        Vector3::new(sin_phi, cos_phi, x_g * cos_phi - y_g * sin_phi) * weight_along_slope
+    }
+
+    /// Friction saturation u_s,i = sat(u_i, ±μ·N_i).
+    pub fn saturate(&self, u: &Vector4<f64>) -> Vector4<f64> {
+        u.zip_map(&self.limits_n, |u_i, limit| u_i.clamp(-limit, limit))
+    }
+
+    /// Body acceleration v̇_b = H⁻¹·(B·u_s − C(ω)·v_b − G_b(φ)).
+    pub fn body_acceleration(&self, velocity_b: &Vector3<f64>, phi: f64, applied_n: &Vector4<f64>) -> Vector3<f64> {
+        let rhs = self.body_from_wheel * applied_n - self.coriolis(velocity_b.z) * velocity_b - self.gravity_body(phi);
+        self.inertia_inv * rhs
+    }
+}
+
+/// C(ω) for a variant, mass and CoG: the exact skew-symmetric matrix or the paper's printed one (ERRATA.md).
+pub fn coriolis_matrix(model: CoriolisModel, mass_kg: f64, cog_m: [f64; 2], omega: f64) -> Matrix3<f64> {
+    let [x_g, y_g] = cog_m;
+    let mw = mass_kg * omega;
+    match model {
+        CoriolisModel::Exact => Matrix3::new(0.0, -mw, -mw * x_g, mw, 0.0, -mw * y_g, mw * x_g, mw * y_g, 0.0),
+        CoriolisModel::Paper => Matrix3::new(0.0, -mw, -mw * y_g, mw, 0.0, mw * x_g, mw * y_g, -mw * x_g, 0.0),
+    }
+}

@@ -1,0 +1,107 @@
+//! The regressor Y(φ, ω, v_r, v̇_r): the one place where the dynamics are written linear in θ.
+//!
+//! Matched variants satisfy Y·θ = H·v̇_r + C(ω)·v_r + G_b(φ) exactly, with the actual ω inside C; the printed
+//! variant is the paper's equation as typeset (ERRATA.md, "The regressor Y").
+
+use super::params::{CoriolisModel, RegressorVariant};
+use nalgebra::{SMatrix, Vector3};
+
+/// The 3×7 regressor: rows are the body x, y and yaw equations, columns θ1..θ7.
+pub type Regressor = SMatrix<f64, 3, 7>;
+
+/// The signals the regressor is built from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RegressorInput {
+    /// Measured yaw φ, rad.
+    pub phi: f64,
+    /// Measured yaw rate ω, rad/s (the actual one, inside C).
+    pub omega: f64,
+    /// Reference velocity v_r in the body frame (m/s, m/s, rad/s).
+    pub v_r: Vector3<f64>,
+    /// Its time derivative v̇_r.
+    pub v_r_dot: Vector3<f64>,
+    /// Gravitational acceleration g, m/s² (known to the controller).
+    pub gravity_m_s2: f64,
+}
+
+/// Builds Y for a regressor variant; `coriolis` says which C a matched regressor must match.
+pub fn regressor(variant: RegressorVariant, coriolis: CoriolisModel, input: &RegressorInput) -> Regressor {
+    match (variant, coriolis) {
+        (RegressorVariant::Matched, CoriolisModel::Exact) => matched_exact(input),
+        (RegressorVariant::Matched, CoriolisModel::Paper) => matched_paper(input),
+        (RegressorVariant::Printed, _) => printed(input),
+    }
+}
+
+/// Y for the exact skew-symmetric C(ω).
+fn matched_exact(input: &RegressorInput) -> Regressor {
+    let RegressorInput {
+        phi,
+        omega: w,
+        v_r,
+        v_r_dot,
+        gravity_m_s2: g,
+    } = *input;
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    let (vrx, vry, wr) = (v_r.x, v_r.y, v_r.z);
+    let (dvrx, dvry, dwr) = (v_r_dot.x, v_r_dot.y, v_r_dot.z);
+    let a = dvrx - w * vry;
+    let b = dvry + w * vrx;
+    #[rustfmt::skip]
+    let y = Regressor::from_row_slice(&[
+        a,   0.0, -w * wr, -dwr,    g * sin_phi, 0.0,         0.0,
+        b,   0.0, dwr,     -w * wr, g * cos_phi, 0.0,         0.0,
+        0.0, dwr, b,       -a,      0.0,         g * cos_phi, -g * sin_phi,
+    ]);
+    y
+}
+
+/// Y for the paper's printed C(ω) (used with `robot.coriolis = "paper"`).
+fn matched_paper(input: &RegressorInput) -> Regressor {
+    let RegressorInput {
+        phi,
+        omega: w,
+        v_r,
+        v_r_dot,
+        gravity_m_s2: g,
+    } = *input;
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    let (vrx, vry, wr) = (v_r.x, v_r.y, v_r.z);
+    let (dvrx, dvry, dwr) = (v_r_dot.x, v_r_dot.y, v_r_dot.z);
+    #[rustfmt::skip]
+    let y = Regressor::from_row_slice(&[
+        dvrx - w * vry, 0.0, 0.0,            -(dwr + w * wr),     g * sin_phi, 0.0,         0.0,
+        dvry + w * vrx, 0.0, dwr + w * wr,   0.0,                 g * cos_phi, 0.0,         0.0,
+        0.0,            dwr, dvry - w * vry, -(dvrx - w * vrx),   0.0,         g * cos_phi, -g * sin_phi,
+    ]);
+    y
+}
+
+/// The paper's Y as printed (its transposed 7×3 table), with ω_r where the paper writes it.
+fn printed(input: &RegressorInput) -> Regressor {
+    let RegressorInput {
+        phi,
+        v_r,
+        v_r_dot,
+        gravity_m_s2: g,
+        ..
+    } = *input;
+    let (sin_phi, cos_phi) = phi.sin_cos();
+    let (vrx, vry, wr) = (v_r.x, v_r.y, v_r.z);
+    let (dvrx, dvry, dwr) = (v_r_dot.x, v_r_dot.y, v_r_dot.z);
+    let y11 = dvrx - vry * wr;
+    let y12 = dvry - vrx * wr;
+    let y23 = dwr + wr * wr;
+    let y33 = dvry + vry * wr;
+    let y14 = -(dwr + wr * wr);
+    let y34 = -(dvrx + vrx * wr);
+    // Columns θ1..θ7 as printed: [y11, y12, 0], [0, 0, ω̇_r], [0, y23, y33], [y14, 0, y34],
+    // [g cos φ, g sin φ, 0], [0, 0, g cos φ], [0, 0, −g sin φ].
+    #[rustfmt::skip]
+    let y = Regressor::from_row_slice(&[
+        y11, 0.0, 0.0, y14, g * cos_phi, 0.0,         0.0,
+        y12, 0.0, y23, 0.0, g * sin_phi, 0.0,         0.0,
+        0.0, dwr, y33, y34, 0.0,         g * cos_phi, -g * sin_phi,
+    ]);
+    y
+}

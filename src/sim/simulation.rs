@@ -1,0 +1,378 @@
+//! The stepping API: one closed-loop ODE (plant + controller + adaptation) integrated with RK4 at fixed dt.
+//!
+//! State x = [q (3), v_b (3), θ̂ (7)]. The controller is evaluated inside every RK4 stage. The evaluation at the
+//! current state is cached: it is both the first stage of the next step and the outputs a caller reads (the
+//! forces and limits "now"), so stepping costs four evaluations.
+
+use super::controller::{ControlOutput, KnownPlant, Measured, control};
+use super::integrator::rk4_step;
+use super::model::{Model, Theta, plane_from_body};
+use super::params::{ControllerConfig, Gains, ParamError, PlantParams, RegressorVariant, format_list};
+use super::reference::{Reference, ReferenceSample};
+use nalgebra::{SVector, Vector3, Vector4};
+
+/// The closed-loop state: pose, body velocity and θ̂.
+pub type State = SVector<f64, 13>;
+
+/// Everything needed to start a simulation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationConfig {
+    /// The plant's physical parameters.
+    pub plant: PlantParams,
+    /// The controller's gains and options.
+    pub controller: ControllerConfig,
+    /// The desired trajectory.
+    pub reference: Reference,
+    /// Initial pose q(0) = (x, y, φ) (m, m, rad).
+    pub initial_pose: Vector3<f64>,
+    /// Initial body velocity v_b(0) (m/s, m/s, rad/s).
+    pub initial_velocity_b: Vector3<f64>,
+    /// Integration step dt, s (default 1 ms).
+    pub dt_s: f64,
+}
+
+/// The run stopped because the state became non-finite or left the plausible range.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("the simulation diverged at t = {t_s} s: {quantity} = {value} (limit ±{limit:e})")]
+pub struct Divergence {
+    /// Simulated time of the first bad state, s.
+    pub t_s: f64,
+    /// Name of the first bad quantity, as in the CSV header (`v_by`, `theta_hat3`).
+    pub quantity: &'static str,
+    /// Its value.
+    pub value: f64,
+    /// The bound it crossed.
+    pub limit: f64,
+}
+
+const STATE_NAMES: [&str; 13] = [
+    "x",
+    "y",
+    "phi",
+    "v_bx",
+    "v_by",
+    "omega",
+    "theta_hat1",
+    "theta_hat2",
+    "theta_hat3",
+    "theta_hat4",
+    "theta_hat5",
+    "theta_hat6",
+    "theta_hat7",
+];
+/// Bounds beyond which a state component counts as diverged: 1e6 m or rad, 1e4 m/s or rad/s, 1e12 for θ̂.
+const STATE_LIMITS: [f64; 13] = [
+    1e6, 1e6, 1e6, 1e4, 1e4, 1e4, 1e12, 1e12, 1e12, 1e12, 1e12, 1e12, 1e12,
+];
+
+/// One instant of the simulation, as the renderer, the plots and the CSV read it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Snapshot {
+    /// Simulated time, s.
+    pub t_s: f64,
+    /// Pose q (m, m, rad).
+    pub pose: Vector3<f64>,
+    /// Body velocity v_b (m/s, m/s, rad/s).
+    pub velocity_b: Vector3<f64>,
+    /// Desired pose q_d and its derivatives.
+    pub desired: ReferenceSample,
+    /// Tracking error q̃ = q − q_d.
+    pub pose_error: Vector3<f64>,
+    /// Filtered error s = v_b − v_r.
+    pub s: Vector3<f64>,
+    /// Commanded wheel forces u, N.
+    pub command_n: Vector4<f64>,
+    /// Applied wheel forces u_s after friction saturation, N.
+    pub applied_n: Vector4<f64>,
+    /// Friction limits μ·N_i, N.
+    pub limits_n: Vector4<f64>,
+    /// Normal forces N_i, N.
+    pub normal_n: Vector4<f64>,
+    /// Wheel surface speeds v = Bᵀ·v_b, m/s (divide by the radius for the spin rate).
+    pub wheel_speed_m_s: Vector4<f64>,
+    /// Current estimate θ̂.
+    pub theta_hat: Theta,
+    /// True θ of the plant (known to the simulator, not to the controller).
+    pub theta: Theta,
+    /// Lyapunov function V = ½·sᵀHs + ½·θ̃ᵀΓ⁻¹θ̃.
+    pub lyapunov: f64,
+}
+
+impl Snapshot {
+    /// Whether wheel `i` (0-based) is saturated: |u_i| exceeds its friction limit.
+    pub fn is_saturated(&self, i: usize) -> bool {
+        self.command_n[i].abs() > self.limits_n[i]
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Evaluation {
+    desired: ReferenceSample,
+    control: ControlOutput,
+    applied_n: Vector4<f64>,
+    derivative: State,
+}
+
+/// A running closed-loop simulation.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    model: Model,
+    controller: ControllerConfig,
+    reference: Reference,
+    initial_pose: Vector3<f64>,
+    initial_velocity_b: Vector3<f64>,
+    dt_s: f64,
+    step_count: u64,
+    state: State,
+    current: Evaluation,
+    divergence: Option<Divergence>,
+}
+
+fn check_vector3(field: &str, v: &Vector3<f64>) -> Result<(), ParamError> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(ParamError::new(field, format_list(v.as_slice()), "must be three finite numbers"))
+    }
+}
+
+impl Simulation {
+    /// Starts a simulation at t = 0.
+    ///
+    /// # Errors
+    /// Any invalid plant parameter, gain, initial condition or a non-positive `dt_s`.
+    pub fn new(config: SimulationConfig) -> Result<Self, ParamError> {
+        let model = Model::new(config.plant)?;
+        config.controller.validate()?;
+        check_vector3("initial.pose", &config.initial_pose)?;
+        check_vector3("initial.velocity", &config.initial_velocity_b)?;
+        if !(config.dt_s.is_finite() && config.dt_s > 0.0) {
+            return Err(ParamError::new("sim.dt", config.dt_s, "must be positive (> 0 s)"));
+        }
+        let state = Self::initial_state(&config.initial_pose, &config.initial_velocity_b, &config.controller);
+        let current = evaluate(&model, &config.controller, &config.reference, 0.0, &state);
+        let mut sim = Self {
+            model,
+            controller: config.controller,
+            reference: config.reference,
+            initial_pose: config.initial_pose,
+            initial_velocity_b: config.initial_velocity_b,
+            dt_s: config.dt_s,
+            step_count: 0,
+            state,
+            current,
+            divergence: None,
+        };
+        sim.divergence = sim.check_state();
+        Ok(sim)
+    }
+
+    fn initial_state(pose: &Vector3<f64>, velocity_b: &Vector3<f64>, controller: &ControllerConfig) -> State {
+        let mut state = State::zeros();
+        state.fixed_rows_mut::<3>(0).copy_from(pose);
+        state.fixed_rows_mut::<3>(3).copy_from(velocity_b);
+        state.fixed_rows_mut::<7>(6).copy_from(&controller.theta0);
+        state
+    }
+
+    /// Simulated time, s (step count × dt, so it does not drift).
+    pub fn time_s(&self) -> f64 {
+        self.step_count as f64 * self.dt_s
+    }
+
+    /// Number of steps taken since the start or the last reset.
+    pub fn step_count(&self) -> u64 {
+        self.step_count
+    }
+
+    /// The integration step, s.
+    pub fn dt_s(&self) -> f64 {
+        self.dt_s
+    }
+
+    /// The plant model (true parameters).
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The controller's configuration.
+    pub fn controller(&self) -> &ControllerConfig {
+        &self.controller
+    }
+
+    /// The desired trajectory.
+    pub fn reference(&self) -> &Reference {
+        &self.reference
+    }
+
+    /// The raw closed-loop state [q, v_b, θ̂].
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// The divergence that stopped the run, if any.
+    pub fn divergence(&self) -> Option<&Divergence> {
+        self.divergence.as_ref()
+    }
+
+    /// Advances one step of dt.
+    ///
+    /// # Errors
+    /// [`Divergence`] when the new state is non-finite or out of range; the simulation then stays stopped.
+    pub fn step(&mut self) -> Result<(), Divergence> {
+        if let Some(d) = &self.divergence {
+            return Err(d.clone());
+        }
+        let t = self.time_s();
+        let (model, controller, reference) = (&self.model, &self.controller, &self.reference);
+        let next = rk4_step(
+            |t, x| evaluate(model, controller, reference, t, x).derivative,
+            t,
+            &self.state,
+            &self.current.derivative,
+            self.dt_s,
+        );
+        self.state = next;
+        self.step_count += 1;
+        self.refresh();
+        match &self.divergence {
+            Some(d) => Err(d.clone()),
+            None => Ok(()),
+        }
+    }
+
+    fn refresh(&mut self) {
+        self.current = evaluate(&self.model, &self.controller, &self.reference, self.time_s(), &self.state);
+        self.divergence = self.check_state();
+    }
+
+    fn check_state(&self) -> Option<Divergence> {
+        self.state
+            .iter()
+            .zip(STATE_NAMES.iter().zip(STATE_LIMITS.iter()))
+            .find(|(v, (_, limit))| !v.is_finite() || v.abs() > **limit)
+            .map(|(v, (name, limit))| Divergence {
+                t_s: self.time_s(),
+                quantity: name,
+                value: *v,
+                limit: *limit,
+            })
+    }
+
+    /// The current instant: state, forces, limits, estimates and V.
+    pub fn snapshot(&self) -> Snapshot {
+        let e = &self.current;
+        let pose: Vector3<f64> = self.state.fixed_rows::<3>(0).into();
+        let velocity_b: Vector3<f64> = self.state.fixed_rows::<3>(3).into();
+        let theta_hat: Theta = self.state.fixed_rows::<7>(6).into();
+        let theta = *self.model.theta();
+        let theta_err = theta_hat - theta;
+        let s = e.control.s;
+        let lyapunov = 0.5 * (s.transpose() * self.model.inertia() * s)[0]
+            + 0.5 * theta_err.component_div(&self.controller.gains.gamma).dot(&theta_err);
+        Snapshot {
+            t_s: self.time_s(),
+            pose,
+            velocity_b,
+            desired: e.desired,
+            pose_error: e.control.pose_error,
+            s,
+            command_n: e.control.command_n,
+            applied_n: e.applied_n,
+            limits_n: *self.model.friction_limits_n(),
+            normal_n: *self.model.normal_forces_n(),
+            wheel_speed_m_s: self.model.body_from_wheel().transpose() * velocity_b,
+            theta_hat,
+            theta,
+            lyapunov,
+        }
+    }
+
+    /// Changes the plant (slope, CoG, mass, friction, ...) between steps; the controller is not told.
+    ///
+    /// # Errors
+    /// The first invalid parameter; the simulation is then unchanged.
+    pub fn set_plant(&mut self, plant: PlantParams) -> Result<(), ParamError> {
+        self.model = Model::new(plant)?;
+        self.refresh();
+        Ok(())
+    }
+
+    /// Changes the controller's gains between steps.
+    ///
+    /// # Errors
+    /// A gain that is not positive and finite; the simulation is then unchanged.
+    pub fn set_gains(&mut self, gains: Gains) -> Result<(), ParamError> {
+        gains.validate()?;
+        self.controller.gains = gains;
+        self.refresh();
+        Ok(())
+    }
+
+    /// Switches the regressor variant between steps.
+    pub fn set_regressor(&mut self, regressor: RegressorVariant) {
+        self.controller.regressor = regressor;
+        self.refresh();
+    }
+
+    /// Turns adaptation on or off between steps (off freezes θ̂ where it is).
+    pub fn set_adapt(&mut self, adapt: bool) {
+        self.controller.adapt = adapt;
+        self.refresh();
+    }
+
+    /// Replaces the whole controller configuration (θ̂(0) takes effect at the next reset).
+    ///
+    /// # Errors
+    /// An invalid gain or θ̂(0); the simulation is then unchanged.
+    pub fn set_controller(&mut self, controller: ControllerConfig) -> Result<(), ParamError> {
+        controller.validate()?;
+        self.controller = controller;
+        self.refresh();
+        Ok(())
+    }
+
+    /// Sets θ̂ back to θ̂(0) without touching time or the rest of the state.
+    pub fn reset_theta_hat(&mut self) {
+        let theta0 = self.controller.theta0;
+        self.state.fixed_rows_mut::<7>(6).copy_from(&theta0);
+        self.refresh();
+    }
+
+    /// Back to t = 0 at the initial pose and velocity with θ̂ = θ̂(0), keeping the current parameters and gains.
+    pub fn reset(&mut self) {
+        self.state = Self::initial_state(&self.initial_pose, &self.initial_velocity_b, &self.controller);
+        self.step_count = 0;
+        self.refresh();
+    }
+}
+
+/// The closed-loop right-hand side at (t, x), with the intermediate signals kept for output.
+fn evaluate(model: &Model, controller: &ControllerConfig, reference: &Reference, t: f64, x: &State) -> Evaluation {
+    let measured = Measured {
+        pose: x.fixed_rows::<3>(0).into(),
+        velocity_b: x.fixed_rows::<3>(3).into(),
+        theta_hat: x.fixed_rows::<7>(6).into(),
+    };
+    let desired = reference.sample(t);
+    let params = model.params();
+    let known = KnownPlant {
+        wheel_from_body: model.wheel_from_body(),
+        gravity_m_s2: params.gravity_m_s2,
+        coriolis: params.coriolis,
+    };
+    let control = control(controller, known, &measured, &desired);
+    let applied_n = model.saturate(&control.command_n);
+    let accel = model.body_acceleration(&measured.velocity_b, measured.pose.z, &applied_n);
+    let pose_rate = plane_from_body(measured.pose.z) * measured.velocity_b;
+    let mut derivative = State::zeros();
+    derivative.fixed_rows_mut::<3>(0).copy_from(&pose_rate);
+    derivative.fixed_rows_mut::<3>(3).copy_from(&accel);
+    derivative.fixed_rows_mut::<7>(6).copy_from(&control.theta_hat_rate);
+    Evaluation {
+        desired,
+        control,
+        applied_n,
+        derivative,
+    }
+}
