@@ -87,7 +87,11 @@ pub struct FigureInput<'a> {
     pub baseline: Option<&'a Series>,
 }
 
-const AXIS_COLORS: [RGBColor; 3] = [RGBColor(31, 119, 180), RGBColor(214, 39, 40), RGBColor(44, 160, 44)];
+const AXIS_COLORS: [RGBColor; 3] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+];
 const WHEEL_COLORS: [RGBColor; 4] = [
     RGBColor(31, 119, 180),
     RGBColor(255, 127, 14),
@@ -118,7 +122,11 @@ fn register_font() -> Result<(), FigureError> {
 ///
 /// # Errors
 /// Font or drawing failure, no samples, or an output error.
-pub fn write_figure(input: &FigureInput<'_>, png_path: &Path, svg_path: &Path) -> Result<(), FigureError> {
+pub fn write_figure(
+    input: &FigureInput<'_>,
+    png_path: &Path,
+    svg_path: &Path,
+) -> Result<(), FigureError> {
     register_font()?;
     if input.mrac.is_empty() {
         return Err(FigureError::Empty);
@@ -128,7 +136,8 @@ pub fn write_figure(input: &FigureInput<'_>, png_path: &Path, svg_path: &Path) -
     {
         let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
         draw(&root, input).map_err(|e| FigureError::Draw(e.to_string()))?;
-        root.present().map_err(|e| FigureError::Draw(e.to_string()))?;
+        root.present()
+            .map_err(|e| FigureError::Draw(e.to_string()))?;
     }
     let png = encode_png(&pixels, w, h).map_err(FigureError::Draw)?;
     crate::output::atomic::write_bytes(png_path, &png)?;
@@ -136,7 +145,8 @@ pub fn write_figure(input: &FigureInput<'_>, png_path: &Path, svg_path: &Path) -
     {
         let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
         draw(&root, input).map_err(|e| FigureError::Draw(e.to_string()))?;
-        root.present().map_err(|e| FigureError::Draw(e.to_string()))?;
+        root.present()
+            .map_err(|e| FigureError::Draw(e.to_string()))?;
     }
     crate::output::atomic::write_bytes(svg_path, svg.as_bytes())?;
     Ok(())
@@ -154,7 +164,14 @@ fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, String> {
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, input: &FigureInput<'_>) -> DrawResult<DB> {
+#[expect(
+    clippy::needless_range_loop,
+    reason = "series, colours and labels are parallel arrays indexed by axis, wheel or parameter"
+)]
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    input: &FigureInput<'_>,
+) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let title_h = 70;
     let (title_area, body) = root.split_vertically(title_h);
@@ -171,24 +188,63 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, input: &FigureInput<'
     let m = input.mrac;
     let b = input.baseline;
     // (a), (b), (c): pose and reference.
-    let labels = [("(a) x(t)", "x (m)"), ("(b) y(t)", "y (m)"), ("(c) φ(t)", "φ (rad)")];
+    let labels = [
+        ("(a) x(t)", "x (m)"),
+        ("(b) y(t)", "y (m)"),
+        ("(c) φ(t)", "φ (rad)"),
+    ];
     let names = ["x", "y", "φ"];
     for axis in 0..3 {
         let mut curves = Vec::new();
         if let Some(b) = b {
-            curves.push(Curve::solid(&b.t, &b.pose[axis], BASELINE_COLOR, "adapt off".to_string()));
+            curves.push(Curve::solid(
+                &b.t,
+                &b.pose[axis],
+                BASELINE_COLOR,
+                "adapt off".to_string(),
+            ));
         }
-        curves.push(Curve::solid(&m.t, &m.pose[axis], AXIS_COLORS[axis], format!("{}-actual", names[axis])));
-        curves.push(Curve::dashed(&m.t, &m.desired[axis], BLACK, format!("{}-desired", names[axis])));
-        let legend = if axis == 2 { SeriesLabelPosition::LowerRight } else { SeriesLabelPosition::UpperLeft };
-        panel(&panels[axis], labels[axis].0, labels[axis].1, &curves, &[], legend)?;
+        curves.push(Curve::solid(
+            &m.t,
+            &m.pose[axis],
+            AXIS_COLORS[axis],
+            format!("{}-actual", names[axis]),
+        ));
+        curves.push(Curve::dashed(
+            &m.t,
+            &m.desired[axis],
+            BLACK,
+            format!("{}-desired", names[axis]),
+        ));
+        let legend = if axis == 2 {
+            SeriesLabelPosition::LowerRight
+        } else {
+            SeriesLabelPosition::UpperLeft
+        };
+        panel(
+            &panels[axis],
+            labels[axis].0,
+            labels[axis].1,
+            &curves,
+            &[],
+            legend,
+        )?;
     }
     // (d) errors.
     let mut curves: Vec<Curve<'_>> = Vec::new();
     if let Some(b) = b {
         for i in 0..3 {
-            let label = if i == 0 { "adapt off".to_string() } else { String::new() };
-            curves.push(Curve::dashed(&b.t, &b.error[i], blend(AXIS_COLORS[i]), label));
+            let label = if i == 0 {
+                "adapt off".to_string()
+            } else {
+                String::new()
+            };
+            curves.push(Curve::dashed(
+                &b.t,
+                &b.error[i],
+                blend(AXIS_COLORS[i]),
+                label,
+            ));
         }
     }
     for i in 0..3 {
@@ -207,18 +263,48 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, input: &FigureInput<'
     let mut curves: Vec<Curve<'_>> = Vec::new();
     if let Some(b) = b {
         for i in 0..4 {
-            let label = if i == 0 { "adapt off".to_string() } else { String::new() };
-            curves.push(Curve::dashed(&b.t, &b.applied[i], blend(WHEEL_COLORS[i]), label));
+            let label = if i == 0 {
+                "adapt off".to_string()
+            } else {
+                String::new()
+            };
+            curves.push(Curve::dashed(
+                &b.t,
+                &b.applied[i],
+                blend(WHEEL_COLORS[i]),
+                label,
+            ));
         }
     }
     for i in 0..4 {
-        curves.push(Curve::solid(&m.t, &m.applied[i], WHEEL_COLORS[i], format!("wheel {}", i + 1)));
+        curves.push(Curve::solid(
+            &m.t,
+            &m.applied[i],
+            WHEEL_COLORS[i],
+            format!("wheel {}", i + 1),
+        ));
     }
-    let negated: Vec<Vec<f64>> = (0..4).map(|i| m.limits[i].iter().map(|v| -v).collect()).collect();
+    let negated: Vec<Vec<f64>> = (0..4)
+        .map(|i| m.limits[i].iter().map(|v| -v).collect())
+        .collect();
     for i in 0..4 {
-        let label = if i == 0 { "±μ·N_i".to_string() } else { String::new() };
-        curves.push(Curve::dotted(&m.t, &m.limits[i], blend(WHEEL_COLORS[i]), label));
-        curves.push(Curve::dotted(&m.t, &negated[i], blend(WHEEL_COLORS[i]), String::new()));
+        let label = if i == 0 {
+            "±μ·N_i".to_string()
+        } else {
+            String::new()
+        };
+        curves.push(Curve::dotted(
+            &m.t,
+            &m.limits[i],
+            blend(WHEEL_COLORS[i]),
+            label,
+        ));
+        curves.push(Curve::dotted(
+            &m.t,
+            &negated[i],
+            blend(WHEEL_COLORS[i]),
+            String::new(),
+        ));
     }
     panel(
         &panels[4],
@@ -231,10 +317,20 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, input: &FigureInput<'
     // (f) estimates with true values dashed.
     let mut curves: Vec<Curve<'_>> = Vec::new();
     for i in 0..7 {
-        curves.push(Curve::dashed(&m.t, &m.theta[i], THETA_COLORS[i], String::new()));
+        curves.push(Curve::dashed(
+            &m.t,
+            &m.theta[i],
+            THETA_COLORS[i],
+            String::new(),
+        ));
     }
     for i in 0..7 {
-        curves.push(Curve::solid(&m.t, &m.theta_hat[i], THETA_COLORS[i], format!("θ{} estimate", i + 1)));
+        curves.push(Curve::solid(
+            &m.t,
+            &m.theta_hat[i],
+            THETA_COLORS[i],
+            format!("θ{} estimate", i + 1),
+        ));
     }
     panel(
         &panels[5],
@@ -269,13 +365,31 @@ struct Curve<'a> {
 
 impl<'a> Curve<'a> {
     fn solid(t: &'a [f64], v: &'a [f64], color: RGBColor, label: String) -> Self {
-        Self { t, v, color, label, dash: Dash::Solid }
+        Self {
+            t,
+            v,
+            color,
+            label,
+            dash: Dash::Solid,
+        }
     }
     fn dashed(t: &'a [f64], v: &'a [f64], color: RGBColor, label: String) -> Self {
-        Self { t, v, color, label, dash: Dash::Dashed }
+        Self {
+            t,
+            v,
+            color,
+            label,
+            dash: Dash::Dashed,
+        }
     }
     fn dotted(t: &'a [f64], v: &'a [f64], color: RGBColor, label: String) -> Self {
-        Self { t, v, color, label, dash: Dash::Dotted }
+        Self {
+            t,
+            v,
+            color,
+            label,
+            dash: Dash::Dotted,
+        }
     }
 }
 
@@ -347,7 +461,9 @@ fn panel<DB: DrawingBackend>(
         let series_anno = match c.dash {
             Dash::Solid => chart.draw_series(LineSeries::new(points, style))?,
             Dash::Dashed => chart.draw_series(DashedLineSeries::new(points, 14, 8, style))?,
-            Dash::Dotted => chart.draw_series(DashedLineSeries::new(points, 4, 6, c.color.stroke_width(2)))?,
+            Dash::Dotted => {
+                chart.draw_series(DashedLineSeries::new(points, 4, 6, c.color.stroke_width(2)))?
+            }
         };
         if !c.label.is_empty() {
             let color = c.color;

@@ -100,9 +100,15 @@ struct Failure {
 impl<E: Into<anyhow::Error>> From<E> for Failure {
     fn from(error: E) -> Self {
         let error = error.into();
-        let invalid = error.chain().any(|cause| cause.is::<ScenarioError>() || cause.is::<ParamError>());
+        let invalid = error
+            .chain()
+            .any(|cause| cause.is::<ScenarioError>() || cause.is::<ParamError>());
         Self {
-            code: if invalid { EXIT_INVALID_INPUT } else { EXIT_FAILURE },
+            code: if invalid {
+                EXIT_INVALID_INPUT
+            } else {
+                EXIT_FAILURE
+            },
             error,
         }
     }
@@ -143,7 +149,10 @@ fn diverged(summary: &RunSummary, what: &str) -> Result<(), Failure> {
         None => Ok(()),
         Some(d) => Err(Failure {
             code: EXIT_DIVERGED,
-            error: anyhow::anyhow!("{d}; {what} up to t = {} s were written", summary.metrics.end_time_s),
+            error: anyhow::anyhow!(
+                "{d}; {what} up to t = {} s were written",
+                summary.metrics.end_time_s
+            ),
         }),
     }
 }
@@ -198,10 +207,14 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
 
 fn collect(scenario: &Scenario, sampling: Sampling) -> Result<(Series, RunSummary), Failure> {
     let mut series = Series::default();
-    let summary = run::run(&scenario.clone(), sampling, |s| -> Result<(), anyhow::Error> {
-        series.push(s);
-        Ok(())
-    })?;
+    let summary = run::run(
+        &scenario.clone(),
+        sampling,
+        |s| -> Result<(), anyhow::Error> {
+            series.push(s);
+            Ok(())
+        },
+    )?;
     Ok((series, summary))
 }
 
@@ -245,7 +258,10 @@ fn scenarios(args: &ScenariosArgs) -> Result<(), Failure> {
             let names: Vec<&str> = builtin::BUILTIN.iter().map(|b| b.key).collect();
             return Err(Failure {
                 code: EXIT_INVALID_INPUT,
-                error: anyhow::anyhow!("--show {key}: no such built-in scenario (valid: {})", names.join(", ")),
+                error: anyhow::anyhow!(
+                    "--show {key}: no such built-in scenario (valid: {})",
+                    names.join(", ")
+                ),
             });
         };
         print!("{}", found.toml);
@@ -254,7 +270,8 @@ fn scenarios(args: &ScenariosArgs) -> Result<(), Failure> {
     let mut out = std::io::stdout().lock();
     for b in builtin::BUILTIN {
         let scenario = Scenario::load(b.key, &[])?;
-        writeln!(out, "{:<14} {}", b.key, scenario.file.name).context("writing to standard output")?;
+        writeln!(out, "{:<14} {}", b.key, scenario.file.name)
+            .context("writing to standard output")?;
         if let Some(description) = &scenario.file.description {
             writeln!(out, "{:<14} {}", "", description).context("writing to standard output")?;
         }

@@ -140,7 +140,8 @@ impl MetricsAccumulator {
     /// Adds the next state (they must come in time order, one per step).
     pub fn add(&mut self, s: &Snapshot) {
         let t = s.t_s;
-        for (slot, (_, axis, threshold)) in self.last_violation_s.iter_mut().zip(SETTLE_THRESHOLDS) {
+        for (slot, (_, axis, threshold)) in self.last_violation_s.iter_mut().zip(SETTLE_THRESHOLDS)
+        {
             if s.pose_error[axis].abs() >= threshold {
                 *slot = Some(t);
             }

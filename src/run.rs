@@ -84,4 +84,3 @@ pub fn run<E: From<ParamError>>(
         divergence,
     })
 }
-

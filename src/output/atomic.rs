@@ -63,7 +63,10 @@ impl AtomicFile {
     pub fn create(path: &Path) -> Result<Self, OutputError> {
         check_target(path)?;
         let dir = parent_dir(path);
-        let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        let name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
         let temp = tempfile::Builder::new()
             .prefix(&format!(".{name}."))
             .suffix(".partial")
@@ -127,10 +130,12 @@ impl AtomicFile {
 /// As [`AtomicFile::create`] and [`AtomicFile::commit`].
 pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let mut file = AtomicFile::create(path)?;
-    file.writer().write_all(bytes).map_err(|e| OutputError::Io {
-        path: path.to_path_buf(),
-        source: e,
-    })?;
+    file.writer()
+        .write_all(bytes)
+        .map_err(|e| OutputError::Io {
+            path: path.to_path_buf(),
+            source: e,
+        })?;
     file.commit()
 }
 
@@ -149,7 +154,10 @@ mod tests {
         }
         assert!(!path.exists());
         let leftovers: Vec<_> = std::fs::read_dir(dir.path()).expect("list").collect();
-        assert!(leftovers.is_empty(), "temporary file left behind: {leftovers:?}");
+        assert!(
+            leftovers.is_empty(),
+            "temporary file left behind: {leftovers:?}"
+        );
     }
 
     #[test]
@@ -162,7 +170,11 @@ mod tests {
 
     #[test]
     fn missing_directory_is_named() {
-        let err = AtomicFile::create(Path::new("/nonexistent-dir-for-test/out.csv")).expect_err("must fail");
-        assert!(err.to_string().contains("/nonexistent-dir-for-test"), "{err}");
+        let err = AtomicFile::create(Path::new("/nonexistent-dir-for-test/out.csv"))
+            .expect_err("must fail");
+        assert!(
+            err.to_string().contains("/nonexistent-dir-for-test"),
+            "{err}"
+        );
     }
 }

@@ -8,8 +8,8 @@ pub mod schema;
 
 use crate::sim::params::format_list;
 use crate::sim::{
-    AxisReference, ControllerConfig, CoriolisModel, Gains, ParamError, PlantParams, Reference, RegressorVariant,
-    SimulationConfig, SineTerm,
+    AxisReference, ControllerConfig, CoriolisModel, Gains, ParamError, PlantParams, Reference,
+    RegressorVariant, SimulationConfig, SineTerm,
 };
 use nalgebra::{SVector, Vector3};
 use schema::{CoriolisName, FieldKind, RegressorName, ScenarioFile};
@@ -37,7 +37,9 @@ pub enum ScenarioError {
         message: String,
     },
     /// A field the schema does not have.
-    #[error("unknown field `{field}` in scenario `{origin}`: did you mean `{nearest}`? (valid here: {valid})")]
+    #[error(
+        "unknown field `{field}` in scenario `{origin}`: did you mean `{nearest}`? (valid here: {valid})"
+    )]
     UnknownField {
         /// Where the text came from.
         origin: String,
@@ -70,7 +72,11 @@ pub enum ScenarioError {
 }
 
 fn builtin_names() -> String {
-    builtin::BUILTIN.iter().map(|b| b.key).collect::<Vec<_>>().join(", ")
+    builtin::BUILTIN
+        .iter()
+        .map(|b| b.key)
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// A loaded, validated scenario.
@@ -120,7 +126,12 @@ impl Scenario {
     ///
     /// # Errors
     /// As [`Scenario::load`], except reading.
-    pub fn from_toml(slug: &str, origin: &str, text: &str, overrides: &[String]) -> Result<Self, ScenarioError> {
+    pub fn from_toml(
+        slug: &str,
+        origin: &str,
+        text: &str,
+        overrides: &[String],
+    ) -> Result<Self, ScenarioError> {
         let user = parse_table(origin, text)?;
         check_fields(origin, "", &user)?;
         let mut merged = parse_table("paper-flat", builtin::defaults_toml())?;
@@ -131,10 +142,19 @@ impl Scenario {
             apply_override(&mut merged, argument)?;
         }
         let file: ScenarioFile =
-            serde_path_to_error::deserialize(Value::Table(merged)).map_err(|e| ScenarioError::Type {
-                origin: origin.to_string(),
-                field: e.path().to_string(),
-                message: e.inner().to_string(),
+            serde_path_to_error::deserialize(Value::Table(merged)).map_err(|e| {
+                ScenarioError::Type {
+                    origin: origin.to_string(),
+                    field: e.path().to_string(),
+                    // toml appends its own "in `key`" context on a second line; the field is already named.
+                    message: e
+                        .inner()
+                        .to_string()
+                        .lines()
+                        .next()
+                        .unwrap_or_default()
+                        .to_string(),
+                }
             })?;
         Self::from_file(slug, file)
     }
@@ -183,9 +203,17 @@ impl Scenario {
 }
 
 fn parse_table(origin: &str, text: &str) -> Result<Table, ScenarioError> {
-    text.parse::<Table>().map_err(|e| ScenarioError::Syntax {
-        origin: origin.to_string(),
-        message: e.to_string().trim_end().to_string(),
+    text.parse::<Table>().map_err(|e| {
+        let position = e.span().map(|span| {
+            let before = &text[..span.start.min(text.len())];
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            format!("line {line}, column {column}: ")
+        });
+        ScenarioError::Syntax {
+            origin: origin.to_string(),
+            message: format!("{}{}", position.unwrap_or_default(), e.message().trim_end()),
+        }
     })
 }
 
@@ -223,7 +251,9 @@ fn check_fields(origin: &str, prefix: &str, table: &Table) -> Result<(), Scenari
         let path = join(prefix, key);
         match (schema::field_kind(&path), value) {
             (None, _) => return Err(unknown_field(origin, prefix, &path)),
-            (Some(FieldKind::Table | FieldKind::Axis), Value::Table(inner)) => check_fields(origin, &path, inner)?,
+            (Some(FieldKind::Table | FieldKind::Axis), Value::Table(inner)) => {
+                check_fields(origin, &path, inner)?
+            }
             _ => {}
         }
     }
@@ -248,7 +278,9 @@ fn merge(base: &mut Table, user: Table, prefix: &str) {
 /// Parses a `--set` value: TOML if it parses, else a plain string.
 fn parse_override_value(text: &str) -> Value {
     match format!("v = {text}").parse::<Table>() {
-        Ok(mut table) => table.remove("v").unwrap_or_else(|| Value::String(text.to_string())),
+        Ok(mut table) => table
+            .remove("v")
+            .unwrap_or_else(|| Value::String(text.to_string())),
         Err(_) => Value::String(text.to_string()),
     }
 }
@@ -309,7 +341,11 @@ fn check_numbers(field: &str, values: &[f64]) -> Result<(), ParamError> {
     if values.iter().all(|v| v.is_finite()) {
         Ok(())
     } else {
-        Err(ParamError::new(field, format_list(values), "every number must be finite (not nan or inf)"))
+        Err(ParamError::new(
+            field,
+            format_list(values),
+            "every number must be finite (not nan or inf)",
+        ))
     }
 }
 
@@ -322,11 +358,13 @@ fn to_axis(field: &str, axis: &schema::AxisSection) -> Result<AxisReference, Par
         sines: axis
             .sin
             .iter()
-            .map(|&[amplitude, angular_frequency_rad_s, phase_rad]| SineTerm {
-                amplitude,
-                angular_frequency_rad_s,
-                phase_rad,
-            })
+            .map(
+                |&[amplitude, angular_frequency_rad_s, phase_rad]| SineTerm {
+                    amplitude,
+                    angular_frequency_rad_s,
+                    phase_rad,
+                },
+            )
             .collect(),
     })
 }
@@ -382,7 +420,11 @@ fn to_config(file: &ScenarioFile) -> Result<SimulationConfig, ParamError> {
 /// Checks duration and dt; returns the duration and the whole number of steps.
 fn check_timing(duration_s: f64, dt_s: f64) -> Result<(f64, u64), ParamError> {
     if !(duration_s.is_finite() && duration_s > 0.0) {
-        return Err(ParamError::new("sim.duration", duration_s, "must be positive (> 0 s)"));
+        return Err(ParamError::new(
+            "sim.duration",
+            duration_s,
+            "must be positive (> 0 s)",
+        ));
     }
     if !(dt_s.is_finite() && dt_s > 0.0) {
         return Err(ParamError::new("sim.dt", dt_s, "must be positive (> 0 s)"));
@@ -399,7 +441,9 @@ fn check_timing(duration_s: f64, dt_s: f64) -> Result<(f64, u64), ParamError> {
         return Err(ParamError::new(
             "sim.duration",
             duration_s,
-            format!("needs {steps_f:.0} steps of sim.dt = {dt_s} s; at most {MAX_STEPS} are allowed"),
+            format!(
+                "needs {steps_f:.0} steps of sim.dt = {dt_s} s; at most {MAX_STEPS} are allowed"
+            ),
         ));
     }
     if (steps_f * dt_s - duration_s).abs() > 1e-9 * duration_s.max(1.0) {

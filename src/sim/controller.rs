@@ -3,7 +3,7 @@
 //! The controller sees the measured state and the reference, and knows only the geometry (through B), g and
 //! the structure of C; it never reads the plant's mass, CoG or slope.
 
-use super::model::{body_from_plane_dphi, plane_from_body};
+use super::model::Heading;
 use super::params::{ControllerConfig, CoriolisModel};
 use super::reference::ReferenceSample;
 use super::regressor::{Regressor, RegressorInput, regressor};
@@ -34,6 +34,10 @@ pub struct Measured {
 /// Everything the control law computes at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ControlOutput {
+    /// The measured heading φ as sine and cosine.
+    pub heading: Heading,
+    /// Measured pose rate q̇ = R(φ)·v_b.
+    pub pose_rate: Vector3<f64>,
     /// Tracking error q̃ = q − q_d.
     pub pose_error: Vector3<f64>,
     /// Reference velocity v_r = Rᵀ·q̇_r in the body frame.
@@ -50,27 +54,46 @@ pub struct ControlOutput {
     pub theta_hat_rate: SVector<f64, 7>,
 }
 
+/// The reference-velocity signals at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReferenceVelocity {
+    /// Measured q̇ = R(φ)·v_b.
+    pub pose_rate: Vector3<f64>,
+    /// q̃ = q − q_d.
+    pub pose_error: Vector3<f64>,
+    /// v_r = Rᵀ·q̇_r.
+    pub v_r: Vector3<f64>,
+    /// v̇_r, analytic.
+    pub v_r_dot: Vector3<f64>,
+}
+
 /// Reference velocity v_r and its derivative v̇_r (ERRATA.md, "v̇_r"): v_r = Rᵀq̇_r,
 /// v̇_r = (dRᵀ/dφ)·ω·q̇_r + Rᵀ·q̈_r with q̈_r = q̈_d − Λ·(q̇ − q̇_d) from the measured q̇ = R·v_b.
+/// `heading` must be that of `measured.pose.z`.
+#[inline(always)]
 pub fn reference_velocity(
     lambda: &Vector3<f64>,
     measured: &Measured,
+    heading: Heading,
     desired: &ReferenceSample,
-) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-    let phi = measured.pose.z;
+) -> ReferenceVelocity {
     let omega = measured.velocity_b.z;
     let pose_error = measured.pose - desired.pose;
-    let plane_from_body_m = plane_from_body(phi);
-    let body_from_plane = plane_from_body_m.transpose();
-    let pose_rate = plane_from_body_m * measured.velocity_b;
+    let pose_rate = heading.to_plane(&measured.velocity_b);
     let q_r_dot = desired.rate - lambda.component_mul(&pose_error);
     let q_r_ddot = desired.accel - lambda.component_mul(&(pose_rate - desired.rate));
-    let v_r = body_from_plane * q_r_dot;
-    let v_r_dot = body_from_plane_dphi(phi) * q_r_dot * omega + body_from_plane * q_r_ddot;
-    (pose_error, v_r, v_r_dot)
+    let v_r = heading.to_body(&q_r_dot);
+    let v_r_dot = heading.to_body_dphi(&q_r_dot) * omega + heading.to_body(&q_r_ddot);
+    ReferenceVelocity {
+        pose_rate,
+        pose_error,
+        v_r,
+        v_r_dot,
+    }
 }
 
 /// Evaluates the control law and the adaptation law.
+#[inline(always)]
 pub fn control(
     config: &ControllerConfig,
     known: KnownPlant<'_>,
@@ -78,13 +101,19 @@ pub fn control(
     desired: &ReferenceSample,
 ) -> ControlOutput {
     let gains = &config.gains;
-    let (pose_error, v_r, v_r_dot) = reference_velocity(&gains.lambda, measured, desired);
+    let heading = Heading::new(measured.pose.z);
+    let ReferenceVelocity {
+        pose_rate,
+        pose_error,
+        v_r,
+        v_r_dot,
+    } = reference_velocity(&gains.lambda, measured, heading, desired);
     let s = measured.velocity_b - v_r;
     let y = regressor(
         config.regressor,
         known.coriolis,
         &RegressorInput {
-            phi: measured.pose.z,
+            heading,
             omega: measured.velocity_b.z,
             v_r,
             v_r_dot,
@@ -99,6 +128,8 @@ pub fn control(
         SVector::zeros()
     };
     ControlOutput {
+        heading,
+        pose_rate,
         pose_error,
         v_r,
         v_r_dot,

@@ -10,6 +10,8 @@ pub mod reference;
 pub mod regressor;
 pub mod simulation;
 
-pub use params::{ControllerConfig, CoriolisModel, Gains, ParamError, PlantParams, RegressorVariant};
+pub use params::{
+    ControllerConfig, CoriolisModel, Gains, ParamError, PlantParams, RegressorVariant,
+};
 pub use reference::{AxisReference, Reference, SineTerm};
 pub use simulation::{Divergence, Simulation, SimulationConfig, Snapshot};

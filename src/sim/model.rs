@@ -9,16 +9,71 @@ use nalgebra::{Matrix3, Matrix3x4, Matrix4x3, SVector, Vector3, Vector4};
 /// The true parameter vector θ = [m, I_z, m·x_g, m·y_g, m·sin α, m·x_g·sin α, m·y_g·sin α].
 pub type Theta = SVector<f64, 7>;
 
-/// R(φ): maps body-frame velocities to slope-plane velocities (`plane_from_body`).
-pub fn plane_from_body(phi: f64) -> Matrix3<f64> {
-    let (sin_phi, cos_phi) = phi.sin_cos();
-    Matrix3::new(cos_phi, -sin_phi, 0.0, sin_phi, cos_phi, 0.0, 0.0, 0.0, 1.0)
+/// The yaw φ as its sine and cosine, computed once per evaluation and shared by every matrix that needs it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Heading {
+    /// sin φ.
+    pub sin: f64,
+    /// cos φ.
+    pub cos: f64,
 }
 
-/// d/dφ of Rᵀ(φ) (`body_from_plane`), used for the analytic v̇_r.
-pub fn body_from_plane_dphi(phi: f64) -> Matrix3<f64> {
-    let (sin_phi, cos_phi) = phi.sin_cos();
-    Matrix3::new(-sin_phi, cos_phi, 0.0, -cos_phi, -sin_phi, 0.0, 0.0, 0.0, 0.0)
+impl Heading {
+    /// The heading of yaw `phi_rad`.
+    #[inline]
+    pub fn new(phi_rad: f64) -> Self {
+        let (sin, cos) = phi_rad.sin_cos();
+        Self { sin, cos }
+    }
+
+    /// R(φ): maps body-frame velocities to slope-plane velocities.
+    #[inline]
+    pub fn plane_from_body(&self) -> Matrix3<f64> {
+        let (s, c) = (self.sin, self.cos);
+        Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+    }
+
+    /// d/dφ of Rᵀ(φ) (`body_from_plane`), used for the analytic v̇_r.
+    #[inline]
+    pub fn body_from_plane_dphi(&self) -> Matrix3<f64> {
+        let (s, c) = (self.sin, self.cos);
+        Matrix3::new(-s, c, 0.0, -c, -s, 0.0, 0.0, 0.0, 0.0)
+    }
+
+    /// R(φ)·v without forming the matrix (the yaw component passes through).
+    #[inline]
+    pub fn to_plane(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(
+            self.cos * v.x - self.sin * v.y,
+            self.sin * v.x + self.cos * v.y,
+            v.z,
+        )
+    }
+
+    /// Rᵀ(φ)·v without forming the matrix.
+    #[inline]
+    pub fn to_body(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(
+            self.cos * v.x + self.sin * v.y,
+            -self.sin * v.x + self.cos * v.y,
+            v.z,
+        )
+    }
+
+    /// (dRᵀ/dφ)·v without forming the matrix.
+    #[inline]
+    pub fn to_body_dphi(&self, v: &Vector3<f64>) -> Vector3<f64> {
+        Vector3::new(
+            -self.sin * v.x + self.cos * v.y,
+            -self.cos * v.x - self.sin * v.y,
+            0.0,
+        )
+    }
+}
+
+/// R(φ): maps body-frame velocities to slope-plane velocities (`plane_from_body`).
+pub fn plane_from_body(phi: f64) -> Matrix3<f64> {
+    Heading::new(phi).plane_from_body()
 }
 
 /// The wheel configuration matrix B (3×4) that maps wheel forces to the body force and torque, with moment arm L.
@@ -39,6 +94,8 @@ pub struct Model {
     normal_n: Vector4<f64>,
     limits_n: Vector4<f64>,
     theta: Theta,
+    /// m·g·sin α, N.
+    weight_along_slope_n: f64,
 }
 
 impl Model {
@@ -90,6 +147,7 @@ impl Model {
             m * x_g * sin_a,
             m * y_g * sin_a,
         ]);
+        let weight_along_slope_n = m * params.gravity_m_s2 * sin_a;
         Ok(Self {
             params,
             inertia,
@@ -99,6 +157,7 @@ impl Model {
             normal_n,
             limits_n,
             theta,
+            weight_along_slope_n,
         })
     }
 
@@ -138,6 +197,7 @@ impl Model {
     }
 
     /// The Coriolis/centrifugal matrix C(ω) of the configured variant.
+    #[inline]
     pub fn coriolis(&self, omega: f64) -> Matrix3<f64> {
         coriolis_matrix(
             self.params.coriolis,
@@ -149,30 +209,90 @@ impl Model {
 
     /// G_b(φ): minus the gravity force and torque in the body frame (it sits on the left of the dynamics).
     pub fn gravity_body(&self, phi: f64) -> Vector3<f64> {
-        let (sin_phi, cos_phi) = phi.sin_cos();
+        self.gravity_body_at(Heading::new(phi))
+    }
+
+    /// G_b for a precomputed heading.
+    #[inline]
+    pub fn gravity_body_at(&self, heading: Heading) -> Vector3<f64> {
         let [x_g, y_g] = self.params.cog_m;
-        let weight_along_slope = self.params.mass_kg * self.params.gravity_m_s2 * self.params.slope_rad.sin();
-        Vector3::new(sin_phi, cos_phi, x_g * cos_phi - y_g * sin_phi) * weight_along_slope
+        let (s, c) = (heading.sin, heading.cos);
+        Vector3::new(s, c, x_g * c - y_g * s) * self.weight_along_slope_n
     }
 
     /// Friction saturation u_s,i = sat(u_i, ±μ·N_i).
+    #[inline]
     pub fn saturate(&self, u: &Vector4<f64>) -> Vector4<f64> {
         u.zip_map(&self.limits_n, |u_i, limit| u_i.clamp(-limit, limit))
     }
 
     /// Body acceleration v̇_b = H⁻¹·(B·u_s − C(ω)·v_b − G_b(φ)).
-    pub fn body_acceleration(&self, velocity_b: &Vector3<f64>, phi: f64, applied_n: &Vector4<f64>) -> Vector3<f64> {
-        let rhs = self.body_from_wheel * applied_n - self.coriolis(velocity_b.z) * velocity_b - self.gravity_body(phi);
+    #[inline]
+    pub fn body_acceleration(
+        &self,
+        velocity_b: &Vector3<f64>,
+        heading: Heading,
+        applied_n: &Vector4<f64>,
+    ) -> Vector3<f64> {
+        let rhs = self.body_from_wheel * applied_n
+            - self.coriolis(velocity_b.z) * velocity_b
+            - self.gravity_body_at(heading);
         self.inertia_inv * rhs
     }
 }
 
 /// C(ω) for a variant, mass and CoG: the exact skew-symmetric matrix or the paper's printed one (ERRATA.md).
-pub fn coriolis_matrix(model: CoriolisModel, mass_kg: f64, cog_m: [f64; 2], omega: f64) -> Matrix3<f64> {
+#[inline]
+pub fn coriolis_matrix(
+    model: CoriolisModel,
+    mass_kg: f64,
+    cog_m: [f64; 2],
+    omega: f64,
+) -> Matrix3<f64> {
     let [x_g, y_g] = cog_m;
     let mw = mass_kg * omega;
     match model {
-        CoriolisModel::Exact => Matrix3::new(0.0, -mw, -mw * x_g, mw, 0.0, -mw * y_g, mw * x_g, mw * y_g, 0.0),
-        CoriolisModel::Paper => Matrix3::new(0.0, -mw, -mw * y_g, mw, 0.0, mw * x_g, mw * y_g, -mw * x_g, 0.0),
+        CoriolisModel::Exact => Matrix3::new(
+            0.0,
+            -mw,
+            -mw * x_g,
+            mw,
+            0.0,
+            -mw * y_g,
+            mw * x_g,
+            mw * y_g,
+            0.0,
+        ),
+        CoriolisModel::Paper => Matrix3::new(
+            0.0,
+            -mw,
+            -mw * y_g,
+            mw,
+            0.0,
+            mw * x_g,
+            mw * y_g,
+            -mw * x_g,
+            0.0,
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn heading_rotations_match_the_matrices() {
+        let h = Heading::new(0.7);
+        let v = Vector3::new(0.3, -1.2, 0.5);
+        let r = h.plane_from_body();
+        assert!((h.to_plane(&v) - r * v).norm() < 1e-15);
+        assert!((h.to_body(&v) - r.transpose() * v).norm() < 1e-15);
+        assert!((h.to_body_dphi(&v) - h.body_from_plane_dphi() * v).norm() < 1e-15);
+        // dRᵀ/dφ by central difference.
+        let e = 1e-6;
+        let fd = (plane_from_body(0.7 + e).transpose() - plane_from_body(0.7 - e).transpose())
+            / (2.0 * e);
+        assert!((fd - h.body_from_plane_dphi()).norm() < 1e-9);
     }
 }

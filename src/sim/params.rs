@@ -42,7 +42,11 @@ pub struct ParamError {
 
 impl ParamError {
     /// Builds an error for `field` holding `value`, with the rule `allowed`.
-    pub fn new(field: impl Into<String>, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
+    pub fn new(
+        field: impl Into<String>,
+        value: impl fmt::Display,
+        allowed: impl Into<String>,
+    ) -> Self {
         Self {
             field: field.into(),
             value: value.to_string(),
@@ -61,7 +65,11 @@ fn check_finite(field: &str, value: f64) -> Result<(), ParamError> {
     if value.is_finite() {
         Ok(())
     } else {
-        Err(ParamError::new(field, value, "must be a finite number (not NaN or infinite)"))
+        Err(ParamError::new(
+            field,
+            value,
+            "must be a finite number (not NaN or infinite)",
+        ))
     }
 }
 
@@ -70,7 +78,11 @@ fn check_positive(field: &str, value: f64, unit: &str) -> Result<(), ParamError>
     if value > 0.0 {
         Ok(())
     } else {
-        Err(ParamError::new(field, value, format!("must be positive (> 0 {unit})")))
+        Err(ParamError::new(
+            field,
+            value,
+            format!("must be positive (> 0 {unit})"),
+        ))
     }
 }
 
@@ -78,7 +90,8 @@ fn check_positive(field: &str, value: f64, unit: &str) -> Result<(), ParamError>
 pub const WHEEL_NAMES: [&str; 4] = ["front-right", "front-left", "rear-left", "rear-right"];
 
 /// Signs of the wheel positions: wheel i sits at (sx·l_x, sy·l_y) in the body frame.
-pub const WHEEL_POSITION_SIGNS: [(f64, f64); 4] = [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)];
+pub const WHEEL_POSITION_SIGNS: [(f64, f64); 4] =
+    [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)];
 
 /// Physical parameters of the robot and the terrain: what the plant integrates and the controller does not know
 /// (mass, inertia, CoG, slope), plus the geometry both share.

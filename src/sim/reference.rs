@@ -36,10 +36,14 @@ pub struct AxisSample {
 impl AxisReference {
     /// A polynomial axis.
     pub fn polynomial(poly: Vec<f64>) -> Self {
-        Self { poly, sines: Vec::new() }
+        Self {
+            poly,
+            sines: Vec::new(),
+        }
     }
 
     /// The axis and its first two derivatives at `t_s` (Horner's rule; no allocation).
+    #[inline]
     pub fn sample(&self, t_s: f64) -> AxisSample {
         let mut out = AxisSample::default();
         // Horner on p, p' and p'' together.
@@ -92,8 +96,9 @@ impl Reference {
     }
 
     /// q_d, q̇_d and q̈_d at `t_s`.
+    #[inline]
     pub fn sample(&self, t_s: f64) -> ReferenceSample {
-        let [x, y, phi] = [&self.x, &self.y, &self.phi].map(|axis| axis.sample(t_s));
+        let (x, y, phi) = (self.x.sample(t_s), self.y.sample(t_s), self.phi.sample(t_s));
         ReferenceSample {
             pose: Vector3::new(x.value, y.value, phi.value),
             rate: Vector3::new(x.rate, y.rate, phi.rate),

@@ -3,6 +3,7 @@
 //! Matched variants satisfy Y·θ = H·v̇_r + C(ω)·v_r + G_b(φ) exactly, with the actual ω inside C; the printed
 //! variant is the paper's equation as typeset (ERRATA.md, "The regressor Y").
 
+use super::model::Heading;
 use super::params::{CoriolisModel, RegressorVariant};
 use nalgebra::{SMatrix, Vector3};
 
@@ -12,8 +13,8 @@ pub type Regressor = SMatrix<f64, 3, 7>;
 /// The signals the regressor is built from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RegressorInput {
-    /// Measured yaw φ, rad.
-    pub phi: f64,
+    /// Measured yaw φ as sine and cosine.
+    pub heading: Heading,
     /// Measured yaw rate ω, rad/s (the actual one, inside C).
     pub omega: f64,
     /// Reference velocity v_r in the body frame (m/s, m/s, rad/s).
@@ -25,7 +26,12 @@ pub struct RegressorInput {
 }
 
 /// Builds Y for a regressor variant; `coriolis` says which C a matched regressor must match.
-pub fn regressor(variant: RegressorVariant, coriolis: CoriolisModel, input: &RegressorInput) -> Regressor {
+#[inline(always)]
+pub fn regressor(
+    variant: RegressorVariant,
+    coriolis: CoriolisModel,
+    input: &RegressorInput,
+) -> Regressor {
     match (variant, coriolis) {
         (RegressorVariant::Matched, CoriolisModel::Exact) => matched_exact(input),
         (RegressorVariant::Matched, CoriolisModel::Paper) => matched_paper(input),
@@ -34,15 +40,16 @@ pub fn regressor(variant: RegressorVariant, coriolis: CoriolisModel, input: &Reg
 }
 
 /// Y for the exact skew-symmetric C(ω).
+#[inline(always)]
 fn matched_exact(input: &RegressorInput) -> Regressor {
     let RegressorInput {
-        phi,
+        heading,
         omega: w,
         v_r,
         v_r_dot,
         gravity_m_s2: g,
     } = *input;
-    let (sin_phi, cos_phi) = phi.sin_cos();
+    let (sin_phi, cos_phi) = (heading.sin, heading.cos);
     let (vrx, vry, wr) = (v_r.x, v_r.y, v_r.z);
     let (dvrx, dvry, dwr) = (v_r_dot.x, v_r_dot.y, v_r_dot.z);
     let a = dvrx - w * vry;
@@ -57,15 +64,16 @@ fn matched_exact(input: &RegressorInput) -> Regressor {
 }
 
 /// Y for the paper's printed C(ω) (used with `robot.coriolis = "paper"`).
+#[inline(always)]
 fn matched_paper(input: &RegressorInput) -> Regressor {
     let RegressorInput {
-        phi,
+        heading,
         omega: w,
         v_r,
         v_r_dot,
         gravity_m_s2: g,
     } = *input;
-    let (sin_phi, cos_phi) = phi.sin_cos();
+    let (sin_phi, cos_phi) = (heading.sin, heading.cos);
     let (vrx, vry, wr) = (v_r.x, v_r.y, v_r.z);
     let (dvrx, dvry, dwr) = (v_r_dot.x, v_r_dot.y, v_r_dot.z);
     #[rustfmt::skip]
@@ -78,15 +86,16 @@ fn matched_paper(input: &RegressorInput) -> Regressor {
 }
 
 /// The paper's Y as printed (its transposed 7×3 table), with ω_r where the paper writes it.
+#[inline(always)]
 fn printed(input: &RegressorInput) -> Regressor {
     let RegressorInput {
-        phi,
+        heading,
         v_r,
         v_r_dot,
         gravity_m_s2: g,
         ..
     } = *input;
-    let (sin_phi, cos_phi) = phi.sin_cos();
+    let (sin_phi, cos_phi) = (heading.sin, heading.cos);
     let (vrx, vry, wr) = (v_r.x, v_r.y, v_r.z);
     let (dvrx, dvry, dwr) = (v_r_dot.x, v_r_dot.y, v_r_dot.z);
     let y11 = dvrx - vry * wr;

@@ -5,9 +5,11 @@
 //! forces and limits "now"), so stepping costs four evaluations.
 
 use super::controller::{ControlOutput, KnownPlant, Measured, control};
-use super::integrator::rk4_step;
-use super::model::{Model, Theta, plane_from_body};
-use super::params::{ControllerConfig, Gains, ParamError, PlantParams, RegressorVariant, format_list};
+use super::integrator::{StageTime, rk4_step};
+use super::model::{Model, Theta};
+use super::params::{
+    ControllerConfig, Gains, ParamError, PlantParams, RegressorVariant, format_list,
+};
 use super::reference::{Reference, ReferenceSample};
 use nalgebra::{SVector, Vector3, Vector4};
 
@@ -132,7 +134,11 @@ fn check_vector3(field: &str, v: &Vector3<f64>) -> Result<(), ParamError> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
-        Err(ParamError::new(field, format_list(v.as_slice()), "must be three finite numbers"))
+        Err(ParamError::new(
+            field,
+            format_list(v.as_slice()),
+            "must be three finite numbers",
+        ))
     }
 }
 
@@ -147,10 +153,23 @@ impl Simulation {
         check_vector3("initial.pose", &config.initial_pose)?;
         check_vector3("initial.velocity", &config.initial_velocity_b)?;
         if !(config.dt_s.is_finite() && config.dt_s > 0.0) {
-            return Err(ParamError::new("sim.dt", config.dt_s, "must be positive (> 0 s)"));
+            return Err(ParamError::new(
+                "sim.dt",
+                config.dt_s,
+                "must be positive (> 0 s)",
+            ));
         }
-        let state = Self::initial_state(&config.initial_pose, &config.initial_velocity_b, &config.controller);
-        let current = evaluate(&model, &config.controller, &config.reference, 0.0, &state);
+        let state = Self::initial_state(
+            &config.initial_pose,
+            &config.initial_velocity_b,
+            &config.controller,
+        );
+        let current = closed_loop(
+            &model,
+            &config.controller,
+            &config.reference.sample(0.0),
+            &state,
+        );
         let mut sim = Self {
             model,
             controller: config.controller,
@@ -167,7 +186,11 @@ impl Simulation {
         Ok(sim)
     }
 
-    fn initial_state(pose: &Vector3<f64>, velocity_b: &Vector3<f64>, controller: &ControllerConfig) -> State {
+    fn initial_state(
+        pose: &Vector3<f64>,
+        velocity_b: &Vector3<f64>,
+        controller: &ControllerConfig,
+    ) -> State {
         let mut state = State::zeros();
         state.fixed_rows_mut::<3>(0).copy_from(pose);
         state.fixed_rows_mut::<3>(3).copy_from(velocity_b);
@@ -224,17 +247,26 @@ impl Simulation {
             return Err(d.clone());
         }
         let t = self.time_s();
-        let (model, controller, reference) = (&self.model, &self.controller, &self.reference);
+        let t_end = (self.step_count + 1) as f64 * self.dt_s;
+        let mid = self.reference.sample(t + 0.5 * self.dt_s);
+        let end = self.reference.sample(t_end);
+        let (model, controller) = (&self.model, &self.controller);
         let next = rk4_step(
-            |t, x| evaluate(model, controller, reference, t, x).derivative,
-            t,
+            |stage, x| {
+                let desired = match stage {
+                    StageTime::Mid => &mid,
+                    StageTime::End => &end,
+                };
+                closed_loop(model, controller, desired, x).derivative
+            },
             &self.state,
             &self.current.derivative,
             self.dt_s,
         );
         self.state = next;
         self.step_count += 1;
-        self.refresh();
+        self.current = closed_loop(&self.model, &self.controller, &end, &self.state);
+        self.divergence = self.check_state();
         match &self.divergence {
             Some(d) => Err(d.clone()),
             None => Ok(()),
@@ -242,21 +274,24 @@ impl Simulation {
     }
 
     fn refresh(&mut self) {
-        self.current = evaluate(&self.model, &self.controller, &self.reference, self.time_s(), &self.state);
+        let desired = self.reference.sample(self.time_s());
+        self.current = closed_loop(&self.model, &self.controller, &desired, &self.state);
         self.divergence = self.check_state();
     }
 
     fn check_state(&self) -> Option<Divergence> {
-        self.state
-            .iter()
-            .zip(STATE_NAMES.iter().zip(STATE_LIMITS.iter()))
-            .find(|(v, (_, limit))| !v.is_finite() || v.abs() > **limit)
-            .map(|(v, (name, limit))| Divergence {
-                t_s: self.time_s(),
-                quantity: name,
-                value: *v,
-                limit: *limit,
-            })
+        for i in 0..STATE_NAMES.len() {
+            let value = self.state[i];
+            if !value.is_finite() || value.abs() > STATE_LIMITS[i] {
+                return Some(Divergence {
+                    t_s: self.time_s(),
+                    quantity: STATE_NAMES[i],
+                    value,
+                    limit: STATE_LIMITS[i],
+                });
+            }
+        }
+        None
     }
 
     /// The current instant: state, forces, limits, estimates and V.
@@ -269,7 +304,10 @@ impl Simulation {
         let theta_err = theta_hat - theta;
         let s = e.control.s;
         let lyapunov = 0.5 * (s.transpose() * self.model.inertia() * s)[0]
-            + 0.5 * theta_err.component_div(&self.controller.gains.gamma).dot(&theta_err);
+            + 0.5
+                * theta_err
+                    .component_div(&self.controller.gains.gamma)
+                    .dot(&theta_err);
         Snapshot {
             t_s: self.time_s(),
             pose,
@@ -341,36 +379,50 @@ impl Simulation {
 
     /// Back to t = 0 at the initial pose and velocity with θ̂ = θ̂(0), keeping the current parameters and gains.
     pub fn reset(&mut self) {
-        self.state = Self::initial_state(&self.initial_pose, &self.initial_velocity_b, &self.controller);
+        self.state = Self::initial_state(
+            &self.initial_pose,
+            &self.initial_velocity_b,
+            &self.controller,
+        );
         self.step_count = 0;
         self.refresh();
     }
 }
 
-/// The closed-loop right-hand side at (t, x), with the intermediate signals kept for output.
-fn evaluate(model: &Model, controller: &ControllerConfig, reference: &Reference, t: f64, x: &State) -> Evaluation {
+/// The closed-loop right-hand side at x with the reference sampled at the same time, with the intermediate
+/// signals kept for output. Always inlined, so that the RK4 stages, which only read the derivative, do not
+/// compute or store the rest.
+#[inline(always)]
+fn closed_loop(
+    model: &Model,
+    controller: &ControllerConfig,
+    desired: &ReferenceSample,
+    x: &State,
+) -> Evaluation {
     let measured = Measured {
         pose: x.fixed_rows::<3>(0).into(),
         velocity_b: x.fixed_rows::<3>(3).into(),
         theta_hat: x.fixed_rows::<7>(6).into(),
     };
-    let desired = reference.sample(t);
     let params = model.params();
     let known = KnownPlant {
         wheel_from_body: model.wheel_from_body(),
         gravity_m_s2: params.gravity_m_s2,
         coriolis: params.coriolis,
     };
-    let control = control(controller, known, &measured, &desired);
+    let control = control(controller, known, &measured, desired);
     let applied_n = model.saturate(&control.command_n);
-    let accel = model.body_acceleration(&measured.velocity_b, measured.pose.z, &applied_n);
-    let pose_rate = plane_from_body(measured.pose.z) * measured.velocity_b;
+    let accel = model.body_acceleration(&measured.velocity_b, control.heading, &applied_n);
     let mut derivative = State::zeros();
-    derivative.fixed_rows_mut::<3>(0).copy_from(&pose_rate);
+    derivative
+        .fixed_rows_mut::<3>(0)
+        .copy_from(&control.pose_rate);
     derivative.fixed_rows_mut::<3>(3).copy_from(&accel);
-    derivative.fixed_rows_mut::<7>(6).copy_from(&control.theta_hat_rate);
+    derivative
+        .fixed_rows_mut::<7>(6)
+        .copy_from(&control.theta_hat_rate);
     Evaluation {
-        desired,
+        desired: *desired,
         control,
         applied_n,
         derivative,

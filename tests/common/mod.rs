@@ -1,0 +1,53 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use mecanum_mrac::run::{self, RunSummary, Sampling};
+use mecanum_mrac::scenario::Scenario;
+use mecanum_mrac::sim::{ParamError, Snapshot};
+
+/// Loads a built-in scenario with overrides.
+pub fn scenario(name: &str, overrides: &[&str]) -> Scenario {
+    let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    Scenario::load(name, &overrides).unwrap_or_else(|e| panic!("{name}: {e}"))
+}
+
+/// Runs a scenario, keeping every sample at `sample_hz`.
+pub fn run_collect(scenario: &Scenario, sample_hz: f64) -> (Vec<Snapshot>, RunSummary) {
+    let sampling = Sampling::from_hz(sample_hz, scenario.config.dt_s).expect("sampling");
+    let mut samples = Vec::new();
+    let summary = run::run(scenario, sampling, |s| -> Result<(), ParamError> {
+        samples.push(*s);
+        Ok(())
+    })
+    .expect("run");
+    (samples, summary)
+}
+
+/// A CSV with a header, as (header, rows).
+pub fn read_csv(text: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| {
+                    v.parse::<f64>()
+                        .unwrap_or_else(|_| panic!("bad number {v}"))
+                })
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+/// Path of a file under tests/data.
+pub fn data_path(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
+}
