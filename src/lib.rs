@@ -6,8 +6,10 @@
 //! - [`output`]: atomic files and the CSV format; [`figures`]: the paper's six panels.
 
 pub mod figures;
+pub mod headless;
 pub mod metrics;
 pub mod output;
+pub mod render;
 pub mod run;
 pub mod scenario;
 pub mod sim;

@@ -41,6 +41,50 @@ enum Command {
     Figures(FiguresArgs),
     /// List the built-in scenarios, or print one as TOML.
     Scenarios(ScenariosArgs),
+    /// Render the 3D scene as a PNG frame sequence without a window (software adapters work).
+    Render(RenderArgs),
+}
+
+#[derive(Args, Debug)]
+struct RenderArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// Directory for frame_000000.png, … and manifest.json (created if missing; must be empty unless --overwrite).
+    #[arg(long, short = 'o')]
+    out: PathBuf,
+    /// Frame size WIDTHxHEIGHT in pixels.
+    #[arg(long, default_value = "1280x720")]
+    size: String,
+    /// Frames per simulated second: frame k shows t = start + k/fps.
+    #[arg(long, default_value_t = 30.0)]
+    fps: f64,
+    /// Time of the first frame, s.
+    #[arg(long, default_value_t = 0.0)]
+    start: f64,
+    /// Time of the last frame at most, s (default: the scenario's duration).
+    #[arg(long)]
+    end: Option<f64>,
+    /// Camera: default, chase, top, side, or AZIMUTH_DEG,ELEVATION_DEG,DISTANCE_M.
+    #[arg(long, default_value = "default", allow_hyphen_values = true)]
+    camera: String,
+    /// Multisample anti-aliasing: 1 or 4.
+    #[arg(long, default_value_t = 4)]
+    msaa: u32,
+    /// Draw the HUD (time, slope, CoG true and estimated, errors, arrow legend).
+    #[arg(long)]
+    hud: bool,
+    /// Graphics backend: auto (WGPU_BACKEND, else Vulkan, then GL), vulkan or gl.
+    #[arg(long, default_value = "auto")]
+    backend: String,
+    /// Write into a non-empty output directory.
+    #[arg(long)]
+    overwrite: bool,
+    /// Force arrow scale, newtons per metre of arrow.
+    #[arg(long, default_value_t = 30.0)]
+    force_scale: f32,
+    /// Also draw the downhill gravity component m·g·sin α at the CoG.
+    #[arg(long)]
+    gravity_arrow: bool,
 }
 
 #[derive(Args, Debug)]
@@ -126,6 +170,7 @@ fn main() -> ExitCode {
         Some(Command::Simulate(args)) => simulate(&args),
         Some(Command::Figures(args)) => figures_command(&args),
         Some(Command::Scenarios(args)) => scenarios(&args),
+        Some(Command::Render(args)) => render_command(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -246,6 +291,104 @@ fn figures_command(args: &FiguresArgs) -> Result<(), Failure> {
     )?;
     eprintln!("wrote {} and {}", display(&png), display(&svg));
     diverged(&summary, "figures")
+}
+
+fn invalid(message: String) -> Failure {
+    Failure {
+        code: EXIT_INVALID_INPUT,
+        error: anyhow::anyhow!(message),
+    }
+}
+
+fn parse_size(text: &str) -> Result<(u32, u32), Failure> {
+    let parsed = text
+        .split_once(['x', 'X'])
+        .and_then(|(w, h)| Some((w.trim().parse::<u32>().ok()?, h.trim().parse::<u32>().ok()?)));
+    parsed.ok_or_else(|| {
+        invalid(format!(
+            "--size {text}: expected WIDTHxHEIGHT in pixels, e.g. 1280x720"
+        ))
+    })
+}
+
+fn render_command(args: &RenderArgs) -> Result<(), Failure> {
+    use mecanum_mrac::headless::{self, RenderError, RenderOptions};
+    use mecanum_mrac::render::camera::CameraPreset;
+    use mecanum_mrac::render::context::BackendChoice;
+    use mecanum_mrac::render::scene::SceneOptions;
+    let scenario = load(&args.scenario)?;
+    let size = parse_size(&args.size)?;
+    let camera = CameraPreset::parse(&args.camera).map_err(invalid)?;
+    let backend = BackendChoice::parse(&args.backend).map_err(invalid)?;
+    if !(args.force_scale.is_finite() && args.force_scale > 0.0) {
+        return Err(invalid(format!(
+            "--force-scale {}: must be a positive number of N per m",
+            args.force_scale
+        )));
+    }
+    let options = RenderOptions {
+        out_dir: args.out.clone(),
+        size,
+        fps: args.fps,
+        start_s: args.start,
+        end_s: args.end,
+        camera,
+        msaa: args.msaa,
+        hud: args.hud,
+        backend,
+        overwrite: args.overwrite,
+        scene: SceneOptions {
+            force_scale_n_per_m: args.force_scale,
+            show_gravity: args.gravity_arrow,
+            ..SceneOptions::default()
+        },
+    };
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let bar = terminal.then(|| {
+        let bar = indicatif::ProgressBar::new(0);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} frames  {per_sec}  eta {eta}",
+            )
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        bar
+    });
+    let result = headless::render(&scenario, &options, |done, total| {
+        if let Some(bar) = &bar {
+            bar.set_length(total);
+            bar.set_position(done);
+        }
+    });
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+    match result {
+        Ok(summary) => {
+            eprintln!(
+                "wrote {} frames to {} in {:.2} s ({:.1} frames/s) on {}",
+                summary.frames,
+                display(&args.out),
+                summary.wall_s,
+                summary.frames as f64 / summary.wall_s.max(1e-9),
+                summary.adapter
+            );
+            Ok(())
+        }
+        Err(RenderError::Diverged(d)) => Err(Failure {
+            code: EXIT_DIVERGED,
+            error: anyhow::anyhow!("{d}; the frames before it were written"),
+        }),
+        Err(RenderError::Param(p)) => Err(invalid(p.to_string())),
+        Err(RenderError::Offscreen(
+            e @ mecanum_mrac::render::offscreen::OffscreenError::Size { .. },
+        )) => Err(invalid(e.to_string())),
+        Err(RenderError::OutputDir(message)) => Err(invalid(message)),
+        Err(e) => Err(Failure {
+            code: EXIT_FAILURE,
+            error: e.into(),
+        }),
+    }
 }
 
 fn display(path: &Path) -> String {

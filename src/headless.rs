@@ -1,0 +1,487 @@
+//! Headless `render`: runs the simulation and writes a PNG frame sequence with no window.
+//!
+//! Simulation and drawing run on the calling thread; PNG encoding and the atomic file writes run on worker
+//! threads fed through a bounded queue, so memory stays flat however many frames are written.
+
+use crate::output::atomic::{self, OutputError};
+use crate::render::camera::{CameraPreset, CameraRig};
+use crate::render::context::{BackendChoice, ContextError, GpuContext};
+use crate::render::offscreen::{OFFSCREEN_FORMAT, OffscreenError, OffscreenTarget};
+use crate::render::renderer::Renderer;
+use crate::render::scene::{
+    FrameInput, FrameScene, PlaneExtent, SceneHistory, SceneOptions, world_from_plane,
+};
+use crate::scenario::Scenario;
+use crate::sim::{Divergence, ParamError, Simulation, Snapshot};
+use glam::{Vec2, Vec3};
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+
+/// Everything `render` is asked to do.
+#[derive(Debug, Clone)]
+pub struct RenderOptions {
+    /// Output directory.
+    pub out_dir: PathBuf,
+    /// Frame size in pixels.
+    pub size: (u32, u32),
+    /// Frames per simulated second.
+    pub fps: f64,
+    /// First frame's time, s.
+    pub start_s: f64,
+    /// Last frame's time limit, s (`None`: the scenario's duration).
+    pub end_s: Option<f64>,
+    /// Camera.
+    pub camera: CameraPreset,
+    /// MSAA samples, 1 or 4.
+    pub msaa: u32,
+    /// Draw the HUD overlay.
+    pub hud: bool,
+    /// Backend choice.
+    pub backend: BackendChoice,
+    /// Allow writing into a non-empty directory.
+    pub overwrite: bool,
+    /// Scene drawing options.
+    pub scene: SceneOptions,
+}
+
+/// Why rendering failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RenderError {
+    /// An option is out of range.
+    #[error("{0}")]
+    Param(#[from] ParamError),
+    /// No adapter or device.
+    #[error(transparent)]
+    Context(#[from] ContextError),
+    /// Offscreen target or readback.
+    #[error(transparent)]
+    Offscreen(#[from] OffscreenError),
+    /// The output directory is not usable.
+    #[error("{0}")]
+    OutputDir(String),
+    /// Writing a frame or the manifest failed.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// PNG encoding failed.
+    #[error("encoding {path} failed: {message}")]
+    Encode {
+        /// The frame being encoded.
+        path: PathBuf,
+        /// The encoder's message.
+        message: String,
+    },
+    /// The simulation diverged before the last frame.
+    #[error("{0}; the frames before it were written")]
+    Diverged(Divergence),
+}
+
+/// What a finished render reports.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderSummary {
+    /// Frames written.
+    pub frames: u64,
+    /// Adapter name and backend.
+    pub adapter: String,
+    /// Wall-clock seconds for the whole render.
+    pub wall_s: f64,
+}
+
+/// The frame times: frame k at T0 + k/fps, up to T1 inclusive.
+///
+/// # Errors
+/// fps not positive, T0 negative, T1 < T0, or T1 beyond the duration.
+pub fn frame_count(fps: f64, start_s: f64, end_s: f64, duration_s: f64) -> Result<u64, ParamError> {
+    if !(fps.is_finite() && fps > 0.0) {
+        return Err(ParamError::new(
+            "--fps",
+            fps,
+            "must be a positive number of frames per simulated second",
+        ));
+    }
+    if !(start_s.is_finite() && (0.0..=duration_s).contains(&start_s)) {
+        return Err(ParamError::new(
+            "--start",
+            start_s,
+            format!("must lie between 0 and the scenario's duration {duration_s} s"),
+        ));
+    }
+    if !(end_s.is_finite() && end_s >= start_s && end_s <= duration_s) {
+        return Err(ParamError::new(
+            "--end",
+            end_s,
+            format!(
+                "must lie between --start = {start_s} s and the scenario's duration {duration_s} s"
+            ),
+        ));
+    }
+    Ok(((end_s - start_s) * fps + 1e-9).floor() as u64 + 1)
+}
+
+fn prepare_dir(dir: &Path, overwrite: bool) -> Result<(), RenderError> {
+    if dir.exists() && !dir.is_dir() {
+        return Err(RenderError::OutputDir(format!(
+            "--out {}: is a file, not a directory",
+            dir.display()
+        )));
+    }
+    if !dir.exists() {
+        std::fs::create_dir(dir).map_err(|e| {
+            RenderError::OutputDir(format!(
+                "--out {}: cannot create the directory: {e}",
+                dir.display()
+            ))
+        })?;
+        return Ok(());
+    }
+    let non_empty = std::fs::read_dir(dir)
+        .map_err(|e| {
+            RenderError::OutputDir(format!(
+                "--out {}: cannot read the directory: {e}",
+                dir.display()
+            ))
+        })?
+        .next()
+        .is_some();
+    if non_empty && !overwrite {
+        return Err(RenderError::OutputDir(format!(
+            "--out {}: the directory is not empty; pass --overwrite to write into it",
+            dir.display()
+        )));
+    }
+    Ok(())
+}
+
+/// The reference path over the whole run, in plane coordinates.
+pub fn reference_path(scenario: &Scenario) -> Vec<Vec2> {
+    let n = (scenario.duration_s * 20.0).ceil().max(2.0) as usize;
+    (0..=n)
+        .map(|k| {
+            let t = scenario.duration_s * k as f64 / n as f64;
+            let p = scenario.config.reference.sample(t).pose;
+            Vec2::new(p.x as f32, p.y as f32)
+        })
+        .collect()
+}
+
+/// The drawn part of the plane: the reference path and the start, with a margin.
+pub fn plane_extent(scenario: &Scenario, path: &[Vec2]) -> PlaneExtent {
+    let start = scenario.config.initial_pose;
+    PlaneExtent::covering(
+        path.iter()
+            .copied()
+            .chain([Vec2::new(start.x as f32, start.y as f32)]),
+        2.5,
+    )
+}
+
+/// The camera's follow target: the robot, pulled a little towards where the reference is 2 s ahead.
+pub fn camera_target(scenario: &Scenario, snapshot: &Snapshot) -> (Vec3, f32) {
+    let ahead = scenario
+        .config
+        .reference
+        .sample((snapshot.t_s + 2.0).min(scenario.duration_s))
+        .pose;
+    let robot = Vec2::new(snapshot.pose.x as f32, snapshot.pose.y as f32);
+    let offset = (Vec2::new(ahead.x as f32, ahead.y as f32) - robot).clamp_length_max(2.5) * 0.35;
+    let plane = world_from_plane(scenario.config.plant.slope_rad);
+    let target = plane.transform_point3((robot + offset).extend(0.2));
+    let heading = snapshot.pose.z as f32 + std::f32::consts::FRAC_PI_2;
+    (target, heading)
+}
+
+/// A GPU, a renderer, an offscreen target and (optionally) the HUD: draws [`FrameScene`]s to RGB8 buffers.
+pub struct FrameRenderer {
+    gpu: GpuContext,
+    renderer: Renderer,
+    target: OffscreenTarget,
+    hud: Option<crate::render::hud::Hud>,
+}
+
+impl FrameRenderer {
+    /// Creates the context and target.
+    ///
+    /// # Errors
+    /// No adapter, or a size beyond the adapter's limit.
+    pub fn new(
+        backend: BackendChoice,
+        size: (u32, u32),
+        msaa: u32,
+        hud: bool,
+    ) -> Result<Self, RenderError> {
+        let gpu = GpuContext::headless(backend)?;
+        let target = OffscreenTarget::new(&gpu.device, size.0, size.1)?;
+        let renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, msaa);
+        let hud = hud.then(|| crate::render::hud::Hud::new(&gpu.device, OFFSCREEN_FORMAT));
+        Ok(Self {
+            gpu,
+            renderer,
+            target,
+            hud,
+        })
+    }
+
+    /// The GPU context.
+    pub fn gpu(&self) -> &GpuContext {
+        &self.gpu
+    }
+
+    /// Frame size in pixels.
+    pub fn size(&self) -> (u32, u32) {
+        self.target.size()
+    }
+
+    /// Draws `scene` (and the HUD, if enabled) and reads it back as RGB8 rows, top first.
+    ///
+    /// # Errors
+    /// A failed readback.
+    pub fn draw(&mut self, scene: &FrameScene) -> Result<Vec<u8>, RenderError> {
+        let device = &self.gpu.device;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("frame"),
+        });
+        self.renderer
+            .render(&mut encoder, self.target.view(), self.target.size(), scene);
+        if let Some(hud) = self.hud.as_mut() {
+            hud.render(
+                device,
+                &self.gpu.queue,
+                &mut encoder,
+                self.target.view(),
+                self.target.size(),
+                &scene.hud,
+            );
+        }
+        self.target.record_copy(&mut encoder);
+        self.gpu.queue.submit([encoder.finish()]);
+        Ok(self.target.read_rgb(device)?)
+    }
+}
+
+/// Runs the simulation forward to frame times and builds each frame's scene (trail, wheel spin, camera).
+pub struct SceneRunner<'a> {
+    scenario: &'a Scenario,
+    sim: Simulation,
+    history: SceneHistory,
+    path: Vec<Vec2>,
+    extent: PlaneExtent,
+    rig: CameraRig,
+    options: SceneOptions,
+    last_frame_t: Option<f64>,
+}
+
+impl<'a> SceneRunner<'a> {
+    /// Starts at t = 0.
+    ///
+    /// # Errors
+    /// An invalid scenario configuration.
+    pub fn new(
+        scenario: &'a Scenario,
+        camera: CameraPreset,
+        options: SceneOptions,
+    ) -> Result<Self, ParamError> {
+        let sim = Simulation::new(scenario.config.clone())?;
+        let mut history = SceneHistory::default();
+        history.record(
+            &sim.snapshot(),
+            scenario.config.plant.wheel_radius_m,
+            options.trail_max_points,
+        );
+        let path = reference_path(scenario);
+        let extent = plane_extent(scenario, &path);
+        Ok(Self {
+            scenario,
+            sim,
+            history,
+            path,
+            extent,
+            rig: CameraRig::new(camera),
+            options,
+            last_frame_t: None,
+        })
+    }
+
+    /// Steps to the step nearest `t_s` (never backwards), recording the history at every step.
+    ///
+    /// # Errors
+    /// [`Divergence`] if the state blows up on the way.
+    pub fn advance_to(&mut self, t_s: f64) -> Result<Snapshot, Divergence> {
+        let step = (t_s / self.sim.dt_s()).round().max(0.0) as u64;
+        let radius = self.scenario.config.plant.wheel_radius_m;
+        while self.sim.step_count() < step {
+            self.sim.step()?;
+            self.history
+                .record(&self.sim.snapshot(), radius, self.options.trail_max_points);
+        }
+        Ok(self.sim.snapshot())
+    }
+
+    /// The scene for `snapshot`, with the camera rig advanced to its time (or `camera` if given).
+    pub fn scene(
+        &mut self,
+        snapshot: &Snapshot,
+        camera: Option<crate::render::camera::Camera>,
+    ) -> FrameScene {
+        let (target_point, heading) = camera_target(self.scenario, snapshot);
+        let frame_dt = self
+            .last_frame_t
+            .map_or(0.0, |last| (snapshot.t_s - last) as f32);
+        self.last_frame_t = Some(snapshot.t_s);
+        let rig_camera = self.rig.update(target_point, heading, frame_dt);
+        FrameScene::build(&FrameInput {
+            snapshot,
+            plant: self.sim.model().params(),
+            history: &self.history,
+            reference_path: &self.path,
+            extent: self.extent,
+            options: self.options,
+            camera: camera.unwrap_or(rig_camera),
+        })
+    }
+}
+
+struct EncodeJob {
+    path: PathBuf,
+    rgb: Vec<u8>,
+    size: (u32, u32),
+}
+
+fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, String> {
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    let mut out = Vec::with_capacity(rgb.len() / 3);
+    let encoder =
+        PngEncoder::new_with_quality(&mut out, CompressionType::Fast, FilterType::Adaptive);
+    image::ImageEncoder::write_image(encoder, rgb, w, h, image::ExtendedColorType::Rgb8)
+        .map_err(|e| e.to_string())?;
+    Ok(out)
+}
+
+fn encode_worker(
+    jobs: std::sync::Arc<std::sync::Mutex<mpsc::Receiver<EncodeJob>>>,
+) -> Result<(), RenderError> {
+    loop {
+        let job = {
+            let Ok(guard) = jobs.lock() else {
+                return Ok(());
+            };
+            guard.recv()
+        };
+        let Ok(job) = job else {
+            return Ok(());
+        };
+        let png = encode_png(&job.rgb, job.size).map_err(|message| RenderError::Encode {
+            path: job.path.clone(),
+            message,
+        })?;
+        atomic::write_bytes(&job.path, &png)?;
+    }
+}
+
+/// Renders the frames and the manifest. `progress(done, total)` is called after each frame is queued.
+///
+/// # Errors
+/// Any [`RenderError`]; frames already written stay (each is whole), the manifest is written only on success.
+pub fn render(
+    scenario: &Scenario,
+    options: &RenderOptions,
+    mut progress: impl FnMut(u64, u64),
+) -> Result<RenderSummary, RenderError> {
+    let started = std::time::Instant::now();
+    let end_s = options.end_s.unwrap_or(scenario.duration_s);
+    let frames = frame_count(options.fps, options.start_s, end_s, scenario.duration_s)?;
+    if options.msaa != 1 && options.msaa != 4 {
+        return Err(ParamError::new("--msaa", options.msaa, "must be 1 or 4").into());
+    }
+    if options.size.0 == 0 || options.size.1 == 0 {
+        return Err(ParamError::new(
+            "--size",
+            format!("{}x{}", options.size.0, options.size.1),
+            "width and height must be positive",
+        )
+        .into());
+    }
+    let mut frame_renderer =
+        FrameRenderer::new(options.backend, options.size, options.msaa, options.hud)?;
+    prepare_dir(&options.out_dir, options.overwrite)?;
+    let mut runner = SceneRunner::new(scenario, options.camera, options.scene)?;
+
+    let (sender, receiver) = mpsc::sync_channel::<EncodeJob>(3);
+    let receiver = std::sync::Arc::new(std::sync::Mutex::new(receiver));
+    let workers: Vec<_> = (0..2)
+        .map(|_| {
+            let jobs = receiver.clone();
+            std::thread::spawn(move || encode_worker(jobs))
+        })
+        .collect();
+    let mut failure: Option<RenderError> = None;
+    for k in 0..frames {
+        let t = options.start_s + k as f64 / options.fps;
+        let snapshot = match runner.advance_to(t) {
+            Ok(snapshot) => snapshot,
+            Err(d) => {
+                failure = Some(RenderError::Diverged(d));
+                break;
+            }
+        };
+        let scene = runner.scene(&snapshot, None);
+        let rgb = match frame_renderer.draw(&scene) {
+            Ok(rgb) => rgb,
+            Err(e) => {
+                failure = Some(e);
+                break;
+            }
+        };
+        let job = EncodeJob {
+            path: options.out_dir.join(format!("frame_{k:06}.png")),
+            rgb,
+            size: frame_renderer.size(),
+        };
+        if sender.send(job).is_err() {
+            // A worker stopped on an error; collect it below.
+            break;
+        }
+        progress(k + 1, frames);
+    }
+    drop(sender);
+    for worker in workers {
+        match worker.join() {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => failure = failure.or(Some(e)),
+            Err(_) => {
+                failure = failure.or(Some(RenderError::OutputDir(
+                    "a PNG worker thread panicked".into(),
+                )))
+            }
+        }
+    }
+    if let Some(e) = failure {
+        return Err(e);
+    }
+    let manifest = serde_json::json!({
+        "scenario": scenario.slug,
+        "name": scenario.file.name,
+        "parameters": scenario.file,
+        "size": [options.size.0, options.size.1],
+        "fps": options.fps,
+        "start_s": options.start_s,
+        "end_s": end_s,
+        "frame_count": frames,
+        "frame_time_rule": "frame k shows the simulation at T0 + k/fps, rounded to the nearest step of sim.dt",
+        "camera": format!("{:?}", options.camera),
+        "msaa": options.msaa,
+        "hud": options.hud,
+        "adapter": frame_renderer.gpu().adapter.get_info().name,
+        "backend": frame_renderer.gpu().backend_name(),
+        "crate_version": env!("CARGO_PKG_VERSION"),
+    });
+    let mut bytes = serde_json::to_vec_pretty(&manifest).map_err(|e| RenderError::Encode {
+        path: options.out_dir.join("manifest.json"),
+        message: e.to_string(),
+    })?;
+    bytes.push(b'\n');
+    atomic::write_bytes(&options.out_dir.join("manifest.json"), &bytes)?;
+    Ok(RenderSummary {
+        frames,
+        adapter: frame_renderer.gpu().adapter_description(),
+        wall_s: started.elapsed().as_secs_f64(),
+    })
+}

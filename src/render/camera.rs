@@ -1,0 +1,249 @@
+//! Cameras: an orbit around a target that follows the robot smoothly, with presets and explicit angles.
+
+use glam::{Mat4, Vec3};
+
+/// Where the camera looks from, relative to its target.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CameraMode {
+    /// Orbit at fixed world angles around a target that follows the robot and the path ahead.
+    Follow {
+        /// Azimuth about world Z, rad (0 = camera on +X, π/2 = on +Y).
+        azimuth_rad: f32,
+        /// Elevation above the horizontal, rad.
+        elevation_rad: f32,
+        /// Distance from the target, m.
+        distance_m: f32,
+    },
+    /// Behind the robot, turning with its heading.
+    Chase,
+}
+
+/// A named or explicit camera choice, as on the command line.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CameraPreset {
+    /// The default: three-quarter view from below-left of the slope, following.
+    Default,
+    /// Behind the robot.
+    Chase,
+    /// Straight down.
+    Top,
+    /// From the +X side, so the slope's tilt shows in profile.
+    Side,
+    /// `azimuth_deg,elevation_deg,distance_m`.
+    Explicit {
+        /// Azimuth, degrees.
+        azimuth_deg: f32,
+        /// Elevation, degrees.
+        elevation_deg: f32,
+        /// Distance, m.
+        distance_m: f32,
+    },
+}
+
+impl CameraPreset {
+    /// Parses `default`, `chase`, `top`, `side` or `AZ,EL,DIST` (degrees, degrees, metres).
+    ///
+    /// # Errors
+    /// A message naming `--camera`, the value and what is allowed.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let allowed = "expected default, chase, top, side or azimuth_deg,elevation_deg,distance_m with \
+                       -90 < elevation < 90 and distance > 0 (for example -135,30,6)";
+        match text.trim() {
+            "default" | "follow" => Ok(Self::Default),
+            "chase" => Ok(Self::Chase),
+            "top" => Ok(Self::Top),
+            "side" => Ok(Self::Side),
+            other => {
+                let parts: Vec<&str> = other.split(',').map(str::trim).collect();
+                let nums: Option<Vec<f32>> = parts.iter().map(|p| p.parse::<f32>().ok()).collect();
+                match nums.as_deref() {
+                    Some(&[az, el, d])
+                        if az.is_finite()
+                            && el.is_finite()
+                            && d.is_finite()
+                            && el.abs() < 90.0
+                            && d > 0.0 =>
+                    {
+                        Ok(Self::Explicit {
+                            azimuth_deg: az,
+                            elevation_deg: el,
+                            distance_m: d,
+                        })
+                    }
+                    _ => Err(format!("--camera {other}: {allowed}")),
+                }
+            }
+        }
+    }
+
+    /// The mode this preset describes.
+    pub fn mode(&self) -> CameraMode {
+        let follow = |az: f32, el: f32, d: f32| CameraMode::Follow {
+            azimuth_rad: az.to_radians(),
+            elevation_rad: el.to_radians(),
+            distance_m: d,
+        };
+        match *self {
+            Self::Default => follow(-105.0, 35.0, 5.5),
+            Self::Chase => CameraMode::Chase,
+            Self::Top => follow(-90.0, 89.0, 9.0),
+            Self::Side => follow(0.0, 8.0, 7.0),
+            Self::Explicit {
+                azimuth_deg,
+                elevation_deg,
+                distance_m,
+            } => follow(azimuth_deg, elevation_deg, distance_m),
+        }
+    }
+}
+
+/// A resolved camera for one frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    /// Eye position, world m.
+    pub eye: Vec3,
+    /// Look-at point, world m.
+    pub target: Vec3,
+    /// Vertical field of view, rad.
+    pub fov_y_rad: f32,
+}
+
+impl Camera {
+    /// view: world → camera.
+    pub fn view_from_world(&self) -> Mat4 {
+        Mat4::look_at_rh(self.eye, self.target, Vec3::Z)
+    }
+
+    /// Projection with wgpu's depth range [0, 1].
+    pub fn clip_from_view(&self, aspect: f32) -> Mat4 {
+        Mat4::perspective_rh(self.fov_y_rad, aspect, 0.05, 300.0)
+    }
+
+    /// clip ← world.
+    pub fn clip_from_world(&self, aspect: f32) -> Mat4 {
+        self.clip_from_view(aspect) * self.view_from_world()
+    }
+
+    /// The pixel (x right, y down, origin top-left) where a world point lands on a `width`×`height` image,
+    /// or `None` behind the camera.
+    pub fn project_to_pixel(&self, world: Vec3, width: u32, height: u32) -> Option<(f32, f32)> {
+        let clip = self.clip_from_world(width as f32 / height as f32) * world.extend(1.0);
+        if clip.w <= 0.0 {
+            return None;
+        }
+        let ndc = clip.truncate() / clip.w;
+        Some((
+            (ndc.x * 0.5 + 0.5) * width as f32,
+            (0.5 - ndc.y * 0.5) * height as f32,
+        ))
+    }
+}
+
+/// The camera's state across frames: a smoothed target so the view follows without jitter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CameraRig {
+    /// The preset in use.
+    pub preset: CameraPreset,
+    smoothed_target: Option<Vec3>,
+    smoothed_heading: Option<f32>,
+}
+
+/// Time constant of the follow smoothing, s.
+const FOLLOW_TAU_S: f32 = 0.6;
+
+impl CameraRig {
+    /// A rig with no history (the first frame snaps to its target).
+    pub fn new(preset: CameraPreset) -> Self {
+        Self {
+            preset,
+            smoothed_target: None,
+            smoothed_heading: None,
+        }
+    }
+
+    /// Advances by `dt_s` of simulated time towards `target` (robot and path ahead, world m) with the robot's
+    /// world heading `heading_rad` (direction of body +y), and returns the camera.
+    pub fn update(&mut self, target: Vec3, heading_rad: f32, dt_s: f32) -> Camera {
+        let alpha = 1.0 - (-dt_s.max(0.0) / FOLLOW_TAU_S).exp();
+        let smoothed = match self.smoothed_target {
+            None => target,
+            Some(prev) => prev + (target - prev) * alpha,
+        };
+        self.smoothed_target = Some(smoothed);
+        let heading = match self.smoothed_heading {
+            None => heading_rad,
+            Some(prev) => prev + wrap_angle(heading_rad - prev) * alpha,
+        };
+        self.smoothed_heading = Some(heading);
+        let (azimuth, elevation, distance) = match self.preset.mode() {
+            CameraMode::Follow {
+                azimuth_rad,
+                elevation_rad,
+                distance_m,
+            } => (azimuth_rad, elevation_rad, distance_m),
+            // Behind the robot: opposite its forward direction.
+            CameraMode::Chase => (heading + std::f32::consts::PI, 20_f32.to_radians(), 3.6),
+        };
+        let offset = Vec3::new(
+            elevation.cos() * azimuth.cos(),
+            elevation.cos() * azimuth.sin(),
+            elevation.sin(),
+        ) * distance;
+        Camera {
+            eye: smoothed + offset,
+            target: smoothed,
+            fov_y_rad: 45_f32.to_radians(),
+        }
+    }
+}
+
+fn wrap_angle(a: f32) -> f32 {
+    (a + std::f32::consts::PI).rem_euclid(std::f32::consts::TAU) - std::f32::consts::PI
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_presets_and_rejects_nonsense() {
+        assert_eq!(CameraPreset::parse("top"), Ok(CameraPreset::Top));
+        assert!(matches!(
+            CameraPreset::parse("-135, 30, 6"),
+            Ok(CameraPreset::Explicit { .. })
+        ));
+        for bad in ["", "front", "1,2", "0,95,3", "0,10,0", "a,b,c", "0,10,nan"] {
+            let err = CameraPreset::parse(bad).expect_err(bad);
+            assert!(err.starts_with("--camera"), "{err}");
+        }
+    }
+
+    #[test]
+    fn target_projects_to_the_image_centre() {
+        let mut rig = CameraRig::new(CameraPreset::Default);
+        let cam = rig.update(Vec3::new(1.0, 2.0, 0.3), 0.0, 0.0);
+        let (x, y) = cam
+            .project_to_pixel(Vec3::new(1.0, 2.0, 0.3), 320, 240)
+            .expect("in front");
+        assert!(
+            (x - 160.0).abs() < 1e-3 && (y - 120.0).abs() < 1e-3,
+            "{x} {y}"
+        );
+    }
+
+    #[test]
+    fn follow_is_smooth_and_converges() {
+        let mut rig = CameraRig::new(CameraPreset::Default);
+        rig.update(Vec3::ZERO, 0.0, 0.0);
+        let first = rig.update(Vec3::new(1.0, 0.0, 0.0), 0.0, 1.0 / 30.0).target;
+        assert!(
+            first.x > 0.0 && first.x < 0.2,
+            "moves a little per frame: {first}"
+        );
+        let mut last = first;
+        for _ in 0..300 {
+            last = rig.update(Vec3::new(1.0, 0.0, 0.0), 0.0, 1.0 / 30.0).target;
+        }
+        assert!((last.x - 1.0).abs() < 1e-3);
+    }
+}

@@ -1,0 +1,151 @@
+//! The HUD: an egui overlay drawn by egui-wgpu into the same frame (no window needed): time, slope, true and
+//! estimated CoG, tracking errors, the arrow colour legend and the force scale.
+
+use super::scene::{HudInfo, utilisation_color};
+
+/// egui context and renderer for the overlay.
+pub struct Hud {
+    ctx: egui::Context,
+    renderer: egui_wgpu::Renderer,
+}
+
+fn color32(linear: [f32; 4]) -> egui::Color32 {
+    egui::Rgba::from_rgba_unmultiplied(linear[0], linear[1], linear[2], linear[3]).into()
+}
+
+impl Hud {
+    /// A HUD drawing into targets of `format` (single-sampled).
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let ctx = egui::Context::default();
+        ctx.set_visuals(egui::Visuals::light());
+        let renderer =
+            egui_wgpu::Renderer::new(device, format, egui_wgpu::RendererOptions::default());
+        Self { ctx, renderer }
+    }
+
+    /// Pixels per point for a frame `height` px tall: 1 at 720 p, never below 1 so text stays crisp.
+    pub fn pixels_per_point(height: u32) -> f32 {
+        (height as f32 / 720.0).clamp(1.0, 3.0)
+    }
+
+    /// Draws the overlay on top of what `view` already holds.
+    pub fn render(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        encoder: &mut wgpu::CommandEncoder,
+        view: &wgpu::TextureView,
+        size: (u32, u32),
+        info: &HudInfo,
+    ) {
+        let ppp = Self::pixels_per_point(size.1);
+        let mut input = egui::RawInput {
+            screen_rect: Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(size.0 as f32 / ppp, size.1 as f32 / ppp),
+            )),
+            ..Default::default()
+        };
+        if let Some(viewport) = input.viewports.get_mut(&egui::ViewportId::ROOT) {
+            viewport.native_pixels_per_point = Some(ppp);
+        }
+        let info = *info;
+        let output = self.ctx.run_ui(input, |ui| hud_contents(ui, &info));
+        let primitives = self.ctx.tessellate(output.shapes, output.pixels_per_point);
+        for (id, deltas) in &output.textures_delta.set {
+            for delta in deltas {
+                self.renderer.update_texture(device, queue, *id, delta);
+            }
+        }
+        let screen = egui_wgpu::ScreenDescriptor {
+            size_in_pixels: [size.0, size.1],
+            pixels_per_point: output.pixels_per_point,
+        };
+        let commands = self
+            .renderer
+            .update_buffers(device, queue, encoder, &primitives, &screen);
+        queue.submit(commands);
+        {
+            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("hud"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Load,
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            let mut pass = pass.forget_lifetime();
+            self.renderer.render(&mut pass, &primitives, &screen);
+        }
+        for id in &output.textures_delta.free {
+            self.renderer.free_texture(id);
+        }
+    }
+}
+
+fn hud_contents(ui: &mut egui::Ui, info: &HudInfo) {
+    let frame = egui::Frame::new()
+        .fill(egui::Color32::from_rgba_unmultiplied(255, 255, 255, 215))
+        .corner_radius(6.0)
+        .inner_margin(egui::Margin::same(8))
+        .outer_margin(egui::Margin::same(8));
+    frame.show(ui, |ui| {
+        ui.style_mut().override_text_style = Some(egui::TextStyle::Monospace);
+        let strong = |ui: &mut egui::Ui, text: String| {
+            ui.label(egui::RichText::new(text).color(egui::Color32::from_gray(20)));
+        };
+        strong(ui, format!("t = {:7.2} s", info.t_s));
+        strong(
+            ui,
+            format!(
+                "α = {:6.2}°  ({:.4} rad)",
+                info.slope_rad.to_degrees(),
+                info.slope_rad
+            ),
+        );
+        strong(
+            ui,
+            format!("CoG true  ({:+.3}, {:+.3}) m", info.cog_m[0], info.cog_m[1]),
+        );
+        match info.estimated_cog_m {
+            Some([x, y]) => strong(ui, format!("CoG est.  ({x:+.3}, {y:+.3}) m")),
+            None => strong(ui, "CoG est.  hidden (θ̂1 < 1 kg)".to_string()),
+        }
+        strong(
+            ui,
+            format!(
+                "error x {:+7.2} cm  y {:+7.2} cm  φ {:+7.2} mrad",
+                info.errors[0] * 100.0,
+                info.errors[1] * 100.0,
+                info.errors[2] * 1000.0
+            ),
+        );
+        ui.add_space(4.0);
+        ui.horizontal(|ui| {
+            ui.label("arrows |u_s|/μN:");
+            for (u, text) in [(0.0, "0"), (0.6, "0.6"), (1.0, "1 saturated")] {
+                let (rect, _) =
+                    ui.allocate_exact_size(egui::vec2(14.0, 10.0), egui::Sense::hover());
+                ui.painter()
+                    .rect_filled(rect, 2.0, color32(utilisation_color(u)));
+                ui.label(text);
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.label(format!("scale {:.0} N per m", info.force_scale_n_per_m));
+            let u = info.utilisation;
+            ui.label(format!(
+                "use {:.2} {:.2} {:.2} {:.2}",
+                u[0], u[1], u[2], u[3]
+            ));
+        });
+    });
+}

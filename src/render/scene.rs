@@ -1,0 +1,568 @@
+//! Turns a simulation [`Snapshot`] into what the renderer draws: world-space triangles, a camera, a light.
+//!
+//! This module knows the robot's geometry (from [`PlantParams`]) and how to show forces and estimates; it knows
+//! nothing of control or of wgpu.
+
+use super::camera::Camera;
+use super::mesh::{Material, MeshBuilder, srgb};
+use crate::sim::params::WHEEL_POSITION_SIGNS;
+use crate::sim::{PlantParams, Snapshot};
+use glam::{Mat4, Vec2, Vec3};
+use std::collections::VecDeque;
+
+/// Wheel force directions in the body frame: wheel i pushes along (b_i, 1)/√2 (ERRATA.md).
+pub const WHEEL_FORCE_SIGNS: [f32; 4] = [-1.0, 1.0, -1.0, 1.0];
+
+/// Drawing options.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneOptions {
+    /// Force arrow scale, N per metre of arrow (shared by all four wheels). Typical 40–100.
+    pub force_scale_n_per_m: f32,
+    /// Draw the downhill gravity component m·g·sin α as an arrow at the CoG.
+    pub show_gravity: bool,
+    /// Most trail points kept (one per 2 cm travelled).
+    pub trail_max_points: usize,
+}
+
+impl Default for SceneOptions {
+    fn default() -> Self {
+        Self {
+            force_scale_n_per_m: 30.0,
+            show_gravity: false,
+            trail_max_points: 4000,
+        }
+    }
+}
+
+/// What the scene remembers between frames: the travelled trail and the wheels' spin angles.
+#[derive(Debug, Clone, Default)]
+pub struct SceneHistory {
+    trail: VecDeque<Vec2>,
+    wheel_angle_rad: [f64; 4],
+    last_t_s: Option<f64>,
+}
+
+impl SceneHistory {
+    /// Records one simulation state (call it at every step, or at least every frame): integrates the wheel
+    /// spin v_i / r and extends the trail.
+    pub fn record(&mut self, snapshot: &Snapshot, wheel_radius_m: f64, max_points: usize) {
+        if let Some(last) = self.last_t_s {
+            let dt = snapshot.t_s - last;
+            for (angle, speed) in self
+                .wheel_angle_rad
+                .iter_mut()
+                .zip(snapshot.wheel_speed_m_s.iter())
+            {
+                *angle = (*angle + speed / wheel_radius_m * dt) % std::f64::consts::TAU;
+            }
+        }
+        self.last_t_s = Some(snapshot.t_s);
+        let p = Vec2::new(snapshot.pose.x as f32, snapshot.pose.y as f32);
+        if self.trail.back().is_none_or(|last| last.distance(p) > 0.02) {
+            self.trail.push_back(p);
+            while self.trail.len() > max_points.max(2) {
+                self.trail.pop_front();
+            }
+        }
+    }
+
+    /// Spin angle of each wheel, rad.
+    pub fn wheel_angles_rad(&self) -> [f64; 4] {
+        self.wheel_angle_rad
+    }
+
+    /// Trail points in plane coordinates, oldest first.
+    pub fn trail(&self) -> impl Iterator<Item = &Vec2> {
+        self.trail.iter()
+    }
+}
+
+/// The rectangle of the slope plane that is drawn, in plane coordinates (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlaneExtent {
+    /// Lower corner (x, y).
+    pub min: Vec2,
+    /// Upper corner.
+    pub max: Vec2,
+}
+
+impl PlaneExtent {
+    /// Covers `points` with `margin_m` on every side, rounded out to whole metres.
+    pub fn covering(points: impl IntoIterator<Item = Vec2>, margin_m: f32) -> Self {
+        let (mut min, mut max) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        for p in points {
+            if p.is_finite() {
+                min = min.min(p);
+                max = max.max(p);
+            }
+        }
+        if !min.is_finite() {
+            (min, max) = (Vec2::ZERO, Vec2::ZERO);
+        }
+        Self {
+            min: (min - Vec2::splat(margin_m)).floor(),
+            max: (max + Vec2::splat(margin_m)).ceil(),
+        }
+    }
+}
+
+/// Information for the HUD overlay.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HudInfo {
+    /// Simulated time, s.
+    pub t_s: f64,
+    /// Slope α, rad.
+    pub slope_rad: f64,
+    /// True CoG (x_g, y_g), m.
+    pub cog_m: [f64; 2],
+    /// Estimated CoG from θ̂, when θ̂1 is large enough to mean anything.
+    pub estimated_cog_m: Option<[f64; 2]>,
+    /// Tracking errors (x, y, φ) in m, m, rad.
+    pub errors: [f64; 3],
+    /// Arrow scale, N per metre.
+    pub force_scale_n_per_m: f32,
+    /// Wheel utilisation |u_s,i|/(μN_i).
+    pub utilisation: [f64; 4],
+}
+
+/// Everything one frame draws.
+#[derive(Debug, Clone)]
+pub struct FrameScene {
+    /// The camera.
+    pub camera: Camera,
+    /// Direction the light travels (towards the scene), world, unit.
+    pub light_direction: Vec3,
+    /// Centre of the region the shadow map covers, world m.
+    pub shadow_center: Vec3,
+    /// Half size of that region, m.
+    pub shadow_half_extent_m: f32,
+    /// The slope plane with its grid (receives shadows, casts none).
+    pub plane: MeshBuilder,
+    /// Flat marks on the plane: path, trail, uphill arrow, force arrows' ticks.
+    pub overlay: MeshBuilder,
+    /// The robot, its markers and arrows (cast shadows).
+    pub robot: MeshBuilder,
+    /// The translucent ghost at the desired pose.
+    pub ghost: MeshBuilder,
+    /// Background colour (linear RGBA).
+    pub clear_color: [f64; 4],
+    /// Text for the HUD.
+    pub hud: HudInfo,
+}
+
+/// The inputs of one frame.
+#[derive(Debug, Clone, Copy)]
+pub struct FrameInput<'a> {
+    /// The simulation state.
+    pub snapshot: &'a Snapshot,
+    /// The plant's geometry, CoG, slope, friction.
+    pub plant: &'a PlantParams,
+    /// Trail and wheel angles.
+    pub history: &'a SceneHistory,
+    /// The reference path over the whole run, plane coordinates.
+    pub reference_path: &'a [Vec2],
+    /// The drawn part of the plane.
+    pub extent: PlaneExtent,
+    /// Options.
+    pub options: SceneOptions,
+    /// The camera for this frame.
+    pub camera: Camera,
+}
+
+/// world ← plane: the slope plane tilted by α about world X (+Y climbs, plane normal (0, −sin α, cos α)).
+pub fn world_from_plane(slope_rad: f64) -> Mat4 {
+    Mat4::from_rotation_x(slope_rad as f32)
+}
+
+/// world ← body for a pose (x, y, φ) on the plane.
+pub fn world_from_body(slope_rad: f64, pose: [f64; 3]) -> Mat4 {
+    world_from_plane(slope_rad)
+        * Mat4::from_translation(Vec3::new(pose[0] as f32, pose[1] as f32, 0.0))
+        * Mat4::from_rotation_z(pose[2] as f32)
+}
+
+/// Height of the deck's top surface above the plane, m.
+pub fn deck_top_m(plant: &PlantParams) -> f32 {
+    2.0 * plant.wheel_radius_m as f32 + 0.06
+}
+
+/// Height of the CoG marker's centre above the plane, m.
+pub fn cog_marker_height_m(plant: &PlantParams) -> f32 {
+    deck_top_m(plant) + 0.14
+}
+
+/// Estimated CoG (θ̂3/θ̂1, θ̂4/θ̂1), hidden while θ̂1 < 1 kg or when it falls far outside the chassis.
+pub fn estimated_cog(snapshot: &Snapshot, plant: &PlantParams) -> Option<[f64; 2]> {
+    let m_hat = snapshot.theta_hat[0];
+    if m_hat.is_nan() || m_hat < 1.0 {
+        return None;
+    }
+    let cog = [snapshot.theta_hat[2] / m_hat, snapshot.theta_hat[3] / m_hat];
+    let inside =
+        cog[0].abs() <= 2.0 * plant.half_width_m && cog[1].abs() <= 2.0 * plant.half_length_m;
+    inside.then_some(cog)
+}
+
+/// Arrow colour for a utilisation |u_s|/(μN): green at 0, amber near 0.6, red at saturation.
+pub fn utilisation_color(utilisation: f64) -> [f32; 4] {
+    let u = utilisation.clamp(0.0, 1.0) as f32;
+    let (g, a, r) = (
+        [40.0, 175.0, 60.0],
+        [240.0, 165.0, 20.0],
+        [225.0, 30.0, 30.0],
+    );
+    let mix = |p: [f32; 3], q: [f32; 3], s: f32| [0, 1, 2].map(|i| p[i] + (q[i] - p[i]) * s);
+    let c = if u < 0.6 {
+        mix(g, a, u / 0.6)
+    } else {
+        mix(a, r, ((u - 0.6) / 0.4).min(1.0))
+    };
+    srgb(c[0] as u8, c[1] as u8, c[2] as u8, 1.0)
+}
+
+const PLANE_COLOR: (u8, u8, u8) = (214, 218, 222);
+const DECK_COLOR: (u8, u8, u8) = (58, 68, 84);
+const HUB_COLOR: (u8, u8, u8) = (45, 45, 50);
+const ROLLER_COLORS: [(u8, u8, u8); 2] = [(150, 150, 158), (96, 96, 104)];
+const REFERENCE_COLOR: (u8, u8, u8) = (60, 105, 205);
+const TRAIL_COLOR: (u8, u8, u8) = (235, 120, 25);
+const UPHILL_COLOR: (u8, u8, u8) = (40, 120, 60);
+const GHOST_COLOR: (u8, u8, u8) = (80, 175, 235);
+const GRAVITY_COLOR: (u8, u8, u8) = (145, 60, 200);
+const COG_YELLOW: (u8, u8, u8) = (250, 200, 0);
+
+fn rgb(c: (u8, u8, u8)) -> [f32; 4] {
+    srgb(c.0, c.1, c.2, 1.0)
+}
+
+/// The quartered black-and-yellow centre-of-mass pattern, by octant of a local direction.
+fn quartered(d: Vec3) -> [f32; 4] {
+    if (d.x >= 0.0) ^ (d.y >= 0.0) ^ (d.z >= 0.0) {
+        rgb((15, 15, 15))
+    } else {
+        rgb(COG_YELLOW)
+    }
+}
+
+impl FrameScene {
+    /// Builds the frame.
+    pub fn build(input: &FrameInput<'_>) -> Self {
+        let s = input.snapshot;
+        let plant = input.plant;
+        let alpha = plant.slope_rad;
+        let plane_m = world_from_plane(alpha);
+        let up = plane_m.transform_vector3(Vec3::Z);
+        let on_plane = |p: Vec2, h: f32| plane_m.transform_point3(p.extend(h));
+        let mut scene = FrameScene {
+            camera: input.camera,
+            light_direction: Vec3::new(0.55, -0.45, -0.75).normalize(),
+            shadow_center: on_plane(Vec2::new(s.pose.x as f32, s.pose.y as f32), 0.0),
+            shadow_half_extent_m: 3.0 + plant.half_length_m.max(plant.half_width_m) as f32,
+            plane: MeshBuilder::default(),
+            overlay: MeshBuilder::default(),
+            robot: MeshBuilder::default(),
+            ghost: MeshBuilder::default(),
+            clear_color: [0.60, 0.70, 0.82, 1.0],
+            hud: HudInfo {
+                t_s: s.t_s,
+                slope_rad: alpha,
+                cog_m: plant.cog_m,
+                estimated_cog_m: estimated_cog(s, plant),
+                errors: [s.pose_error.x, s.pose_error.y, s.pose_error.z],
+                force_scale_n_per_m: input.options.force_scale_n_per_m,
+                utilisation: [0, 1, 2, 3].map(|i| (s.applied_n[i].abs() / s.limits_n[i]).min(1.0)),
+            },
+        };
+        scene.build_plane(input, &plane_m, up);
+        let body_m = world_from_body(alpha, [s.pose.x, s.pose.y, s.pose.z]);
+        let spin = input.history.wheel_angles_rad();
+        robot_geometry(&mut scene.robot, &body_m, plant, Some(spin), false);
+        scene.build_markers(input, &body_m);
+        scene.build_arrows(input, &body_m);
+        // The ghost floats 1 cm higher and 2 % larger, so that when tracking is tight it tints the robot
+        // instead of z-fighting with it.
+        let ghost_m = world_from_body(
+            alpha,
+            [s.desired.pose.x, s.desired.pose.y, s.desired.pose.z],
+        ) * Mat4::from_translation(Vec3::new(0.0, 0.0, 0.01))
+            * Mat4::from_scale(Vec3::splat(1.02));
+        robot_geometry(&mut scene.ghost, &ghost_m, plant, None, true);
+        scene
+    }
+
+    fn build_plane(&mut self, input: &FrameInput<'_>, plane_m: &Mat4, up: Vec3) {
+        let e = input.extent;
+        let corners = [
+            Vec2::new(e.min.x, e.min.y),
+            Vec2::new(e.max.x, e.min.y),
+            Vec2::new(e.max.x, e.max.y),
+            Vec2::new(e.min.x, e.max.y),
+        ];
+        let world = corners.map(|c| plane_m.transform_point3(c.extend(0.0)));
+        self.plane.plane_quad(world, corners, up, rgb(PLANE_COLOR));
+        let lift = |p: &Vec2, h: f32| plane_m.transform_point3(p.extend(h));
+        // Reference path: dashes of 0.15 m with 0.1 m gaps.
+        let mut dash: Vec<Vec3> = Vec::new();
+        let mut along = 0.0_f32;
+        for w in input.reference_path.windows(2) {
+            let seg = w[0].distance(w[1]);
+            let on = (along % 0.25) < 0.15;
+            if on {
+                if dash.is_empty() {
+                    dash.push(lift(&w[0], 0.004));
+                }
+                dash.push(lift(&w[1], 0.004));
+            } else if dash.len() >= 2 {
+                self.overlay.ribbon(&dash, up, 0.03, rgb(REFERENCE_COLOR));
+                dash.clear();
+            } else {
+                dash.clear();
+            }
+            along += seg;
+        }
+        if dash.len() >= 2 {
+            self.overlay.ribbon(&dash, up, 0.03, rgb(REFERENCE_COLOR));
+        }
+        let trail: Vec<Vec3> = input.history.trail().map(|p| lift(p, 0.006)).collect();
+        self.overlay.ribbon(&trail, up, 0.035, rgb(TRAIL_COLOR));
+        // Uphill marker: chevrons pointing +Y near the lower-left corner of the plane.
+        let base = Vec2::new(e.min.x + 1.0, e.min.y + 0.6);
+        for k in 0..3 {
+            let tip = base + Vec2::new(0.0, 0.45 + 0.3 * k as f32);
+            let left = tip + Vec2::new(-0.25, -0.25);
+            let right = tip + Vec2::new(0.25, -0.25);
+            self.overlay.ribbon(
+                &[lift(&left, 0.004), lift(&tip, 0.004), lift(&right, 0.004)],
+                up,
+                0.06,
+                rgb(UPHILL_COLOR),
+            );
+        }
+        let shaft = [base, base + Vec2::new(0.0, 1.15)].map(|p| lift(&p, 0.004));
+        self.overlay.ribbon(&shaft, up, 0.06, rgb(UPHILL_COLOR));
+    }
+
+    fn build_markers(&mut self, input: &FrameInput<'_>, body_m: &Mat4) {
+        let plant = input.plant;
+        let deck_top = deck_top_m(plant);
+        let h = cog_marker_height_m(plant);
+        let [x_g, y_g] = plant.cog_m.map(|v| v as f32);
+        let cog = Vec3::new(x_g, y_g, h);
+        self.robot
+            .sphere(body_m, cog, 0.055, 12, quartered, Material::Lit);
+        self.robot.cylinder(
+            body_m,
+            Vec3::new(x_g, y_g, deck_top),
+            Vec3::new(x_g, y_g, h - 0.05),
+            0.006,
+            6,
+            rgb((20, 20, 20)),
+            Material::Lit,
+        );
+        if let Some([ex, ey]) = estimated_cog(input.snapshot, plant) {
+            let c = Vec3::new(ex as f32, ey as f32, h);
+            for axis in [Vec3::Z, Vec3::X, Vec3::Y] {
+                self.robot
+                    .torus(body_m, c, axis, 0.07, 0.008, quartered, Material::Lit);
+            }
+            self.robot.cylinder(
+                body_m,
+                Vec3::new(c.x, c.y, deck_top),
+                Vec3::new(c.x, c.y, h - 0.07),
+                0.004,
+                6,
+                rgb((90, 90, 90)),
+                Material::Lit,
+            );
+        }
+        if input.options.show_gravity {
+            let s = plant.slope_rad;
+            let force_n = plant.mass_kg * plant.gravity_m_s2 * s.sin();
+            let length = (force_n.abs() as f32 / input.options.force_scale_n_per_m).max(0.0);
+            if length > 0.01 {
+                let start = body_m.transform_point3(cog);
+                let downhill = world_from_plane(s).transform_vector3(Vec3::new(
+                    0.0,
+                    -(s.signum() as f32),
+                    0.0,
+                ));
+                arrow(
+                    &mut self.robot,
+                    &Mat4::IDENTITY,
+                    start,
+                    downhill,
+                    length,
+                    0.02,
+                    rgb(GRAVITY_COLOR),
+                );
+            }
+        }
+    }
+
+    fn build_arrows(&mut self, input: &FrameInput<'_>, body_m: &Mat4) {
+        let s = input.snapshot;
+        let plant = input.plant;
+        let scale = input.options.force_scale_n_per_m;
+        for (i, (sx, sy)) in WHEEL_POSITION_SIGNS.iter().enumerate() {
+            let contact = Vec3::new(
+                (*sx * plant.half_width_m) as f32,
+                (*sy * plant.half_length_m) as f32,
+                0.03,
+            );
+            let e = Vec3::new(WHEEL_FORCE_SIGNS[i], 1.0, 0.0) / std::f32::consts::SQRT_2;
+            let force = s.applied_n[i] as f32;
+            let limit = s.limits_n[i] as f32;
+            let utilisation = (f64::from(force.abs()) / f64::from(limit)).min(1.0);
+            let color = utilisation_color(utilisation);
+            if force.abs() / scale > 0.01 {
+                let dir = e * force.signum();
+                arrow(
+                    &mut self.robot,
+                    body_m,
+                    contact,
+                    dir,
+                    force.abs() / scale,
+                    0.018,
+                    color,
+                );
+            }
+            // A faint tick across the arrow's line at the friction limit μN_i, on the side the force acts.
+            let side = Vec3::new(-e.y, e.x, 0.0);
+            let sign = if force < 0.0 { -1.0 } else { 1.0 };
+            let c = contact + e * (sign * limit / scale);
+            let (p0, p1, w) = (c - side * 0.06, c + side * 0.06, e * 0.008);
+            let quad = [p0 - w, p1 - w, p1 + w, p0 + w].map(|p| Vec3::new(p.x, p.y, 0.008));
+            self.overlay
+                .quad(body_m, quad, srgb(95, 95, 105, 1.0), Material::Unlit);
+        }
+    }
+}
+
+/// An arrow from `start` along unit `dir`, `length` m long, shaft radius `radius`.
+fn arrow(
+    mesh: &mut MeshBuilder,
+    m: &Mat4,
+    start: Vec3,
+    dir: Vec3,
+    length: f32,
+    radius: f32,
+    color: [f32; 4],
+) {
+    let head = (3.5 * radius * 2.0).min(length);
+    let shaft_end = start + dir * (length - head);
+    if length - head > 1e-3 {
+        mesh.cylinder(m, start, shaft_end, radius, 10, color, Material::Lit);
+    }
+    mesh.cone(
+        m,
+        shaft_end,
+        start + dir * length,
+        radius * 2.4,
+        12,
+        color,
+        Material::Lit,
+    );
+}
+
+/// The chassis: deck, four mecanum wheels with 45° rollers (handedness from B's columns), wheel numbers.
+/// `spin` gives each wheel's angle; `None` draws the plain translucent ghost.
+fn robot_geometry(
+    mesh: &mut MeshBuilder,
+    body_m: &Mat4,
+    plant: &PlantParams,
+    spin: Option<[f64; 4]>,
+    ghost: bool,
+) {
+    let r = plant.wheel_radius_m as f32;
+    let (lx, ly) = (plant.half_width_m as f32, plant.half_length_m as f32);
+    let deck_top = deck_top_m(plant);
+    let deck_color = if ghost {
+        srgb(GHOST_COLOR.0, GHOST_COLOR.1, GHOST_COLOR.2, 0.28)
+    } else {
+        rgb(DECK_COLOR)
+    };
+    mesh.cuboid(
+        body_m,
+        Vec3::new(0.0, 0.0, deck_top - 0.025),
+        Vec3::new(lx, ly, 0.025),
+        deck_color,
+        Material::Lit,
+    );
+    let width = 0.09_f32.min(0.8 * lx);
+    for (i, (sx, sy)) in WHEEL_POSITION_SIGNS.iter().enumerate() {
+        let center = Vec3::new(*sx as f32 * lx, *sy as f32 * ly, r);
+        let axle = Vec3::X * (width / 2.0);
+        if ghost {
+            mesh.cylinder(
+                body_m,
+                center - axle,
+                center + axle,
+                r,
+                16,
+                deck_color,
+                Material::Lit,
+            );
+            continue;
+        }
+        mesh.cylinder(
+            body_m,
+            center - axle,
+            center + axle,
+            0.55 * r,
+            14,
+            rgb(HUB_COLOR),
+            Material::Lit,
+        );
+        // Strut from the hub to the deck.
+        mesh.cuboid(
+            body_m,
+            Vec3::new(center.x, center.y, (r + deck_top - 0.05) / 2.0 + 0.01),
+            Vec3::new(0.012, 0.02, ((deck_top - 0.05 - r) / 2.0).max(0.005)),
+            rgb(HUB_COLOR),
+            Material::Lit,
+        );
+        let handedness = WHEEL_FORCE_SIGNS[i];
+        let angle0 = spin.map_or(0.0, |a| a[i]) as f32;
+        let rollers = 9;
+        let roller_radius = 0.24 * r;
+        for k in 0..rollers {
+            // β measured from the wheel's downward direction, about +x (the axle).
+            let beta = angle0 + k as f32 / rollers as f32 * std::f32::consts::TAU;
+            let radial = Vec3::new(0.0, beta.sin(), -beta.cos());
+            // Tangent of the rim at β (direction of rolling for positive spin).
+            let tangent = Vec3::new(0.0, beta.cos(), beta.sin());
+            // Contact roller (β = 0) axis ∝ (1, −b_i): perpendicular to the force direction (b_i, 1).
+            let axis = (Vec3::X - tangent * handedness).normalize()
+                * (0.5 * width * std::f32::consts::SQRT_2);
+            let c = center + radial * (r - roller_radius);
+            let color = rgb(ROLLER_COLORS[k % 2]);
+            mesh.cylinder(
+                body_m,
+                c - axis * 0.5,
+                c + axis * 0.5,
+                roller_radius,
+                8,
+                color,
+                Material::Lit,
+            );
+        }
+        // Wheel number on the deck above the wheel, reading forward (+y).
+        let label = Vec3::new(
+            *sx as f32 * (lx - 0.11),
+            *sy as f32 * (ly - 0.11),
+            deck_top + 0.002,
+        );
+        mesh.digit(body_m, i as u32 + 1, label, 0.12, srgb(245, 245, 245, 1.0));
+    }
+    if !ghost {
+        // A forward marker: a light stripe at the front edge of the deck.
+        let y = ly - 0.02;
+        let q = [
+            Vec3::new(-0.2 * lx, y - 0.03, deck_top + 0.002),
+            Vec3::new(0.2 * lx, y - 0.03, deck_top + 0.002),
+            Vec3::new(0.2 * lx, y, deck_top + 0.002),
+            Vec3::new(-0.2 * lx, y, deck_top + 0.002),
+        ];
+        mesh.quad(body_m, q, srgb(235, 200, 60, 1.0), Material::Unlit);
+    }
+}
