@@ -13,3 +13,4 @@ pub mod render;
 pub mod run;
 pub mod scenario;
 pub mod sim;
+pub mod viewer;

@@ -43,6 +43,32 @@ enum Command {
     Scenarios(ScenariosArgs),
     /// Render the 3D scene as a PNG frame sequence without a window (software adapters work).
     Render(RenderArgs),
+    /// Open the interactive viewer (the default when no subcommand is given).
+    View(ViewArgs),
+}
+
+#[derive(Args, Debug)]
+struct ViewArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// After --exit-after-frames frames, write what the window showed (scene and UI) to this PNG.
+    #[arg(long)]
+    screenshot: Option<PathBuf>,
+    /// Run this many frames, then exit 0 (with --screenshot: for tests under Xvfb); prints the median frame time.
+    #[arg(long)]
+    exit_after_frames: Option<u64>,
+    /// Graphics backend: auto (WGPU_BACKEND, else Vulkan, then GL), vulkan or gl.
+    #[arg(long, default_value = "auto")]
+    backend: String,
+    /// Window size WIDTHxHEIGHT in logical pixels.
+    #[arg(long, default_value = "1280x800")]
+    size: String,
+    /// Start paused.
+    #[arg(long)]
+    paused: bool,
+    /// Multisample anti-aliasing of the 3D scene: 1 or 4 (1 is much faster on software rasterisers).
+    #[arg(long, default_value_t = 4)]
+    msaa: u32,
 }
 
 #[derive(Args, Debug)]
@@ -161,16 +187,23 @@ impl<E: Into<anyhow::Error>> From<E> for Failure {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        None => {
-            // The viewer will live here; until then the bare command explains itself.
-            let mut help = <Cli as clap::CommandFactory>::command();
-            let _ = help.print_help();
-            Ok(())
-        }
+        None => view_command(&ViewArgs {
+            scenario: ScenarioArgs {
+                scenario: "paper-slope".to_string(),
+                overrides: Vec::new(),
+            },
+            screenshot: None,
+            exit_after_frames: None,
+            backend: "auto".to_string(),
+            size: "1280x800".to_string(),
+            paused: false,
+            msaa: 4,
+        }),
         Some(Command::Simulate(args)) => simulate(&args),
         Some(Command::Figures(args)) => figures_command(&args),
         Some(Command::Scenarios(args)) => scenarios(&args),
         Some(Command::Render(args)) => render_command(&args),
+        Some(Command::View(args)) => view_command(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -389,6 +422,52 @@ fn render_command(args: &RenderArgs) -> Result<(), Failure> {
             error: e.into(),
         }),
     }
+}
+
+fn view_command(args: &ViewArgs) -> Result<(), Failure> {
+    use mecanum_mrac::render::context::BackendChoice;
+    use mecanum_mrac::viewer::state::ViewerState;
+    use mecanum_mrac::viewer::window::{self, ViewerOptions};
+    let scenario = load(&args.scenario)?;
+    let size = parse_size(&args.size)?;
+    if size.0 == 0 || size.1 == 0 {
+        return Err(invalid(format!(
+            "--size {}: width and height must be positive",
+            args.size
+        )));
+    }
+    let backend = BackendChoice::parse(&args.backend).map_err(invalid)?;
+    if args.msaa != 1 && args.msaa != 4 {
+        return Err(invalid(format!("--msaa {}: must be 1 or 4", args.msaa)));
+    }
+    if args.exit_after_frames == Some(0) {
+        return Err(invalid(
+            "--exit-after-frames 0: must be at least 1".to_string(),
+        ));
+    }
+    if let Some(path) = &args.screenshot {
+        if args.exit_after_frames.is_none() {
+            return Err(invalid(
+                "--screenshot needs --exit-after-frames N (the frame to capture)".to_string(),
+            ));
+        }
+        atomic::check_target(path)?;
+    }
+    let state = ViewerState::new(scenario, !args.paused)?;
+    window::run(
+        state,
+        ViewerOptions {
+            screenshot: args.screenshot.clone(),
+            exit_after_frames: args.exit_after_frames,
+            backend,
+            size,
+            msaa: args.msaa,
+        },
+    )
+    .map_err(|e| Failure {
+        code: EXIT_FAILURE,
+        error: e.into(),
+    })
 }
 
 fn display(path: &Path) -> String {

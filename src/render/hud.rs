@@ -50,11 +50,14 @@ impl Hud {
             viewport.native_pixels_per_point = Some(ppp);
         }
         let info = *info;
-        let output = self.ctx.run_ui(input, |ui| hud_contents(ui, &info));
-        let primitives = self.ctx.tessellate(output.shapes, output.pixels_per_point);
-        for (id, deltas) in &output.textures_delta.set {
-            for delta in deltas {
-                self.renderer.update_texture(device, queue, *id, delta);
+        let mut output = self.ctx.run_ui(input, |ui| hud_contents(ui, &info));
+        let primitives = self
+            .ctx
+            .tessellate(std::mem::take(&mut output.shapes), output.pixels_per_point);
+        // Drain the deltas: epaint asserts (in debug builds) that every delta is applied.
+        for (id, deltas) in output.textures_delta.set.drain() {
+            for delta in &deltas {
+                self.renderer.update_texture(device, queue, id, delta);
             }
         }
         let screen = egui_wgpu::ScreenDescriptor {
@@ -85,8 +88,8 @@ impl Hud {
             let mut pass = pass.forget_lifetime();
             self.renderer.render(&mut pass, &primitives, &screen);
         }
-        for id in &output.textures_delta.free {
-            self.renderer.free_texture(id);
+        for id in output.textures_delta.free.drain() {
+            self.renderer.free_texture(&id);
         }
     }
 }

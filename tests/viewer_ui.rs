@@ -1,0 +1,120 @@
+//! The viewer's control panel driven through egui_kittest: widgets found by their labels, as a user (or a
+//! screen reader) would. The plant changes; the controller is not told.
+
+mod common;
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use mecanum_mrac::viewer::state::ViewerState;
+
+/// The slider itself (its value box carries the same label).
+fn slider<'a>(h: &'a Harness<'static, ViewerState>, label: &'a str) -> egui_kittest::Node<'a> {
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, label)
+}
+
+fn harness() -> Harness<'static, ViewerState> {
+    let state = ViewerState::new(common::scenario("paper-slope", &[]), false).expect("state");
+    Harness::builder()
+        .with_size(egui::vec2(340.0, 1100.0))
+        .build_ui_state(|ui, state: &mut ViewerState| state.controls_ui(ui), state)
+}
+
+#[test]
+fn slope_slider_changes_the_plant_and_not_the_controller() {
+    let mut h = harness();
+    h.run();
+    let controller_before = h.state().sim.controller().clone();
+    slider(&h, "slope α (°)").set_value_accesskit(15.0);
+    h.run();
+    let slope = h.state().sim.model().params().slope_rad;
+    assert!(
+        (slope - 15_f64.to_radians()).abs() < 1e-9,
+        "plant slope {slope}"
+    );
+    assert_eq!(
+        h.state().sim.controller(),
+        &controller_before,
+        "the controller is not told"
+    );
+    assert!((h.state().sim.snapshot().theta[4] - 20.0 * 15_f64.to_radians().sin()).abs() < 1e-9);
+}
+
+#[test]
+fn changing_k_changes_the_next_control_force() {
+    let mut h = harness();
+    for _ in 0..1500 {
+        h.state_mut().sim.step().expect("step");
+    }
+    h.run();
+    let before = h.state().sim.snapshot().command_n;
+    slider(&h, "K_y").set_value_accesskit(200.0);
+    h.run();
+    assert_eq!(h.state().sim.controller().gains.k.y, 200.0);
+    let after = h.state().sim.snapshot().command_n;
+    assert!((after - before).norm() > 1e-3, "{before:?} → {after:?}");
+}
+
+#[test]
+fn reset_returns_to_t0_and_theta0() {
+    let mut h = harness();
+    h.get_by_label("Step (Right)").click();
+    h.run();
+    for _ in 0..2000 {
+        h.state_mut().sim.step().expect("step");
+    }
+    assert!(h.state().sim.time_s() > 1.0);
+    h.get_by_label("Reset (R)").click();
+    h.run();
+    let s = h.state().sim.snapshot();
+    assert_eq!(s.t_s, 0.0);
+    assert_eq!(s.theta_hat, h.state().sim.controller().theta0);
+}
+
+#[test]
+fn cog_slider_cannot_lift_a_wheel_and_restore_undoes_edits() {
+    let mut h = harness();
+    slider(&h, "CoG x_g (m)").set_value_accesskit(0.39);
+    h.run();
+    let [x, y] = h.state().sim.model().params().cog_m;
+    assert!(
+        x.abs() / 0.4 + y.abs() / 0.6 < 1.0,
+        "slider bounds keep every wheel loaded: {x}, {y}"
+    );
+    assert!(
+        h.state()
+            .sim
+            .model()
+            .normal_forces_n()
+            .iter()
+            .all(|&n| n > 0.0)
+    );
+    h.get_by_label("Restore scenario values").click();
+    h.run();
+    assert_eq!(h.state().sim.model().params().cog_m, [0.1, 0.1]);
+}
+
+#[test]
+fn saved_settings_reproduce_the_edited_run() {
+    let mut h = harness();
+    slider(&h, "slope α (°)").set_value_accesskit(12.0);
+    slider(&h, "K_x").set_value_accesskit(120.0);
+    h.run();
+    let text = h.state().current_scenario_toml().expect("toml");
+    let reloaded = mecanum_mrac::scenario::Scenario::from_toml("saved", "saved.toml", &text, &[])
+        .expect("loads");
+    assert_eq!(
+        reloaded.config.plant,
+        h.state().sim.model().params().clone()
+    );
+    assert_eq!(
+        reloaded.config.controller.gains,
+        h.state().sim.controller().gains
+    );
+}
+
+#[test]
+fn control_panel_snapshot() {
+    let mut h = harness();
+    h.run();
+    h.snapshot("control_panel");
+}
