@@ -64,34 +64,51 @@ impl Hud {
             size_in_pixels: [size.0, size.1],
             pixels_per_point: output.pixels_per_point,
         };
-        let commands = self
-            .renderer
-            .update_buffers(device, queue, encoder, &primitives, &screen);
-        queue.submit(commands);
-        {
-            let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("hud"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
-            let mut pass = pass.forget_lifetime();
-            self.renderer.render(&mut pass, &primitives, &screen);
-        }
+        draw_egui(
+            &mut self.renderer,
+            device,
+            queue,
+            encoder,
+            view,
+            &primitives,
+            &screen,
+        );
         for id in output.textures_delta.free.drain() {
             self.renderer.free_texture(&id);
         }
     }
+}
+
+/// Uploads egui's buffers and draws `primitives` over what `view` already holds (load, no clear). Shared by the
+/// HUD and the viewer window.
+pub fn draw_egui(
+    renderer: &mut egui_wgpu::Renderer,
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    encoder: &mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    primitives: &[egui::ClippedPrimitive],
+    screen: &egui_wgpu::ScreenDescriptor,
+) {
+    let commands = renderer.update_buffers(device, queue, encoder, primitives, screen);
+    queue.submit(commands);
+    let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("egui"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Load,
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    renderer.render(&mut pass.forget_lifetime(), primitives, screen);
 }
 
 fn hud_contents(ui: &mut egui::Ui, info: &HudInfo) {

@@ -3,6 +3,7 @@
 use super::state::ViewerState;
 use crate::output::atomic;
 use crate::render::context::{BackendChoice, GpuContext};
+use crate::render::hud::draw_egui;
 use crate::render::offscreen::{OFFSCREEN_FORMAT, OffscreenTarget};
 use crate::render::renderer::Renderer;
 use std::path::PathBuf;
@@ -309,36 +310,6 @@ impl App {
             event_loop.exit();
         }
     }
-}
-
-fn draw_egui(
-    renderer: &mut egui_wgpu::Renderer,
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    encoder: &mut wgpu::CommandEncoder,
-    view: &wgpu::TextureView,
-    primitives: &[egui::ClippedPrimitive],
-    screen: &egui_wgpu::ScreenDescriptor,
-) {
-    let commands = renderer.update_buffers(device, queue, encoder, primitives, screen);
-    queue.submit(commands);
-    let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some("egui"),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Load,
-                store: wgpu::StoreOp::Store,
-            },
-        })],
-        depth_stencil_attachment: None,
-        timestamp_writes: None,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    });
-    renderer.render(&mut pass.forget_lifetime(), primitives, screen);
 }
 
 /// Draws the same frame (scene and UI) offscreen and writes it as a PNG.
