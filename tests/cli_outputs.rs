@@ -299,11 +299,19 @@ fn set_equals_the_same_value_in_a_file() {
 }
 
 #[test]
-fn bare_command_prints_help() {
-    let out = ok(bin().output().expect("runs"));
+fn help_lists_every_subcommand() {
+    let out = ok(bin().arg("--help").output().expect("runs"));
     let text = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        text.contains("simulate") && text.contains("figures") && text.contains("scenarios"),
-        "{text}"
-    );
+    for sub in ["simulate", "figures", "scenarios", "render", "view"] {
+        assert!(text.contains(sub), "{sub} missing from {text}");
+    }
+}
+
+#[test]
+fn bare_command_opens_the_viewer_or_says_why_not() {
+    // Without a display the bare command (the viewer) exits 1 and points to the headless `render`.
+    let out = bin().env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY").output().expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("cannot open a window") && stderr.contains("mecanum-mrac render"), "{stderr}");
 }
