@@ -310,8 +310,15 @@ fn help_lists_every_subcommand() {
 #[test]
 fn bare_command_opens_the_viewer_or_says_why_not() {
     // Without a display the bare command (the viewer) exits 1 and points to the headless `render`.
-    let out = bin().env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY").output().expect("runs");
+    let out = bin()
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .expect("runs");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("cannot open a window") && stderr.contains("mecanum-mrac render"), "{stderr}");
+    assert!(
+        stderr.contains("cannot open a window") && stderr.contains("mecanum-mrac render"),
+        "{stderr}"
+    );
 }
