@@ -156,7 +156,13 @@ impl App {
             format,
             width: size.width.max(1),
             height: size.height.max(1),
-            present_mode: wgpu::PresentMode::AutoNoVsync,
+            // Vsync for people; none for the timed `--exit-after-frames` runs, so the median is the work per
+            // frame rather than the display's refresh interval.
+            present_mode: if self.options.exit_after_frames.is_some() {
+                wgpu::PresentMode::AutoNoVsync
+            } else {
+                wgpu::PresentMode::AutoVsync
+            },
             desired_maximum_frame_latency: 2,
             alpha_mode: caps
                 .alpha_modes
@@ -269,6 +275,8 @@ impl App {
         );
         queue.submit([encoder.finish()]);
         let t_submit = started.elapsed();
+        // On Mesa's software drivers under Xvfb this is where most of the frame goes: the copy of the
+        // swapchain image to the X server (about 93 ms at 1280×800, 35 ms at 640×400, even with nothing drawn).
         queue.present(frame);
         if std::env::var_os("MECANUM_FRAME_TIMING").is_some() {
             eprintln!(
