@@ -275,8 +275,8 @@ impl App {
         );
         queue.submit([encoder.finish()]);
         let t_submit = started.elapsed();
-        // On Mesa's software drivers under Xvfb this is where most of the frame goes: the copy of the
-        // swapchain image to the X server (about 93 ms at 1280×800, 35 ms at 640×400, even with nothing drawn).
+        // On Mesa's software drivers under Xvfb most of the frame is spent here (about 93 ms at 1280×800, even
+        // with the 3D and UI passes off), although a minimal clear-and-present takes 7–9 ms: see README.
         queue.present(frame);
         if std::env::var_os("MECANUM_FRAME_TIMING").is_some() {
             eprintln!(
