@@ -231,22 +231,7 @@ fn draw<DB: DrawingBackend>(
         )?;
     }
     // (d) errors.
-    let mut curves: Vec<Curve<'_>> = Vec::new();
-    if let Some(b) = b {
-        for i in 0..3 {
-            let label = if i == 0 {
-                "adapt off".to_string()
-            } else {
-                String::new()
-            };
-            curves.push(Curve::dashed(
-                &b.t,
-                &b.error[i],
-                blend(AXIS_COLORS[i]),
-                label,
-            ));
-        }
-    }
+    let mut curves = b.map_or_else(Vec::new, |b| baseline_curves(&b.t, &b.error, &AXIS_COLORS));
     for i in 0..3 {
         let label = ["x − x_d (m)", "y − y_d (m)", "φ − φ_d (rad)"][i].to_string();
         curves.push(Curve::solid(&m.t, &m.error[i], AXIS_COLORS[i], label));
@@ -260,22 +245,9 @@ fn draw<DB: DrawingBackend>(
         SeriesLabelPosition::LowerRight,
     )?;
     // (e) applied wheel forces with limits.
-    let mut curves: Vec<Curve<'_>> = Vec::new();
-    if let Some(b) = b {
-        for i in 0..4 {
-            let label = if i == 0 {
-                "adapt off".to_string()
-            } else {
-                String::new()
-            };
-            curves.push(Curve::dashed(
-                &b.t,
-                &b.applied[i],
-                blend(WHEEL_COLORS[i]),
-                label,
-            ));
-        }
-    }
+    let mut curves = b.map_or_else(Vec::new, |b| {
+        baseline_curves(&b.t, &b.applied, &WHEEL_COLORS)
+    });
     for i in 0..4 {
         curves.push(Curve::solid(
             &m.t,
@@ -341,6 +313,27 @@ fn draw<DB: DrawingBackend>(
         SeriesLabelPosition::MiddleRight,
     )?;
     Ok(())
+}
+
+/// The adaptation-off baseline of a panel: one dashed, paler curve per series, labelled once.
+fn baseline_curves<'a>(
+    t: &'a [f64],
+    series: &'a [Vec<f64>],
+    colors: &[RGBColor],
+) -> Vec<Curve<'a>> {
+    series
+        .iter()
+        .zip(colors)
+        .enumerate()
+        .map(|(i, (v, c))| {
+            let label = if i == 0 {
+                "adapt off".to_string()
+            } else {
+                String::new()
+            };
+            Curve::dashed(t, v, blend(*c), label)
+        })
+        .collect()
 }
 
 fn blend(c: RGBColor) -> RGBColor {

@@ -117,6 +117,7 @@ impl OffscreenTarget {
         let slice = self.readback.slice(..);
         let (sender, receiver) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |result| {
+            // The receiver waits below; if it is gone there is nobody to tell.
             let _ = sender.send(result);
         });
         device
