@@ -62,8 +62,8 @@ fn grid_line(uv: vec2<f32>, spacing: f32, width_px: f32, fw: vec2<f32>) -> f32 {
     return 1.0 - clamp(line - 0.5 * width_px + 0.5, 0.0, 1.0);
 }
 
-@fragment
-fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+// Linear colour of a fragment.
+fn shade(in: VertexOut) -> vec4<f32> {
     // Derivatives first, in uniform control flow.
     let fw = fwidth(in.uv);
     var base = in.color;
@@ -93,4 +93,23 @@ fn fs_main(in: VertexOut, @builtin(front_facing) front: bool) -> @location(0) ve
     let ambient = 0.38;
     let shade = ambient + (1.0 - ambient) * diffuse * lit;
     return vec4<f32>(base.rgb * shade, base.a);
+}
+
+// For sRGB targets (the offscreen frames): the hardware encodes.
+@fragment
+fn fs_srgb_target(in: VertexOut) -> @location(0) vec4<f32> {
+    return shade(in);
+}
+
+fn gamma_from_linear(rgb: vec3<f32>) -> vec3<f32> {
+    let lower = rgb * 12.92;
+    let higher = 1.055 * pow(rgb, vec3<f32>(1.0 / 2.4)) - 0.055;
+    return select(higher, lower, rgb < vec3<f32>(0.0031308));
+}
+
+// For plain 8-bit targets (the viewer's scene texture, which egui composites as a gamma-encoded image).
+@fragment
+fn fs_gamma_target(in: VertexOut) -> @location(0) vec4<f32> {
+    let linear = shade(in);
+    return vec4<f32>(gamma_from_linear(max(linear.rgb, vec3<f32>(0.0))), linear.a);
 }

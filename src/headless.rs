@@ -211,7 +211,8 @@ impl FrameRenderer {
         let gpu = GpuContext::headless(backend)?;
         let target = OffscreenTarget::new(&gpu.device, size.0, size.1)?;
         let renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, msaa);
-        let hud = hud.then(|| crate::render::hud::Hud::new(&gpu.device, OFFSCREEN_FORMAT));
+        let hud =
+            hud.then(|| crate::render::hud::Hud::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT));
         Ok(Self {
             gpu,
             renderer,
@@ -243,8 +244,6 @@ impl FrameRenderer {
             .render(&mut encoder, self.target.view(), self.target.size(), scene);
         if let Some(hud) = self.hud.as_mut() {
             hud.render(
-                device,
-                &self.gpu.queue,
                 &mut encoder,
                 self.target.view(),
                 self.target.size(),

@@ -66,9 +66,13 @@ struct ViewArgs {
     /// Start paused.
     #[arg(long)]
     paused: bool,
-    /// Multisample anti-aliasing of the 3D scene: 1 or 4 (1 is much faster on software rasterisers).
-    #[arg(long, default_value_t = 4)]
-    msaa: u32,
+    /// Multisample anti-aliasing of the 3D scene: 1, 4, or auto (4 on a GPU, 1 on a software rasteriser such as
+    /// llvmpipe, where 4× costs about 10 ms per frame).
+    #[arg(long, default_value = "auto")]
+    msaa: String,
+    /// Simulate to this time (s) before the first frame, so the plots' 30 s window is already full.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    start_at: f64,
 }
 
 #[derive(Args, Debug)]
@@ -197,7 +201,8 @@ fn main() -> ExitCode {
             backend: "auto".to_string(),
             size: "1280x800".to_string(),
             paused: false,
-            msaa: 4,
+            msaa: "auto".to_string(),
+            start_at: 0.0,
         }),
         Some(Command::Simulate(args)) => simulate(&args),
         Some(Command::Figures(args)) => figures_command(&args),
@@ -424,6 +429,9 @@ fn render_command(args: &RenderArgs) -> Result<(), Failure> {
     }
 }
 
+/// The latest `--start-at` accepted, s (an hour of simulated time takes under a second to reach).
+const MAX_START_AT_S: f64 = 3600.0;
+
 fn view_command(args: &ViewArgs) -> Result<(), Failure> {
     use mecanum_mrac::render::context::BackendChoice;
     use mecanum_mrac::viewer::state::ViewerState;
@@ -437,8 +445,19 @@ fn view_command(args: &ViewArgs) -> Result<(), Failure> {
         )));
     }
     let backend = BackendChoice::parse(&args.backend).map_err(invalid)?;
-    if args.msaa != 1 && args.msaa != 4 {
-        return Err(invalid(format!("--msaa {}: must be 1 or 4", args.msaa)));
+    let msaa = match args.msaa.as_str() {
+        "auto" => None,
+        "1" => Some(1),
+        "4" => Some(4),
+        other => {
+            return Err(invalid(format!("--msaa {other}: must be 1, 4 or auto")));
+        }
+    };
+    if !(args.start_at.is_finite() && (0.0..=MAX_START_AT_S).contains(&args.start_at)) {
+        return Err(invalid(format!(
+            "--start-at {}: must be between 0 and {MAX_START_AT_S} s",
+            args.start_at
+        )));
     }
     if args.exit_after_frames == Some(0) {
         return Err(invalid(
@@ -453,7 +472,11 @@ fn view_command(args: &ViewArgs) -> Result<(), Failure> {
         }
         atomic::check_target(path)?;
     }
-    let state = ViewerState::new(scenario, !args.paused)?;
+    let mut state = ViewerState::new(scenario, !args.paused)?;
+    state.run_to(args.start_at).map_err(|e| Failure {
+        code: EXIT_DIVERGED,
+        error: anyhow::anyhow!("--start-at {}: {e}", args.start_at),
+    })?;
     window::run(
         state,
         ViewerOptions {
@@ -461,7 +484,7 @@ fn view_command(args: &ViewArgs) -> Result<(), Failure> {
             exit_after_frames: args.exit_after_frames,
             backend,
             size,
-            msaa: args.msaa,
+            msaa,
         },
     )
     .map_err(|e| Failure {

@@ -283,3 +283,34 @@ fn divergence_writes_what_was_computed_and_exits_non_zero() {
     assert_eq!(json["completed"], false);
     assert!(json["divergence"]["quantity"].is_string());
 }
+
+#[test]
+fn viewer_flags_are_checked_before_a_window_opens() {
+    // No display is needed: each is refused before the window is created.
+    for (args, pieces) in [
+        (&["--msaa", "2"][..], &["--msaa 2", "1, 4 or auto"][..]),
+        (
+            &["--start-at", "-1"][..],
+            &["--start-at -1", "between 0 and 3600 s"][..],
+        ),
+        (
+            &["--start-at", "inf"][..],
+            &["--start-at inf", "between 0 and 3600 s"][..],
+        ),
+        (
+            &["--start-at", "4000"][..],
+            &["--start-at 4000", "between 0 and 3600 s"][..],
+        ),
+    ] {
+        let dir = tmp();
+        let o = bin()
+            .arg("view")
+            .args(args)
+            .env_remove("DISPLAY")
+            .env_remove("WAYLAND_DISPLAY")
+            .current_dir(dir.path())
+            .output()
+            .expect("runs");
+        assert_invalid(dir.path(), &o, pieces);
+    }
+}

@@ -16,7 +16,13 @@ fn harness() -> Harness<'static, ViewerState> {
     let state = ViewerState::new(common::scenario("paper-slope", &[]), false).expect("state");
     Harness::builder()
         .with_size(egui::vec2(340.0, 1100.0))
-        .build_ui_state(|ui, state: &mut ViewerState| state.controls_ui(ui), state)
+        .build_ui_state(
+            |ui, state: &mut ViewerState| {
+                mecanum_mrac::viewer::state::apply_style(ui.ctx());
+                state.controls_ui(ui);
+            },
+            state,
+        )
 }
 
 #[test]

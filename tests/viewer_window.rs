@@ -81,3 +81,70 @@ fn no_display_is_a_clear_error_pointing_to_render() {
         "{stderr}"
     );
 }
+
+fn screenshot(dir: &std::path::Path, name: &str, scene_as_image: bool) -> image::RgbImage {
+    let shot = dir.join(name);
+    let mut command = bin();
+    command
+        .args([
+            "view",
+            "--paused",
+            "--backend",
+            "vulkan",
+            "--msaa",
+            "1",
+            "--exit-after-frames",
+            "3",
+            "--screenshot",
+        ])
+        .arg(&shot);
+    if scene_as_image {
+        command.env("MECANUM_SCENE_AS_IMAGE", "1");
+    } else {
+        command.env_remove("MECANUM_SCENE_AS_IMAGE");
+    }
+    let o = command.output().expect("runs");
+    assert!(
+        o.status.success(),
+        "{name}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    image::open(&shot).expect("screenshot").to_rgb8()
+}
+
+/// The scene reaches the window either by a texture copy (surfaces that allow it, Vulkan here) or as an egui
+/// image (GL surfaces); both must show the same frame, with the robot in the middle of the central area.
+#[test]
+fn scene_copy_and_scene_image_show_the_same_centred_frame() {
+    require_display();
+    let d = tempfile::tempdir().expect("dir");
+    let copied = screenshot(d.path(), "copy.png", false);
+    let drawn = screenshot(d.path(), "image.png", true);
+    assert_eq!(copied.dimensions(), drawn.dimensions());
+    let differing = copied
+        .pixels()
+        .zip(drawn.pixels())
+        .filter(|(a, b)| a.0.iter().zip(b.0).any(|(x, y)| x.abs_diff(y) > 2))
+        .count();
+    assert!(
+        differing < 50,
+        "{differing} pixels differ by more than 2 levels between the two composites"
+    );
+    // The deck's centroid sits in the middle third of the central area (x 348..1280, y 0..540 at 1280×800), where
+    // the camera, framed for that area, puts it (drawn full-window, it landed near y = 420).
+    let deck: Vec<(u32, u32)> = (348..1280)
+        .flat_map(|x| (0..540).map(move |y| (x, y)))
+        .filter(|&(x, y)| {
+            let [r, g, b] = copied.get_pixel(x, y).0;
+            r < 80 && g < 90 && b < 110 && b > r
+        })
+        .collect();
+    assert!(deck.len() > 2000, "deck pixels: {}", deck.len());
+    let n = deck.len() as f64;
+    let cx = deck.iter().map(|p| f64::from(p.0)).sum::<f64>() / n;
+    let cy = deck.iter().map(|p| f64::from(p.1)).sum::<f64>() / n;
+    assert!(
+        (cx - 814.0).abs() < 932.0 / 6.0 && (cy - 270.0).abs() < 540.0 / 6.0,
+        "deck centroid ({cx:.0}, {cy:.0}) should be in the middle third of the central area, around (814, 270)"
+    );
+}

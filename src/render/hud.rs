@@ -1,12 +1,13 @@
-//! The HUD: an egui overlay drawn by egui-wgpu into the same frame (no window needed): time, slope, true and
+//! The HUD: an egui overlay drawn by [`EguiPainter`] into the same frame (no window needed): time, slope, true and
 //! estimated CoG, tracking errors, the arrow colour legend and the force scale.
 
+use super::egui_painter::{EguiPainter, ScreenSize};
 use super::scene::{HudInfo, utilisation_color};
 
 /// egui context and renderer for the overlay.
 pub struct Hud {
     ctx: egui::Context,
-    renderer: egui_wgpu::Renderer,
+    painter: EguiPainter,
 }
 
 fn color32(linear: [f32; 4]) -> egui::Color32 {
@@ -15,12 +16,11 @@ fn color32(linear: [f32; 4]) -> egui::Color32 {
 
 impl Hud {
     /// A HUD drawing into targets of `format` (single-sampled).
-    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, format: wgpu::TextureFormat) -> Self {
         let ctx = egui::Context::default();
         ctx.set_visuals(egui::Visuals::light());
-        let renderer =
-            egui_wgpu::Renderer::new(device, format, egui_wgpu::RendererOptions::default());
-        Self { ctx, renderer }
+        let painter = EguiPainter::new(device, queue, format);
+        Self { ctx, painter }
     }
 
     /// Pixels per point for a frame `height` px tall: 1 at 720 p, never below 1 so text stays crisp.
@@ -31,8 +31,6 @@ impl Hud {
     /// Draws the overlay on top of what `view` already holds.
     pub fn render(
         &mut self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
         encoder: &mut wgpu::CommandEncoder,
         view: &wgpu::TextureView,
         size: (u32, u32),
@@ -54,61 +52,17 @@ impl Hud {
         let primitives = self
             .ctx
             .tessellate(std::mem::take(&mut output.shapes), output.pixels_per_point);
-        // Drain the deltas: epaint asserts (in debug builds) that every delta is applied.
-        for (id, deltas) in output.textures_delta.set.drain() {
-            for delta in &deltas {
-                self.renderer.update_texture(device, queue, id, delta);
-            }
-        }
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [size.0, size.1],
+        self.painter.update_textures(&output.textures_delta);
+        let screen = ScreenSize {
+            size_px: [size.0, size.1],
             pixels_per_point: output.pixels_per_point,
         };
-        draw_egui(
-            &mut self.renderer,
-            device,
-            queue,
-            encoder,
-            view,
-            &primitives,
-            &screen,
-        );
-        for id in output.textures_delta.free.drain() {
-            self.renderer.free_texture(&id);
-        }
+        self.painter
+            .paint(encoder, view, wgpu::LoadOp::Load, &primitives, screen);
+        self.painter.free_textures(&output.textures_delta);
+        // epaint asserts (in debug builds) that every delta was taken.
+        output.textures_delta.clear();
     }
-}
-
-/// Uploads egui's buffers and draws `primitives` over what `view` already holds (load, no clear). Shared by the
-/// HUD and the viewer window.
-pub fn draw_egui(
-    renderer: &mut egui_wgpu::Renderer,
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    encoder: &mut wgpu::CommandEncoder,
-    view: &wgpu::TextureView,
-    primitives: &[egui::ClippedPrimitive],
-    screen: &egui_wgpu::ScreenDescriptor,
-) {
-    let commands = renderer.update_buffers(device, queue, encoder, primitives, screen);
-    queue.submit(commands);
-    let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some("egui"),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: wgpu::LoadOp::Load,
-                store: wgpu::StoreOp::Store,
-            },
-        })],
-        depth_stencil_attachment: None,
-        timestamp_writes: None,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    });
-    renderer.render(&mut pass.forget_lifetime(), primitives, screen);
 }
 
 fn hud_contents(ui: &mut egui::Ui, info: &HudInfo) {

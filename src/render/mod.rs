@@ -3,6 +3,7 @@
 
 pub mod camera;
 pub mod context;
+pub mod egui_painter;
 pub mod hud;
 pub mod mesh;
 pub mod offscreen;

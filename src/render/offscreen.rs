@@ -30,6 +30,7 @@ pub struct OffscreenTarget {
     readback: wgpu::Buffer,
     size: (u32, u32),
     padded_row_bytes: u32,
+    bgra: bool,
 }
 
 impl OffscreenTarget {
@@ -38,6 +39,20 @@ impl OffscreenTarget {
     /// # Errors
     /// [`OffscreenError::Size`] for a zero size or one beyond the device's limit.
     pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Result<Self, OffscreenError> {
+        Self::with_format(device, width, height, OFFSCREEN_FORMAT)
+    }
+
+    /// Creates a `width`×`height` target of `format`, one of the 8-bit RGBA or BGRA formats (the viewer uses
+    /// its window surface's format, so a screenshot holds exactly the window's pixels).
+    ///
+    /// # Errors
+    /// [`OffscreenError::Size`] for a zero size or one beyond the device's limit.
+    pub fn with_format(
+        device: &wgpu::Device,
+        width: u32,
+        height: u32,
+        format: wgpu::TextureFormat,
+    ) -> Result<Self, OffscreenError> {
         let max = device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > max || height > max {
             return Err(OffscreenError::Size { width, height, max });
@@ -52,8 +67,10 @@ impl OffscreenTarget {
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: OFFSCREEN_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            format,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::COPY_DST,
             view_formats: &[],
         });
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
@@ -71,7 +88,16 @@ impl OffscreenTarget {
             readback,
             size: (width, height),
             padded_row_bytes,
+            bgra: matches!(
+                format,
+                wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+            ),
         })
+    }
+
+    /// The texture (to copy into).
+    pub fn texture(&self) -> &wgpu::Texture {
+        &self.texture
     }
 
     /// The view to render into.
@@ -135,7 +161,11 @@ impl OffscreenTarget {
                 .map_err(|e| OffscreenError::Map(e.to_string()))?;
             for row in data.chunks_exact(self.padded_row_bytes as usize).take(h) {
                 for px in row[..w * 4].chunks_exact(4) {
-                    rgb.extend_from_slice(&px[..3]);
+                    if self.bgra {
+                        rgb.extend_from_slice(&[px[2], px[1], px[0]]);
+                    } else {
+                        rgb.extend_from_slice(&px[..3]);
+                    }
                 }
             }
         }

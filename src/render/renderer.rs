@@ -206,7 +206,11 @@ impl Renderer {
                     },
                     fragment: Some(wgpu::FragmentState {
                         module: &scene_shader,
-                        entry_point: Some("fs_main"),
+                        entry_point: Some(if color_format.is_srgb() {
+                            "fs_srgb_target"
+                        } else {
+                            "fs_gamma_target"
+                        }),
                         compilation_options: Default::default(),
                         targets: &[Some(wgpu::ColorTargetState {
                             format: color_format,
@@ -397,6 +401,17 @@ impl Renderer {
             return;
         };
         let [r, g, b, a] = scene.clear_color;
+        // Plain 8-bit targets hold gamma-encoded colour (the shader's `fs_gamma_target` encodes too).
+        let encode = |c: f64| {
+            if self.color_format.is_srgb() {
+                c
+            } else if c <= 0.0031308 {
+                c * 12.92
+            } else {
+                1.055 * c.powf(1.0 / 2.4) - 0.055
+            }
+        };
+        let (r, g, b) = (encode(r), encode(g), encode(b));
         let (color_view, resolve) = match &targets.msaa_view {
             Some(msaa) => (msaa, Some(view)),
             None => (view, None),

@@ -96,3 +96,128 @@ impl PlotBuffers {
         (self.window_s / self.period_s).ceil() as usize + 2
     }
 }
+
+/// Thins a time series for drawing: per bucket of `bucket_s` seconds only its lowest and highest points are kept
+/// (in time order), and runs of equal values shrink to their two ends, so a line looks the same at the plot's
+/// resolution but costs a fraction of the triangles. A constant series becomes two points.
+///
+/// `bucket_s` is typically the time one pixel of the plot spans; `bucket_s <= 0` or non-finite keeps every
+/// point (runs of equal values still shrink).
+pub fn decimate(points: &[[f64; 2]], bucket_s: f64) -> Vec<[f64; 2]> {
+    let mut kept: Vec<[f64; 2]> = Vec::with_capacity(points.len().min(1024));
+    let Some(first) = points.first() else {
+        return kept;
+    };
+    let bucketed = bucket_s > 0.0 && bucket_s.is_finite();
+    let bucket_of = |t: f64| {
+        if bucketed {
+            ((t - first[0]) / bucket_s).floor()
+        } else {
+            t
+        }
+    };
+    let mut i = 0;
+    while i < points.len() {
+        let bucket = bucket_of(points[i][0]);
+        let mut j = i;
+        let (mut lo, mut hi) = (i, i);
+        while j < points.len() && bucket_of(points[j][0]) == bucket {
+            if points[j][1] < points[lo][1] {
+                lo = j;
+            }
+            if points[j][1] > points[hi][1] {
+                hi = j;
+            }
+            j += 1;
+        }
+        // First and last of each bucket keep the joins between buckets exact; extremes keep the peaks.
+        let mut picks = [i, lo, hi, j - 1];
+        picks.sort_unstable();
+        let mut previous = None;
+        for k in picks {
+            if previous != Some(k) {
+                push_shrinking_runs(&mut kept, points[k]);
+                previous = Some(k);
+            }
+        }
+        i = j;
+    }
+    kept
+}
+
+/// Appends `p`, dropping the middle of a run of three equal values.
+fn push_shrinking_runs(kept: &mut Vec<[f64; 2]>, p: [f64; 2]) {
+    if let [.., a, b] = kept.as_slice()
+        && a[1] == p[1]
+        && b[1] == p[1]
+    {
+        kept.pop();
+    }
+    kept.push(p);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::decimate;
+
+    fn series(n: usize, f: impl Fn(f64) -> f64) -> Vec<[f64; 2]> {
+        (0..n).map(|k| k as f64 * 0.05).map(|t| [t, f(t)]).collect()
+    }
+
+    #[test]
+    fn a_constant_series_becomes_its_two_ends() {
+        let points = series(600, |_| 45.25);
+        assert_eq!(decimate(&points, 0.2), vec![[0.0, 45.25], points[599]]);
+        assert_eq!(decimate(&points, 0.0), vec![[0.0, 45.25], points[599]]);
+    }
+
+    #[test]
+    fn a_step_keeps_both_levels_and_the_edge() {
+        let points = series(600, |t| if t < 10.0 { 1.0 } else { 2.0 });
+        let kept = decimate(&points, 0.0);
+        assert_eq!(kept.len(), 4, "{kept:?}");
+        assert_eq!(kept[1][1], 1.0);
+        assert_eq!(kept[2][1], 2.0);
+        assert!((kept[2][0] - 10.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn thinning_keeps_every_peak_and_the_ends_in_time_order() {
+        let points = series(600, |t| {
+            (7.0 * t).sin() + if (t - 13.0).abs() < 0.01 { 5.0 } else { 0.0 }
+        });
+        let bucket_s = 30.0 / 140.0;
+        let kept = decimate(&points, bucket_s);
+        assert!(kept.len() <= 4 * 141, "{}", kept.len());
+        // A slow signal is monotone in most buckets, which keep only their two ends (a bucket holding a turning
+        // point keeps three).
+        let slow = series(600, |t| (0.3 * t).sin());
+        let thinned = decimate(&slow, bucket_s);
+        assert!(thinned.len() <= 2 * 141 + 3, "{}", thinned.len());
+        assert_eq!(kept.first(), points.first());
+        assert_eq!(kept.last(), points.last());
+        assert!(kept.windows(2).all(|w| w[0][0] < w[1][0]));
+        let max = |v: &[[f64; 2]]| v.iter().map(|p| p[1]).fold(f64::MIN, f64::max);
+        let min = |v: &[[f64; 2]]| v.iter().map(|p| p[1]).fold(f64::MAX, f64::min);
+        assert_eq!(max(&kept), max(&points), "the spike at t = 13 s survives");
+        assert_eq!(min(&kept), min(&points));
+        // Every bucket's extremes survive.
+        for bucket in points.chunk_by(|a, b| (a[0] / bucket_s).floor() == (b[0] / bucket_s).floor())
+        {
+            assert!(
+                kept.contains(
+                    &bucket
+                        .iter()
+                        .copied()
+                        .fold(bucket[0], |m, p| if p[1] > m[1] { p } else { m })
+                )
+            );
+        }
+    }
+
+    #[test]
+    fn empty_and_single_points_pass_through() {
+        assert!(decimate(&[], 0.1).is_empty());
+        assert_eq!(decimate(&[[1.0, 2.0]], 0.1), vec![[1.0, 2.0]]);
+    }
+}

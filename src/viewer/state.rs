@@ -148,8 +148,35 @@ pub struct ViewerState {
     pub save_path: String,
     /// The last message for the user (a refused value, a saved file).
     pub status: String,
+    /// Where the 3D scene is drawn, egui points (the central area left by the panels); set by [`Self::ui`].
+    pub scene_rect: Option<egui::Rect>,
     last_camera_t: Option<f64>,
 }
+
+/// The viewer's look: egui's light theme with square corners. A rounded widget costs egui about a hundred
+/// triangles (each corner is a curve, feathered for anti-aliasing), a square one about twenty; on the software
+/// rasterisers this viewer runs on in CI, triangles are what a frame pays for.
+pub fn apply_style(ctx: &egui::Context) {
+    ctx.set_visuals(egui::Visuals::light());
+    ctx.all_styles_mut(|style| {
+        let visuals = &mut style.visuals;
+        let square = egui::CornerRadius::ZERO;
+        for widget in [
+            &mut visuals.widgets.noninteractive,
+            &mut visuals.widgets.inactive,
+            &mut visuals.widgets.hovered,
+            &mut visuals.widgets.active,
+            &mut visuals.widgets.open,
+        ] {
+            widget.corner_radius = square;
+        }
+        visuals.window_corner_radius = square;
+        visuals.menu_corner_radius = square;
+    });
+}
+
+/// The egui texture the window renders the 3D scene into; [`ViewerState::ui`] draws it in the central area.
+pub const SCENE_TEXTURE: egui::TextureId = egui::TextureId::User(0);
 
 /// One slider's description: label, symbol, meaning, unit.
 fn tip(symbol: &str, meaning: &str, unit: &str) -> String {
@@ -185,6 +212,7 @@ impl ViewerState {
             screenshot_requested: false,
             open_path: String::new(),
             status: String::new(),
+            scene_rect: None,
             last_camera_t: None,
         };
         state.record();
@@ -244,6 +272,21 @@ impl ViewerState {
                 false
             }
         }
+    }
+
+    /// Simulates (recording trail and plots) until the simulated time reaches `t_s`, e.g. to open the viewer with
+    /// its plot window already full.
+    ///
+    /// # Errors
+    /// The divergence message if the simulation diverges on the way.
+    pub fn run_to(&mut self, t_s: f64) -> Result<(), String> {
+        let dt = self.sim.dt_s();
+        while self.sim.time_s() + 0.5 * dt < t_s {
+            if !self.step_checked() {
+                return Err(self.status.clone());
+            }
+        }
+        Ok(())
     }
 
     /// One step of dt (the `→` key).
@@ -459,6 +502,13 @@ impl ViewerState {
 
     fn camera_input(&mut self, ui: &mut egui::Ui) {
         let response = ui.allocate_response(ui.available_size(), egui::Sense::click_and_drag());
+        self.scene_rect = Some(response.rect);
+        ui.painter().image(
+            SCENE_TEXTURE,
+            response.rect,
+            egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+            egui::Color32::WHITE,
+        );
         let shift = ui.input(|i| i.modifiers.shift);
         let delta = response.drag_delta();
         if response.dragged_by(egui::PointerButton::Secondary)

@@ -1,10 +1,11 @@
-//! The window: winit event loop, wgpu surface, the scene renderer and egui-wgpu on top, screenshots.
+//! The window: winit event loop, wgpu surface, the 3D scene rendered into a texture that egui shows in the
+//! central area, everything painted by [`EguiPainter`], screenshots.
 
-use super::state::ViewerState;
+use super::state::{SCENE_TEXTURE, ViewerState};
 use crate::output::atomic;
 use crate::render::context::{BackendChoice, GpuContext};
-use crate::render::hud::draw_egui;
-use crate::render::offscreen::{OFFSCREEN_FORMAT, OffscreenTarget};
+use crate::render::egui_painter::{EguiPainter, ScreenSize};
+use crate::render::offscreen::OffscreenTarget;
 use crate::render::renderer::Renderer;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -25,8 +26,8 @@ pub struct ViewerOptions {
     pub backend: BackendChoice,
     /// Window size in logical pixels.
     pub size: (u32, u32),
-    /// MSAA samples for the 3D scene (1 or 4).
-    pub msaa: u32,
+    /// MSAA samples for the 3D scene (1 or 4); `None` picks 4 on a GPU and 1 on a software rasteriser.
+    pub msaa: Option<u32>,
 }
 
 /// Why the viewer could not run.
@@ -48,14 +49,120 @@ pub enum ViewerError {
     Screenshot(String),
 }
 
+/// How the 3D scene texture reaches the window.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum SceneComposite {
+    /// Copied into the surface before egui paints over it (the surface allows copies: Vulkan here). The scene
+    /// texture has the surface's format. Cheapest: no fragment work.
+    Copy,
+    /// Drawn by egui as an image (GL surfaces take no copies). The scene texture is Rgba8Unorm, gamma-encoded.
+    Image,
+}
+
 struct Gpu {
     ctx: GpuContext,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
     scene: Renderer,
-    egui_renderer: egui_wgpu::Renderer,
-    shot_scene: Renderer,
-    shot_egui: egui_wgpu::Renderer,
+    composite: SceneComposite,
+    /// The 3D scene's texture, sized to the central area in physical pixels.
+    scene_target: Option<(wgpu::Texture, wgpu::TextureView)>,
+    painter: EguiPainter,
+}
+
+impl Gpu {
+    fn scene_format(&self) -> wgpu::TextureFormat {
+        self.scene.color_format()
+    }
+
+    /// The scene texture for `size_px`, re-created (and, when egui draws it, re-registered) when the size changes.
+    fn scene_target(&mut self, size_px: (u32, u32)) -> (wgpu::Texture, wgpu::TextureView) {
+        if let Some((texture, view)) = &self.scene_target
+            && (texture.width(), texture.height()) == size_px
+        {
+            return (texture.clone(), view.clone());
+        }
+        let device = &self.ctx.device;
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("viewer scene"),
+            size: wgpu::Extent3d {
+                width: size_px.0,
+                height: size_px.1,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: self.scene_format(),
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::TEXTURE_BINDING
+                | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        if self.composite == SceneComposite::Image {
+            self.painter.set_native_texture(SCENE_TEXTURE, &view);
+        }
+        self.scene_target = Some((texture.clone(), view.clone()));
+        (texture, view)
+    }
+
+    /// Records the frame into `target` (the surface texture or a screenshot's): clear, the scene copied in at
+    /// `scene_origin_px` (in [`SceneComposite::Copy`] mode), then egui.
+    fn record_frame(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        target: &wgpu::Texture,
+        clear: wgpu::Color,
+        scene: Option<(&wgpu::Texture, [u32; 2])>,
+        primitives: &[egui::ClippedPrimitive],
+        screen: ScreenSize,
+    ) {
+        let view = target.create_view(&wgpu::TextureViewDescriptor::default());
+        let mut load = wgpu::LoadOp::Clear(clear);
+        if self.composite == SceneComposite::Copy
+            && let Some((scene_texture, [x, y])) = scene
+        {
+            drop(encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("clear"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load,
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            }));
+            let width = scene_texture.width().min(target.width().saturating_sub(x));
+            let height = scene_texture
+                .height()
+                .min(target.height().saturating_sub(y));
+            if width > 0 && height > 0 {
+                encoder.copy_texture_to_texture(
+                    scene_texture.as_image_copy(),
+                    wgpu::TexelCopyTextureInfo {
+                        texture: target,
+                        mip_level: 0,
+                        origin: wgpu::Origin3d { x, y, z: 0 },
+                        aspect: wgpu::TextureAspect::All,
+                    },
+                    wgpu::Extent3d {
+                        width,
+                        height,
+                        depth_or_array_layers: 1,
+                    },
+                );
+            }
+            load = wgpu::LoadOp::Load;
+        }
+        self.painter.paint(encoder, &view, load, primitives, screen);
+    }
 }
 
 struct Running {
@@ -84,7 +191,7 @@ pub fn run(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError
     let event_loop = EventLoop::new().map_err(|e| ViewerError::NoDisplay(e.to_string()))?;
     let display = event_loop.owned_display_handle();
     let egui_ctx = egui::Context::default();
-    egui_ctx.set_visuals(egui::Visuals::light());
+    super::state::apply_style(&egui_ctx);
     let mut app = App {
         state,
         options,
@@ -106,11 +213,13 @@ pub fn run(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError
         let mut sorted = app.frame_times.clone();
         sorted.sort();
         let median = sorted[sorted.len() / 2];
+        let p90 = sorted[(sorted.len() * 9 / 10).min(sorted.len() - 1)];
         println!(
-            "{} frames, median frame time {:.2} ms (scene, UI and plots, measured from the start of each redraw to \
-             after present)",
+            "{} frames, median frame time {:.2} ms, 90th percentile {:.2} ms (scene, UI and plots, measured from \
+             the start of each redraw to after present)",
             app.frames,
-            median.as_secs_f64() * 1e3
+            median.as_secs_f64() * 1e3,
+            p90.as_secs_f64() * 1e3
         );
     }
     Ok(())
@@ -139,11 +248,13 @@ impl App {
             .map_err(|e| ViewerError::NoPresent(e.to_string()))?;
         let size = window.inner_size();
         let caps = surface.get_capabilities(&ctx.adapter);
+        // A plain 8-bit format where offered: egui blends in gamma space, as its colours are designed for, and
+        // the scene texture arrives already encoded.
         let format = caps
             .formats
             .iter()
             .copied()
-            .find(wgpu::TextureFormat::is_srgb)
+            .find(|f| !f.is_srgb())
             .or_else(|| caps.formats.first().copied())
             .ok_or_else(|| {
                 ViewerError::NoPresent(format!(
@@ -151,8 +262,21 @@ impl App {
                     ctx.adapter_description()
                 ))
             })?;
+        // Scene and surface must share a format for the copy; only 8-bit formats' copies are certain.
+        let composite = if caps.usages.contains(wgpu::TextureUsages::COPY_DST)
+            && !format.is_srgb()
+            && std::env::var_os("MECANUM_SCENE_AS_IMAGE").is_none()
+        {
+            SceneComposite::Copy
+        } else {
+            SceneComposite::Image
+        };
         let config = wgpu::SurfaceConfiguration {
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            usage: if composite == SceneComposite::Copy {
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
+            } else {
+                wgpu::TextureUsages::RENDER_ATTACHMENT
+            },
             format,
             width: size.width.max(1),
             height: size.height.max(1),
@@ -173,16 +297,20 @@ impl App {
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
         surface.configure(&ctx.device, &config);
-        let scene = Renderer::new(&ctx.device, &ctx.queue, format, self.options.msaa);
-        let egui_renderer =
-            egui_wgpu::Renderer::new(&ctx.device, format, egui_wgpu::RendererOptions::default());
-        let shot_scene =
-            Renderer::new(&ctx.device, &ctx.queue, OFFSCREEN_FORMAT, self.options.msaa);
-        let shot_egui = egui_wgpu::Renderer::new(
-            &ctx.device,
-            OFFSCREEN_FORMAT,
-            egui_wgpu::RendererOptions::default(),
+        let msaa = self.options.msaa.unwrap_or(
+            if ctx.adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+                1
+            } else {
+                4
+            },
         );
+        let scene_format = match composite {
+            SceneComposite::Copy => format,
+            // Plain 8-bit and gamma-encoded by the scene shader, as egui expects of an image.
+            SceneComposite::Image => wgpu::TextureFormat::Rgba8Unorm,
+        };
+        let scene = Renderer::new(&ctx.device, &ctx.queue, scene_format, msaa);
+        let painter = EguiPainter::new(&ctx.device, &ctx.queue, format);
         let egui_state = egui_winit::State::new(
             self.egui_ctx.clone(),
             egui::ViewportId::ROOT,
@@ -198,9 +326,9 @@ impl App {
                 surface,
                 config,
                 scene,
-                egui_renderer,
-                shot_scene,
-                shot_egui,
+                composite,
+                scene_target: None,
+                painter,
             },
             egui_state,
         })
@@ -232,61 +360,90 @@ impl App {
         let t_tess = started.elapsed();
         let scene = self.state.frame_scene();
         let t_scene = started.elapsed();
-        let device = &gpu.ctx.device;
-        let queue = &gpu.ctx.queue;
-        // Drain the deltas: epaint asserts (in debug builds) that every delta is applied.
-        let set: Vec<_> = output.textures_delta.set.drain().collect();
-        let free: Vec<_> = output.textures_delta.free.drain().collect();
-        for (id, deltas) in &set {
-            for delta in deltas {
-                gpu.egui_renderer.update_texture(device, queue, *id, delta);
-                gpu.shot_egui.update_texture(device, queue, *id, delta);
-            }
-        }
-        let size = (gpu.config.width, gpu.config.height);
-        let screen = egui_wgpu::ScreenDescriptor {
-            size_in_pixels: [size.0, size.1],
+        let screen = ScreenSize {
+            size_px: [gpu.config.width, gpu.config.height],
             pixels_per_point: output.pixels_per_point,
         };
+        // The central area in physical pixels: origin and size.
+        let scene_px = self.state.scene_rect.map(|rect| {
+            let ppp = output.pixels_per_point;
+            let x = ((rect.min.x * ppp).round().max(0.0) as u32).min(gpu.config.width - 1);
+            let y = ((rect.min.y * ppp).round().max(0.0) as u32).min(gpu.config.height - 1);
+            let w = ((rect.width() * ppp).round() as u32).clamp(1, gpu.config.width - x);
+            let h = ((rect.height() * ppp).round() as u32).clamp(1, gpu.config.height - y);
+            ([x, y], (w, h))
+        });
         let frame = match gpu.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t)
             | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
-            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => return,
+            wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
+                output.textures_delta.clear();
+                return;
+            }
             _ => {
-                gpu.surface.configure(device, &gpu.config);
+                gpu.surface.configure(&gpu.ctx.device, &gpu.config);
+                output.textures_delta.clear();
                 return;
             }
         };
-        let view = frame
-            .texture
-            .create_view(&wgpu::TextureViewDescriptor::default());
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("viewer"),
+        let mut encoder = gpu
+            .ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("viewer"),
+            });
+        let scene_texture = scene_px.map(|(origin, size)| {
+            let (texture, view) = gpu.scene_target(size);
+            gpu.scene.render(&mut encoder, &view, size, &scene);
+            (texture, origin)
         });
-        gpu.scene.render(&mut encoder, &view, size, &scene);
-        draw_egui(
-            &mut gpu.egui_renderer,
-            device,
-            queue,
-            &mut encoder,
-            &view,
-            &primitives,
-            &screen,
-        );
-        queue.submit([encoder.finish()]);
-        let t_submit = started.elapsed();
-        // On Mesa's software drivers under Xvfb most of the frame is spent here (about 93 ms at 1280×800, even
-        // with the 3D and UI passes off), although a minimal clear-and-present takes 7–9 ms: see README.
-        queue.present(frame);
-        if std::env::var_os("MECANUM_FRAME_TIMING").is_some() {
-            eprintln!(
-                "ui {t_ui:?} tess {t_tess:?} scene {t_scene:?} submit {t_submit:?} present {:?}",
-                started.elapsed()
-            );
+        // MECANUM_FRAME_TIMING: finish the scene on the GPU before painting the UI, to time each separately.
+        let timing = std::env::var_os("MECANUM_FRAME_TIMING").is_some();
+        let mut t_gpu_scene = Duration::ZERO;
+        if timing {
+            let device = &gpu.ctx.device;
+            gpu.ctx.queue.submit([std::mem::replace(
+                &mut encoder,
+                device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                    label: Some("viewer ui"),
+                }),
+            )
+            .finish()]);
+            // A diagnostic wait; an error here would show again at present.
+            let _ = device.poll(wgpu::PollType::wait_indefinitely());
+            t_gpu_scene = started.elapsed();
         }
-        for id in &free {
-            gpu.egui_renderer.free_texture(id);
-            gpu.shot_egui.free_texture(id);
+        gpu.painter.update_textures(&output.textures_delta);
+        let clear = clear_color(&self.egui_ctx, gpu.config.format);
+        let scene_ref = scene_texture.as_ref().map(|(t, o)| (t, *o));
+        gpu.record_frame(
+            &mut encoder,
+            &frame.texture,
+            clear,
+            scene_ref,
+            &primitives,
+            screen,
+        );
+        let (device, queue) = (&gpu.ctx.device, &gpu.ctx.queue);
+        queue.submit([encoder.finish()]);
+        if timing {
+            let _ = device.poll(wgpu::PollType::wait_indefinitely());
+        }
+        let t_submit = started.elapsed();
+        queue.present(frame);
+        if timing {
+            let ms = |d: Duration| d.as_secs_f64() * 1e3;
+            eprintln!(
+                "frame timing (ms): ui {:.2} tessellate {:.2} scene build {:.2} | GPU scene {:.2} GPU ui {:.2} | \
+                 present {:.2} | total {:.2}",
+                ms(t_ui),
+                ms(t_tess - t_ui),
+                ms(t_scene - t_tess),
+                ms(t_gpu_scene.saturating_sub(t_scene)),
+                ms(t_submit - t_gpu_scene.max(t_scene)),
+                ms(started.elapsed() - t_submit),
+                ms(started.elapsed()),
+            );
         }
         self.frames += 1;
         self.frame_times.push(started.elapsed());
@@ -308,49 +465,67 @@ impl App {
             None
         };
         if let Some(path) = shot_path {
-            match screenshot(gpu, &scene, &primitives, &screen, &path) {
+            match screenshot(gpu, clear, scene_ref, &primitives, screen, &path) {
                 Ok(()) => self.state.status = format!("saved {}", path.display()),
                 Err(e) if last => self.error = Some(e),
                 Err(e) => self.state.status = e.to_string(),
             }
         }
+        gpu.painter.free_textures(&output.textures_delta);
+        output.textures_delta.clear();
         if last {
             event_loop.exit();
         }
     }
 }
 
-/// Draws the same frame (scene and UI) offscreen and writes it as a PNG.
+/// The colour the window is cleared to: egui's panel fill, in the target's encoding.
+fn clear_color(ctx: &egui::Context, format: wgpu::TextureFormat) -> wgpu::Color {
+    let fill = ctx.global_style().visuals.panel_fill;
+    let [r, g, b, a] = if format.is_srgb() {
+        egui::Rgba::from(fill).to_array()
+    } else {
+        fill.to_normalized_gamma_f32()
+    };
+    wgpu::Color {
+        r: f64::from(r),
+        g: f64::from(g),
+        b: f64::from(b),
+        a: f64::from(a),
+    }
+}
+
+/// Records the same frame again (the scene texture as rendered, egui's output) into an offscreen target of the
+/// surface's format and writes it as a PNG: the pixels the window showed.
 fn screenshot(
     gpu: &mut Gpu,
-    scene: &crate::render::scene::FrameScene,
+    clear: wgpu::Color,
+    scene: Option<(&wgpu::Texture, [u32; 2])>,
     primitives: &[egui::ClippedPrimitive],
-    screen: &egui_wgpu::ScreenDescriptor,
+    screen: ScreenSize,
     path: &std::path::Path,
 ) -> Result<(), ViewerError> {
-    let device = &gpu.ctx.device;
-    let queue = &gpu.ctx.queue;
-    let (w, h) = (gpu.config.width, gpu.config.height);
-    let target =
-        OffscreenTarget::new(device, w, h).map_err(|e| ViewerError::Screenshot(e.to_string()))?;
-    let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-        label: Some("screenshot"),
-    });
-    gpu.shot_scene
-        .render(&mut encoder, target.view(), (w, h), scene);
-    draw_egui(
-        &mut gpu.shot_egui,
-        device,
-        queue,
+    let [w, h] = screen.size_px;
+    let target = OffscreenTarget::with_format(&gpu.ctx.device, w, h, gpu.config.format)
+        .map_err(|e| ViewerError::Screenshot(e.to_string()))?;
+    let mut encoder = gpu
+        .ctx
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("screenshot"),
+        });
+    gpu.record_frame(
         &mut encoder,
-        target.view(),
+        target.texture(),
+        clear,
+        scene,
         primitives,
         screen,
     );
     target.record_copy(&mut encoder);
-    queue.submit([encoder.finish()]);
+    gpu.ctx.queue.submit([encoder.finish()]);
     let rgb = target
-        .read_rgb(device)
+        .read_rgb(&gpu.ctx.device)
         .map_err(|e| ViewerError::Screenshot(e.to_string()))?;
     let mut png = Vec::new();
     let encoder = image::codecs::png::PngEncoder::new(&mut png);
