@@ -272,84 +272,82 @@ impl EguiPainter {
 
     fn apply(&mut self, id: TextureId, image_delta: &egui::epaint::ImageDelta) {
         let id = &id;
-        {
-            let ImageData::Color(image) = &image_delta.image;
-            let [width, height] = image.size.map(|s| s as u32);
-            if width == 0 || height == 0 {
-                return;
+        let ImageData::Color(image) = &image_delta.image;
+        let [width, height] = image.size.map(|s| s as u32);
+        if width == 0 || height == 0 {
+            return;
+        }
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let patch_origin = image_delta.pos.and_then(|[x, y]| {
+            self.textures
+                .get(id)
+                .and_then(|t| t.texture.as_ref())
+                .map(|_| wgpu::Origin3d {
+                    x: x as u32,
+                    y: y as u32,
+                    z: 0,
+                })
+        });
+        let view = match (patch_origin, self.textures.get(id)) {
+            (None, _) => None,
+            (Some(_), Some(existing)) if existing.options != image_delta.options => existing
+                .texture
+                .as_ref()
+                .map(|t| t.create_view(&wgpu::TextureViewDescriptor::default())),
+            (Some(_), _) => None,
+        };
+        if let Some(view) = view {
+            // A patch with new sampling options: same texture, new sampler.
+            let bind_group = self.bind_group(&view, image_delta.options);
+            if let Some(existing) = self.textures.get_mut(id) {
+                existing.bind_group = bind_group;
+                existing.options = image_delta.options;
             }
-            let size = wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            };
-            let patch_origin = image_delta.pos.and_then(|[x, y]| {
-                self.textures
-                    .get(id)
-                    .and_then(|t| t.texture.as_ref())
-                    .map(|_| wgpu::Origin3d {
-                        x: x as u32,
-                        y: y as u32,
-                        z: 0,
-                    })
-            });
-            let view = match (patch_origin, self.textures.get(id)) {
-                (None, _) => None,
-                (Some(_), Some(existing)) if existing.options != image_delta.options => existing
-                    .texture
-                    .as_ref()
-                    .map(|t| t.create_view(&wgpu::TextureViewDescriptor::default())),
-                (Some(_), _) => None,
-            };
-            if let Some(view) = view {
-                // A patch with new sampling options: same texture, new sampler.
-                let bind_group = self.bind_group(&view, image_delta.options);
-                if let Some(existing) = self.textures.get_mut(id) {
-                    existing.bind_group = bind_group;
-                    existing.options = image_delta.options;
-                }
-            }
-            if patch_origin.is_none() {
-                let texture = self.device.create_texture(&wgpu::TextureDescriptor {
-                    label: Some("egui texture"),
-                    size,
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: wgpu::TextureFormat::Rgba8Unorm,
-                    usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-                    view_formats: &[],
-                });
-                let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-                let bind_group = self.bind_group(&view, image_delta.options);
-                self.textures.insert(
-                    *id,
-                    PainterTexture {
-                        texture: Some(texture),
-                        bind_group,
-                        options: image_delta.options,
-                    },
-                );
-            }
-            let Some(texture) = self.textures.get(id).and_then(|t| t.texture.as_ref()) else {
-                return;
-            };
-            self.queue.write_texture(
-                wgpu::TexelCopyTextureInfo {
-                    texture,
-                    mip_level: 0,
-                    origin: patch_origin.unwrap_or(wgpu::Origin3d::ZERO),
-                    aspect: wgpu::TextureAspect::All,
-                },
-                bytemuck::cast_slice(&image.pixels),
-                wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(4 * width),
-                    rows_per_image: Some(height),
-                },
+        }
+        if patch_origin.is_none() {
+            let texture = self.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("egui texture"),
                 size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba8Unorm,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            });
+            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+            let bind_group = self.bind_group(&view, image_delta.options);
+            self.textures.insert(
+                *id,
+                PainterTexture {
+                    texture: Some(texture),
+                    bind_group,
+                    options: image_delta.options,
+                },
             );
         }
+        let Some(texture) = self.textures.get(id).and_then(|t| t.texture.as_ref()) else {
+            return;
+        };
+        self.queue.write_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture,
+                mip_level: 0,
+                origin: patch_origin.unwrap_or(wgpu::Origin3d::ZERO),
+                aspect: wgpu::TextureAspect::All,
+            },
+            bytemuck::cast_slice(&image.pixels),
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * width),
+                rows_per_image: Some(height),
+            },
+            size,
+        );
     }
 
     /// Frees the textures egui no longer needs. Call after [`Self::paint`].

@@ -123,22 +123,8 @@ impl Gpu {
         if self.composite == SceneComposite::Copy
             && let Some((scene_texture, [x, y])) = scene
         {
-            drop(encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("clear"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load,
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            }));
+            // An empty paint is a clear.
+            self.painter.paint(encoder, &view, load, &[], screen);
             let width = scene_texture.width().min(target.width().saturating_sub(x));
             let height = scene_texture
                 .height()
