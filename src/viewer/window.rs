@@ -71,10 +71,6 @@ struct Gpu {
 }
 
 impl Gpu {
-    fn scene_format(&self) -> wgpu::TextureFormat {
-        self.scene.color_format()
-    }
-
     /// The scene texture for `size_px`, re-created (and, when egui draws it, re-registered) when the size changes.
     fn scene_target(&mut self, size_px: (u32, u32)) -> (wgpu::Texture, wgpu::TextureView) {
         if let Some((texture, view)) = &self.scene_target
@@ -93,7 +89,7 @@ impl Gpu {
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: self.scene_format(),
+            format: self.scene.color_format(),
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT
                 | wgpu::TextureUsages::TEXTURE_BINDING
                 | wgpu::TextureUsages::COPY_SRC,
@@ -164,6 +160,8 @@ struct App {
     error: Option<ViewerError>,
     frames: u64,
     frame_times: Vec<Duration>,
+    /// `MECANUM_FRAME_TIMING` was set: finish and time each GPU phase, print a line per frame.
+    frame_timing: bool,
     last_frame: Option<Instant>,
     egui_ctx: egui::Context,
     display: OwnedDisplayHandle,
@@ -185,6 +183,7 @@ pub fn run(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError
         error: None,
         frames: 0,
         frame_times: Vec::new(),
+        frame_timing: std::env::var_os("MECANUM_FRAME_TIMING").is_some(),
         last_frame: None,
         egui_ctx,
         display,
@@ -384,7 +383,7 @@ impl App {
             (texture, origin)
         });
         // MECANUM_FRAME_TIMING: finish the scene on the GPU before painting the UI, to time each separately.
-        let timing = std::env::var_os("MECANUM_FRAME_TIMING").is_some();
+        let timing = self.frame_timing;
         let mut t_gpu_scene = Duration::ZERO;
         if timing {
             let device = &gpu.ctx.device;
