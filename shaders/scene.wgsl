@@ -9,6 +9,10 @@ struct Globals {
     params: vec4<f32>,          // x: 1 / shadow map size, y: minor grid fade distance (m)
 };
 
+// False for the pieces of the plane that no shadow reaches: a pipeline constant, so the shadow lookup is compiled
+// out (a runtime branch would not help: the software rasterisers run both sides).
+override SHADOWS: bool = true;
+
 @group(0) @binding(0) var<uniform> globals: Globals;
 @group(0) @binding(1) var shadow_map: texture_depth_2d;
 @group(0) @binding(2) var shadow_sampler: sampler_comparison;
@@ -89,7 +93,10 @@ fn shade(in: VertexOut) -> vec4<f32> {
         n = -n;
     }
     let diffuse = max(dot(n, -globals.light_direction.xyz), 0.0);
-    let lit = shadow_factor(in.world);
+    var lit = 1.0;
+    if (SHADOWS) {
+        lit = shadow_factor(in.world);
+    }
     let ambient = 0.38;
     let shade = ambient + (1.0 - ambient) * diffuse * lit;
     return vec4<f32>(base.rgb * shade, base.a);

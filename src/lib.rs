@@ -4,11 +4,13 @@
 //! - [`scenario`]: scenario files (TOML), defaults, `--set` overrides, validation.
 //! - [`run`]: drives a simulation over a scenario, sampling for output; [`metrics`] summarises it.
 //! - [`output`]: atomic files and the CSV format; [`figures`]: the paper's six panels.
+//! - [`polyline`]: line simplification for the 3D ribbons and the live plots.
 
 pub mod figures;
 pub mod headless;
 pub mod metrics;
 pub mod output;
+pub mod polyline;
 pub mod render;
 pub mod run;
 pub mod scenario;

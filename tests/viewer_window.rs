@@ -82,7 +82,13 @@ fn no_display_is_a_clear_error_pointing_to_render() {
     );
 }
 
-fn screenshot(dir: &std::path::Path, name: &str, scene_as_image: bool) -> image::RgbImage {
+/// A paused window's screenshot after three frames, with the given backend and environment.
+fn screenshot(
+    dir: &std::path::Path,
+    name: &str,
+    backend: &str,
+    env: &[(&str, &str)],
+) -> image::RgbImage {
     let shot = dir.join(name);
     let mut command = bin();
     command
@@ -90,18 +96,18 @@ fn screenshot(dir: &std::path::Path, name: &str, scene_as_image: bool) -> image:
             "view",
             "--paused",
             "--backend",
-            "vulkan",
+            backend,
             "--msaa",
             "1",
             "--exit-after-frames",
             "3",
             "--screenshot",
         ])
-        .arg(&shot);
-    if scene_as_image {
-        command.env("MECANUM_SCENE_AS_IMAGE", "1");
-    } else {
-        command.env_remove("MECANUM_SCENE_AS_IMAGE");
+        .arg(&shot)
+        .env_remove("MECANUM_FULL_REPAINT")
+        .env_remove("MECANUM_PRESENT_BY_DRAW");
+    for (k, v) in env {
+        command.env(k, v);
     }
     let o = command.output().expect("runs");
     assert!(
@@ -112,30 +118,12 @@ fn screenshot(dir: &std::path::Path, name: &str, scene_as_image: bool) -> image:
     image::open(&shot).expect("screenshot").to_rgb8()
 }
 
-/// The scene reaches the window either by a texture copy (surfaces that allow it, Vulkan here) or as an egui
-/// image (GL surfaces); both must show the same frame, with the robot in the middle of the central area.
-#[test]
-fn scene_copy_and_scene_image_show_the_same_centred_frame() {
-    require_display();
-    let d = tempfile::tempdir().expect("dir");
-    let copied = screenshot(d.path(), "copy.png", false);
-    let drawn = screenshot(d.path(), "image.png", true);
-    assert_eq!(copied.dimensions(), drawn.dimensions());
-    let differing = copied
-        .pixels()
-        .zip(drawn.pixels())
-        .filter(|(a, b)| a.0.iter().zip(b.0).any(|(x, y)| x.abs_diff(y) > 2))
-        .count();
-    assert!(
-        differing < 50,
-        "{differing} pixels differ by more than 2 levels between the two composites"
-    );
-    // The deck's centroid sits in the middle third of the central area (x 348..1280, y 0..540 at 1280×800), where
-    // the camera, framed for that area, puts it (drawn full-window, it landed near y = 420).
+/// The centroid of the robot's dark deck within the central area (x 348..1280, y 0..540 at 1280×800).
+fn deck_centroid(shot: &image::RgbImage) -> (f64, f64) {
     let deck: Vec<(u32, u32)> = (348..1280)
         .flat_map(|x| (0..540).map(move |y| (x, y)))
         .filter(|&(x, y)| {
-            let [r, g, b] = copied.get_pixel(x, y).0;
+            let [r, g, b] = shot.get_pixel(x, y).0;
             r < 80 && g < 90 && b < 110 && b > r
         })
         .collect();
@@ -143,8 +131,158 @@ fn scene_copy_and_scene_image_show_the_same_centred_frame() {
     let n = deck.len() as f64;
     let cx = deck.iter().map(|p| f64::from(p.0)).sum::<f64>() / n;
     let cy = deck.iter().map(|p| f64::from(p.1)).sum::<f64>() / n;
-    assert!(
-        (cx - 814.0).abs() < 932.0 / 6.0 && (cy - 270.0).abs() < 540.0 / 6.0,
-        "deck centroid ({cx:.0}, {cy:.0}) should be in the middle third of the central area, around (814, 270)"
+    (cx, cy)
+}
+
+/// The window shows the same frame whether only the changed pixels are painted (the default) or every frame
+/// whole, and whether the window image is copied into the surface (Vulkan) or drawn into it (GL, or
+/// `MECANUM_PRESENT_BY_DRAW`); the robot sits in the middle of the central area.
+#[test]
+fn damage_tracking_and_both_present_paths_show_the_same_centred_frame() {
+    require_display();
+    let d = tempfile::tempdir().expect("dir");
+    let tracked = screenshot(d.path(), "tracked.png", "vulkan", &[]);
+    let whole = screenshot(
+        d.path(),
+        "whole.png",
+        "vulkan",
+        &[("MECANUM_FULL_REPAINT", "1")],
     );
+    let drawn = screenshot(
+        d.path(),
+        "drawn.png",
+        "vulkan",
+        &[("MECANUM_PRESENT_BY_DRAW", "1")],
+    );
+    let gl = screenshot(d.path(), "gl.png", "gl", &[]);
+    for (name, other) in [("whole", &whole), ("drawn", &drawn)] {
+        assert_eq!(tracked.dimensions(), other.dimensions());
+        let differing = tracked
+            .pixels()
+            .zip(other.pixels())
+            .filter(|(a, b)| a.0.iter().zip(b.0).any(|(x, y)| x.abs_diff(y) > 2))
+            .count();
+        assert!(
+            differing < 50,
+            "{differing} pixels differ by more than 2 levels between the default window and {name}"
+        );
+    }
+    // The camera, framed for the central area, puts the deck's centroid in its middle third (drawn full-window,
+    // it landed near y = 420), on both backends.
+    for (name, shot) in [("vulkan", &tracked), ("gl", &gl)] {
+        let (cx, cy) = deck_centroid(shot);
+        assert!(
+            (cx - 814.0).abs() < 932.0 / 6.0 && (cy - 270.0).abs() < 540.0 / 6.0,
+            "{name}: deck centroid ({cx:.0}, {cy:.0}) should be in the middle third of the central area, around \
+             (814, 270)"
+        );
+    }
+}
+
+/// The window's pixels as the X server shows them, if a viewable top-level window titled "mecanum-mrac…" exists.
+fn grab_viewer_window() -> Option<image::RgbImage> {
+    use x11rb::connection::Connection;
+    use x11rb::protocol::xproto::{AtomEnum, ConnectionExt, ImageFormat, MapState};
+    let (conn, screen) = x11rb::connect(None).ok()?;
+    let root = conn.setup().roots[screen].root;
+    let tree = conn.query_tree(root).ok()?.reply().ok()?;
+    for window in tree.children {
+        let attributes = conn.get_window_attributes(window).ok()?.reply().ok()?;
+        if attributes.map_state != MapState::VIEWABLE {
+            continue;
+        }
+        let name = conn
+            .get_property(false, window, AtomEnum::WM_NAME, AtomEnum::ANY, 0, 256)
+            .ok()?
+            .reply()
+            .ok()?;
+        if !name.value.starts_with(b"mecanum-mrac") {
+            continue;
+        }
+        let geometry = conn.get_geometry(window).ok()?.reply().ok()?;
+        let (w, h) = (geometry.width, geometry.height);
+        let image = conn
+            .get_image(ImageFormat::Z_PIXMAP, window, 0, 0, w, h, !0)
+            .ok()?
+            .reply()
+            .ok()?;
+        // Xvfb at depth 24: 32 bits per pixel, least significant byte first (B, G, R, unused).
+        if image.data.len() != usize::from(w) * usize::from(h) * 4 {
+            return None;
+        }
+        let rgb = image
+            .data
+            .chunks_exact(4)
+            .flat_map(|p| [p[2], p[1], p[0]])
+            .collect();
+        return image::RgbImage::from_raw(u32::from(w), u32::from(h), rgb);
+    }
+    None
+}
+
+fn differing_pixels(a: &image::RgbImage, b: &image::RgbImage) -> usize {
+    if a.dimensions() != b.dimensions() {
+        return usize::MAX;
+    }
+    a.pixels()
+        .zip(b.pixels())
+        .filter(|(p, q)| p.0.iter().zip(q.0).any(|(x, y)| x.abs_diff(y) > 2))
+        .count()
+}
+
+/// What reaches the screen is what `--screenshot` wrote: the X server's copy of the window (read back with
+/// GetImage) matches the screenshot of the same paused state, for the copy into the surface (Vulkan) and for
+/// drawing into it (GL).
+#[test]
+fn the_screen_shows_what_the_screenshot_shows() {
+    require_display();
+    let d = tempfile::tempdir().expect("dir");
+    for backend in ["vulkan", "gl"] {
+        let expected = screenshot(d.path(), &format!("{backend}.png"), backend, &[]);
+        let mut child = bin()
+            .args([
+                "view",
+                "--paused",
+                "--backend",
+                backend,
+                "--msaa",
+                "1",
+                "--exit-after-frames",
+                "100000",
+            ])
+            .env_remove("MECANUM_FULL_REPAINT")
+            .env_remove("MECANUM_PRESENT_BY_DRAW")
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .expect("viewer starts");
+        let started = std::time::Instant::now();
+        let mut best: Option<(usize, image::RgbImage)> = None;
+        while started.elapsed() < std::time::Duration::from_secs(60) {
+            std::thread::sleep(std::time::Duration::from_millis(500));
+            if let Some(grabbed) = grab_viewer_window() {
+                let differing = differing_pixels(&grabbed, &expected);
+                if best.as_ref().is_none_or(|(n, _)| differing < *n) {
+                    best = Some((differing, grabbed));
+                }
+                if differing < 50 {
+                    break;
+                }
+            }
+        }
+        let _ = child.kill();
+        let _ = child.wait();
+        let (differing, grabbed) =
+            best.expect("a viewable mecanum-mrac window appeared within 60 s");
+        if differing >= 50 {
+            let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+                .join(format!("screen-{backend}-actual.png"));
+            grabbed.save(&out).expect("save");
+            panic!(
+                "{backend}: {differing} pixels on screen differ from the screenshot by more than 2 levels; the \
+                 screen is in {}",
+                out.display()
+            );
+        }
+    }
 }

@@ -48,6 +48,26 @@ pub fn srgb(r: u8, g: u8, b: u8, a: f32) -> [f32; 4] {
     [lin(r), lin(g), lin(b), a]
 }
 
+/// How far (m) a ribbon may stray from the points it is given.
+pub const RIBBON_TOLERANCE_M: f32 = 0.001;
+
+/// `points` less those within `tolerance_m` of the line through their neighbours (see [`crate::polyline`]).
+pub fn simplify_polyline(points: &[Vec3], tolerance_m: f32) -> Vec<Vec3> {
+    crate::polyline::simplify(points.len(), f64::from(tolerance_m), |a, b, k| {
+        let (a, b, p) = (points[a], points[b], points[k]);
+        let chord = b - a;
+        let t = if chord.length_squared() > 0.0 {
+            ((p - a).dot(chord) / chord.length_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        f64::from((a + chord * t).distance(p))
+    })
+    .into_iter()
+    .map(|i| points[i])
+    .collect()
+}
+
 /// Accumulates triangles in world space.
 #[derive(Debug, Clone, Default)]
 pub struct MeshBuilder {
@@ -332,9 +352,12 @@ impl MeshBuilder {
         }
     }
 
-    /// A flat ribbon through world points, lying on a surface with normal `up`, of `width` m.
+    /// A flat ribbon through world points, lying on a surface with normal `up`, of `width` m. Points within
+    /// [`RIBBON_TOLERANCE_M`] of the straight line between their neighbours are left out (a trail of thousands
+    /// of points is mostly straight, and the software rasterisers pay per triangle).
     pub fn ribbon(&mut self, points: &[Vec3], up: Vec3, width: f32, color: [f32; 4]) {
-        for seg in points.windows(2) {
+        let kept = simplify_polyline(points, RIBBON_TOLERANCE_M);
+        for seg in kept.windows(2) {
             let dir = (seg[1] - seg[0]).normalize_or_zero();
             if dir == Vec3::ZERO {
                 continue;
@@ -391,5 +414,28 @@ impl MeshBuilder {
             ];
             self.quad(world_from_local, q, color, Material::Unlit);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_straight_trail_becomes_a_few_quads_and_a_bend_stays() {
+        let mut trail: Vec<Vec3> = (0..500)
+            .map(|i| Vec3::new(i as f32 * 0.02, 0.0, 0.0))
+            .collect();
+        trail.push(Vec3::new(9.98, 1.0, 0.0));
+        let mut mesh = MeshBuilder::default();
+        mesh.ribbon(&trail, Vec3::Z, 0.03, [1.0; 4]);
+        let quads = mesh.vertices.len() / 6;
+        assert!(quads <= 500 / 63 + 2, "{quads} quads");
+        // The last (bent) segment is drawn: some vertex lies near y = 1.
+        assert!(
+            mesh.vertices
+                .iter()
+                .any(|v| (v.position[1] - 1.0).abs() < 0.02)
+        );
     }
 }

@@ -33,6 +33,8 @@ pub struct Renderer {
     color_format: wgpu::TextureFormat,
     msaa_samples: u32,
     scene_pipeline: wgpu::RenderPipeline,
+    /// The scene pipeline with the shadow lookup compiled out, for the plane beyond the shadow's reach.
+    unshadowed_pipeline: wgpu::RenderPipeline,
     ghost_pipeline: wgpu::RenderPipeline,
     shadow_pipeline: wgpu::RenderPipeline,
     globals_buffer: wgpu::Buffer,
@@ -182,7 +184,7 @@ impl Renderer {
             ..Default::default()
         };
         let scene_pipeline_for =
-            |blend: Option<wgpu::BlendState>, depth_write: bool, label: &str| {
+            |blend: Option<wgpu::BlendState>, depth_write: bool, shadows: bool, label: &str| {
                 device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                     label: Some(label),
                     layout: Some(&scene_pipeline_layout),
@@ -211,7 +213,10 @@ impl Renderer {
                         } else {
                             "fs_gamma_target"
                         }),
-                        compilation_options: Default::default(),
+                        compilation_options: wgpu::PipelineCompilationOptions {
+                            constants: &[("SHADOWS", if shadows { 1.0 } else { 0.0 })],
+                            ..Default::default()
+                        },
                         targets: &[Some(wgpu::ColorTargetState {
                             format: color_format,
                             blend,
@@ -222,9 +227,10 @@ impl Renderer {
                     cache: None,
                 })
             };
-        let scene_pipeline = scene_pipeline_for(None, true, "scene");
+        let scene_pipeline = scene_pipeline_for(None, true, true, "scene");
+        let unshadowed_pipeline = scene_pipeline_for(None, true, false, "scene, no shadows");
         let ghost_pipeline =
-            scene_pipeline_for(Some(wgpu::BlendState::ALPHA_BLENDING), false, "ghost");
+            scene_pipeline_for(Some(wgpu::BlendState::ALPHA_BLENDING), false, true, "ghost");
         let shadow_vertex_layout = [Some(wgpu::VertexBufferLayout {
             array_stride: stride,
             step_mode: wgpu::VertexStepMode::Vertex,
@@ -264,6 +270,7 @@ impl Renderer {
             color_format,
             msaa_samples,
             scene_pipeline,
+            unshadowed_pipeline,
             ghost_pipeline,
             shadow_pipeline,
             globals_buffer,
@@ -358,10 +365,16 @@ impl Renderer {
         self.queue
             .write_buffer(&self.globals_buffer, 0, bytemuck::bytes_of(&globals));
         self.staging.clear();
-        let mut ranges: [std::ops::Range<u32>; 4] = std::array::from_fn(|_| 0..0);
-        for (k, mesh) in [&scene.plane, &scene.overlay, &scene.robot, &scene.ghost]
-            .into_iter()
-            .enumerate()
+        let mut ranges: [std::ops::Range<u32>; 5] = std::array::from_fn(|_| 0..0);
+        for (k, mesh) in [
+            &scene.plane_unshadowed,
+            &scene.plane,
+            &scene.overlay,
+            &scene.robot,
+            &scene.ghost,
+        ]
+        .into_iter()
+        .enumerate()
         {
             let start = self.staging.len() as u32;
             self.staging.extend_from_slice(&mesh.vertices);
@@ -375,7 +388,7 @@ impl Renderer {
         if !bytes.is_empty() {
             self.queue.write_buffer(&self.vertex_buffer, 0, bytes);
         }
-        let [plane, _overlay, robot, ghost] = ranges;
+        let [unshadowed, plane, _overlay, robot, ghost] = ranges;
         {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("shadow"),
@@ -439,10 +452,14 @@ impl Renderer {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&self.scene_pipeline);
         pass.set_bind_group(0, &self.scene_bind_group, &[]);
         pass.set_vertex_buffer(0, self.vertex_buffer.slice(..));
-        // Plane, overlay and robot are contiguous and share the opaque pipeline.
+        if !unshadowed.is_empty() {
+            pass.set_pipeline(&self.unshadowed_pipeline);
+            pass.draw(unshadowed, 0..1);
+        }
+        pass.set_pipeline(&self.scene_pipeline);
+        // The shadowed plane, overlay and robot are contiguous and share the opaque pipeline.
         pass.draw(plane.start..robot.end, 0..1);
         if !ghost.is_empty() {
             pass.set_pipeline(&self.ghost_pipeline);

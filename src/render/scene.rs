@@ -136,8 +136,11 @@ pub struct FrameScene {
     pub shadow_center: Vec3,
     /// Half size of that region, m.
     pub shadow_half_extent_m: f32,
-    /// The slope plane with its grid (receives shadows, casts none).
+    /// The part of the slope plane, with its grid, that the robot's shadow can reach (shadow-mapped).
     pub plane: MeshBuilder,
+    /// The rest of the slope plane, which no shadow reaches: drawn without shadow-map lookups, which the
+    /// software rasterisers pay for per pixel.
+    pub plane_unshadowed: MeshBuilder,
     /// Flat marks on the plane: path, trail, uphill arrow, force arrows' ticks.
     pub overlay: MeshBuilder,
     /// The robot, its markers and arrows (cast shadows).
@@ -259,6 +262,7 @@ impl FrameScene {
             shadow_center: on_plane(Vec2::new(s.pose.x as f32, s.pose.y as f32), 0.0),
             shadow_half_extent_m: 3.0 + plant.half_length_m.max(plant.half_width_m) as f32,
             plane: MeshBuilder::default(),
+            plane_unshadowed: MeshBuilder::default(),
             overlay: MeshBuilder::default(),
             robot: MeshBuilder::default(),
             ghost: MeshBuilder::default(),
@@ -273,7 +277,7 @@ impl FrameScene {
                 utilisation: [0, 1, 2, 3].map(|i| (s.applied_n[i].abs() / s.limits_n[i]).min(1.0)),
             },
         };
-        scene.build_plane(input, &plane_m, up);
+        scene.build_plane_marks(input, &plane_m, up);
         let body_m = world_from_body(alpha, [s.pose.x, s.pose.y, s.pose.z]);
         let spin = input.history.wheel_angles_rad();
         robot_geometry(&mut scene.robot, &body_m, plant, Some(spin), false);
@@ -287,19 +291,72 @@ impl FrameScene {
         ) * Mat4::from_translation(Vec3::new(0.0, 0.0, 0.01))
             * Mat4::from_scale(Vec3::splat(1.02));
         robot_geometry(&mut scene.ghost, &ghost_m, plant, None, true);
+        scene.build_plane_quads(input.extent, &plane_m, up);
         scene
     }
 
-    fn build_plane(&mut self, input: &FrameInput<'_>, plane_m: &Mat4, up: Vec3) {
+    /// The plane in pieces: the rectangle (plane coordinates) that the robot's shadow can fall on, and the
+    /// pieces around it that no shadow reaches. Drawn as one quad, the shadow lookup would run for every visible
+    /// pixel of the plane; here it runs for the pixels near the robot.
+    fn build_plane_quads(&mut self, e: PlaneExtent, plane_m: &Mat4, up: Vec3) {
+        let plane_from_world = plane_m.inverse();
+        let light = self.light_direction;
+        let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+        let mut cover = |p: Vec3| {
+            let q = plane_from_world.transform_point3(p).truncate();
+            lo = lo.min(q);
+            hi = hi.max(q);
+        };
+        for v in &self.robot.vertices {
+            let p = Vec3::from(v.position);
+            cover(p);
+            // Where the light through p meets the plane (the plane passes through the world origin).
+            let along = up.dot(light);
+            if along.abs() > 1e-3 {
+                cover(p - light * (p.dot(up) / along));
+            }
+        }
+        // A margin for the shadow map's texels, its 2×2 filter and depth bias.
+        let margin =
+            4.0 * (2.0 * self.shadow_half_extent_m) / super::renderer::SHADOW_MAP_SIZE as f32;
+        let lo = (lo - Vec2::splat(margin)).max(e.min);
+        let hi = (hi + Vec2::splat(margin)).min(e.max);
+        let quad = |mesh: &mut MeshBuilder, a: Vec2, b: Vec2| {
+            if b.x > a.x && b.y > a.y {
+                let corners = [
+                    Vec2::new(a.x, a.y),
+                    Vec2::new(b.x, a.y),
+                    Vec2::new(b.x, b.y),
+                    Vec2::new(a.x, b.y),
+                ];
+                let world = corners.map(|c| plane_m.transform_point3(c.extend(0.0)));
+                mesh.plane_quad(world, corners, up, rgb(PLANE_COLOR));
+            }
+        };
+        if !(lo.x < hi.x && lo.y < hi.y) {
+            // The robot is off the drawn plane: no shadow on it.
+            quad(&mut self.plane_unshadowed, e.min, e.max);
+            return;
+        }
+        // A 3×3 grid whose centre cell is the shadow rectangle: neighbours share whole edges (no T-junctions,
+        // so no cracks between the pieces).
+        let xs = [e.min.x, lo.x, hi.x, e.max.x];
+        let ys = [e.min.y, lo.y, hi.y, e.max.y];
+        for i in 0..3 {
+            for j in 0..3 {
+                let (a, b) = (Vec2::new(xs[i], ys[j]), Vec2::new(xs[i + 1], ys[j + 1]));
+                if (i, j) == (1, 1) {
+                    quad(&mut self.plane, a, b);
+                } else {
+                    quad(&mut self.plane_unshadowed, a, b);
+                }
+            }
+        }
+    }
+
+    /// Marks on the plane: the dashed reference path, the trail, the uphill marker.
+    fn build_plane_marks(&mut self, input: &FrameInput<'_>, plane_m: &Mat4, up: Vec3) {
         let e = input.extent;
-        let corners = [
-            Vec2::new(e.min.x, e.min.y),
-            Vec2::new(e.max.x, e.min.y),
-            Vec2::new(e.max.x, e.max.y),
-            Vec2::new(e.min.x, e.max.y),
-        ];
-        let world = corners.map(|c| plane_m.transform_point3(c.extend(0.0)));
-        self.plane.plane_quad(world, corners, up, rgb(PLANE_COLOR));
         let lift = |p: &Vec2, h: f32| plane_m.transform_point3(p.extend(h));
         // Reference path: dashes of 0.15 m with 0.1 m gaps.
         let mut dash: Vec<Vec3> = Vec::new();

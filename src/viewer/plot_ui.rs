@@ -1,7 +1,7 @@
 //! The live plots (egui_plot): tracking, errors, wheel forces with limits, θ̂ against θ, V(t).
 //! Hovering a plot shows the values under the cursor.
 
-use super::plots::{PlotBuffers, PlotSample, decimate};
+use super::plots::{PlotBuffers, PlotSample, decimate, simplify_on_screen};
 use super::state::PlotPanels;
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints};
 
@@ -17,16 +17,42 @@ const COLORS: [egui::Color32; 7] = [
 
 /// Physical pixels per decimation bucket: a line keeps at most four points (usually two) per bucket.
 const BUCKET_PX: f64 = 3.0;
+/// How far (physical pixels) a drawn line may stray from the samples after [`simplify_on_screen`].
+const TOLERANCE_PX: f64 = 0.25;
 
-/// One series, thinned to the plot's resolution (see [`decimate`]): the software rasterisers this viewer runs on
-/// in CI pay per triangle, and a 30 s window holds 600 samples per series for a plot about 140 px wide.
+/// How the plot maps data to pixels: the time one decimation bucket spans and the data units per pixel.
+#[derive(Clone, Copy)]
+struct Resolution {
+    bucket_s: f64,
+    units_per_px: [f64; 2],
+}
+
+impl Resolution {
+    /// For the plot `p` (its bounds as last drawn) of `size_px` physical pixels.
+    fn of(p: &egui_plot::PlotUi<'_>, buffers: &PlotBuffers, size_px: [f64; 2]) -> Self {
+        let bounds = p.plot_bounds();
+        Self {
+            bucket_s: bucket_seconds(buffers, bounds.width(), size_px[0]),
+            units_per_px: [bounds.width() / size_px[0], bounds.height() / size_px[1]],
+        }
+    }
+}
+
+/// One series, thinned to the plot's resolution (see [`decimate`] and [`simplify_on_screen`]): the software
+/// rasterisers this viewer runs on in CI pay per triangle, and a 30 s window holds 600 samples per series for a
+/// plot about 140 px wide.
 fn series(
     buffers: &PlotBuffers,
-    bucket_s: f64,
+    resolution: Resolution,
     f: impl Fn(&PlotSample) -> f64,
 ) -> PlotPoints<'static> {
     let points: Vec<[f64; 2]> = buffers.samples().iter().map(|s| [s.t_s, f(s)]).collect();
-    PlotPoints::from(decimate(&points, bucket_s))
+    let thinned = decimate(&points, resolution.bucket_s);
+    PlotPoints::from(simplify_on_screen(
+        &thinned,
+        resolution.units_per_px,
+        TOLERANCE_PX,
+    ))
 }
 
 /// Seconds per decimation bucket for a plot showing `visible_s` seconds over `width_px` pixels; the data's own
@@ -64,7 +90,8 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
     .max(1);
     let width = (ui.available_width() - 8.0 * shown as f32) / shown as f32;
     let height = ui.available_height().max(120.0);
-    let width_px = f64::from(width * ui.ctx().pixels_per_point());
+    let ppp = f64::from(ui.ctx().pixels_per_point());
+    let size_px = [f64::from(width) * ppp, f64::from(height) * ppp];
     let link = egui::Id::unique("mecanum-mrac time axis");
     let plot = |id: &str| {
         Plot::new(id.to_string())
@@ -77,16 +104,16 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
     ui.horizontal(|ui| {
         if panels.tracking {
             plot("tracking").y_axis_label("m, rad").show(ui, |p| {
-                let bucket_s = bucket_seconds(buffers, p.plot_bounds().width(), width_px);
+                let resolution = Resolution::of(p, buffers, size_px);
                 for (i, name) in ["x", "y", "φ"].iter().enumerate() {
                     p.line(
-                        Line::new(name.to_string(), series(buffers, bucket_s, |s| s.pose[i]))
+                        Line::new(name.to_string(), series(buffers, resolution, |s| s.pose[i]))
                             .color(COLORS[i]),
                     );
                     p.line(
                         Line::new(
                             format!("{name}_d"),
-                            series(buffers, bucket_s, |s| s.desired[i]),
+                            series(buffers, resolution, |s| s.desired[i]),
                         )
                         .color(COLORS[i])
                         .style(LineStyle::dashed_loose()),
@@ -96,23 +123,26 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
         }
         if panels.errors {
             plot("errors").y_axis_label("m, rad").show(ui, |p| {
-                let bucket_s = bucket_seconds(buffers, p.plot_bounds().width(), width_px);
+                let resolution = Resolution::of(p, buffers, size_px);
                 for (i, name) in ["x − x_d", "y − y_d", "φ − φ_d"].iter().enumerate() {
                     p.line(
-                        Line::new(name.to_string(), series(buffers, bucket_s, |s| s.error[i]))
-                            .color(COLORS[i]),
+                        Line::new(
+                            name.to_string(),
+                            series(buffers, resolution, |s| s.error[i]),
+                        )
+                        .color(COLORS[i]),
                     );
                 }
             });
         }
         if panels.forces {
             plot("forces").y_axis_label("N").show(ui, |p| {
-                let bucket_s = bucket_seconds(buffers, p.plot_bounds().width(), width_px);
+                let resolution = Resolution::of(p, buffers, size_px);
                 for i in 0..4 {
                     p.line(
                         Line::new(
                             format!("u_s{}", i + 1),
-                            series(buffers, bucket_s, |s| s.applied_n[i]),
+                            series(buffers, resolution, |s| s.applied_n[i]),
                         )
                         .color(COLORS[i]),
                     );
@@ -120,7 +150,7 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
                         p.line(
                             Line::new(
                                 format!("±μN{}", i + 1),
-                                series(buffers, bucket_s, |s| sign * s.limits_n[i]),
+                                series(buffers, resolution, |s| sign * s.limits_n[i]),
                             )
                             .color(COLORS[i].gamma_multiply(0.5))
                             .style(LineStyle::dashed_dense()),
@@ -131,19 +161,19 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
         }
         if panels.estimates {
             plot("estimates").y_axis_label("θ").show(ui, |p| {
-                let bucket_s = bucket_seconds(buffers, p.plot_bounds().width(), width_px);
+                let resolution = Resolution::of(p, buffers, size_px);
                 for i in 0..7 {
                     p.line(
                         Line::new(
                             format!("θ{} est.", i + 1),
-                            series(buffers, bucket_s, |s| s.theta_hat[i]),
+                            series(buffers, resolution, |s| s.theta_hat[i]),
                         )
                         .color(COLORS[i]),
                     );
                     p.line(
                         Line::new(
                             format!("θ{} true", i + 1),
-                            series(buffers, bucket_s, |s| s.theta[i]),
+                            series(buffers, resolution, |s| s.theta[i]),
                         )
                         .color(COLORS[i])
                         .style(LineStyle::dashed_loose()),
@@ -153,8 +183,10 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
         }
         if panels.lyapunov {
             plot("lyapunov").y_axis_label("V").show(ui, |p| {
-                let bucket_s = bucket_seconds(buffers, p.plot_bounds().width(), width_px);
-                p.line(Line::new("V", series(buffers, bucket_s, |s| s.lyapunov)).color(COLORS[4]));
+                let resolution = Resolution::of(p, buffers, size_px);
+                p.line(
+                    Line::new("V", series(buffers, resolution, |s| s.lyapunov)).color(COLORS[4]),
+                );
             });
         }
     });

@@ -145,6 +145,31 @@ pub fn decimate(points: &[[f64; 2]], bucket_s: f64) -> Vec<[f64; 2]> {
     kept
 }
 
+/// Leaves out the points of a plotted line that lie within `tolerance_px` of the line through their
+/// neighbours as drawn, one pixel spanning `units_per_px` (x and y data units). A smooth curve keeps a handful of
+/// points and looks the same. Units that are not finite and positive leave `points` as they are.
+pub fn simplify_on_screen(
+    points: &[[f64; 2]],
+    units_per_px: [f64; 2],
+    tolerance_px: f64,
+) -> Vec<[f64; 2]> {
+    let [ux, uy] = units_per_px;
+    if !(ux.is_finite() && uy.is_finite() && ux > 0.0 && uy > 0.0) {
+        return points.to_vec();
+    }
+    let on_screen = |p: [f64; 2]| [p[0] / ux, p[1] / uy];
+    crate::polyline::simplify(points.len(), tolerance_px, |a, b, k| {
+        crate::polyline::segment_distance(
+            on_screen(points[k]),
+            on_screen(points[a]),
+            on_screen(points[b]),
+        )
+    })
+    .into_iter()
+    .map(|i| points[i])
+    .collect()
+}
+
 /// Appends `p`, dropping the middle of a run of three equal values.
 fn push_shrinking_runs(kept: &mut Vec<[f64; 2]>, p: [f64; 2]) {
     if let [.., a, b] = kept.as_slice()
@@ -158,7 +183,31 @@ fn push_shrinking_runs(kept: &mut Vec<[f64; 2]>, p: [f64; 2]) {
 
 #[cfg(test)]
 mod tests {
-    use super::decimate;
+    use super::{decimate, simplify_on_screen};
+
+    #[test]
+    fn on_screen_simplification_keeps_a_smooth_curve_within_a_quarter_pixel() {
+        // V(t)-like decay over 30 s, drawn 140 px wide and 200 px tall over 0..100.
+        let points = series(600, |t| 100.0 * (-t / 3.0).exp());
+        let units_per_px = [30.0 / 140.0, 100.0 / 200.0];
+        let kept = simplify_on_screen(&points, units_per_px, 0.25);
+        assert!(kept.len() < 60, "{} points kept", kept.len());
+        let px = |p: [f64; 2]| [p[0] / units_per_px[0], p[1] / units_per_px[1]];
+        for p in &points {
+            let d = kept
+                .windows(2)
+                .map(|w| crate::polyline::segment_distance(px(*p), px(w[0]), px(w[1])))
+                .fold(f64::INFINITY, f64::min);
+            assert!(d <= 0.25 + 1e-9, "{p:?} is {d} px off");
+        }
+        // A step stays sharp.
+        let step = series(100, |t| if t < 2.5 { 0.0 } else { 1.0 });
+        let kept = simplify_on_screen(&step, [0.05, 0.01], 0.25);
+        assert!(kept.iter().any(|p| p[1] == 0.0 && p[0] > 2.4));
+        assert!(kept.iter().any(|p| p[1] == 1.0 && p[0] < 2.6));
+        // No scale yet: untouched.
+        assert_eq!(simplify_on_screen(&step, [0.0, 1.0], 0.25), step);
+    }
 
     fn series(n: usize, f: impl Fn(f64) -> f64) -> Vec<[f64; 2]> {
         (0..n).map(|k| k as f64 * 0.05).map(|t| [t, f(t)]).collect()

@@ -175,9 +175,6 @@ pub fn apply_style(ctx: &egui::Context) {
     });
 }
 
-/// The egui texture the window renders the 3D scene into; [`ViewerState::ui`] draws it in the central area.
-pub const SCENE_TEXTURE: egui::TextureId = egui::TextureId::User(0);
-
 /// One slider's description: label, symbol, meaning, unit.
 fn tip(symbol: &str, meaning: &str, unit: &str) -> String {
     format!("{symbol}: {meaning} [{unit}]")
@@ -503,12 +500,6 @@ impl ViewerState {
     fn camera_input(&mut self, ui: &mut egui::Ui) {
         let response = ui.allocate_response(ui.available_size(), egui::Sense::click_and_drag());
         self.scene_rect = Some(response.rect);
-        ui.painter().image(
-            SCENE_TEXTURE,
-            response.rect,
-            egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
-            egui::Color32::WHITE,
-        );
         let shift = ui.input(|i| i.modifiers.shift);
         let delta = response.drag_delta();
         if response.dragged_by(egui::PointerButton::Secondary)

@@ -1,12 +1,11 @@
-//! The window: winit event loop, wgpu surface, the 3D scene rendered into a texture that egui shows in the
-//! central area, everything painted by [`EguiPainter`], screenshots.
+//! The window: winit event loop, wgpu surface, the frame composed by [`Compositor`] and copied (or drawn) into
+//! the surface, screenshots.
 
-use super::state::{SCENE_TEXTURE, ViewerState};
+use super::compositor::{Compositor, UiFrame, scene_pixels};
+use super::state::ViewerState;
 use crate::output::atomic;
 use crate::render::context::{BackendChoice, GpuContext};
 use crate::render::egui_painter::{EguiPainter, ScreenSize};
-use crate::render::offscreen::OffscreenTarget;
-use crate::render::renderer::Renderer;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -49,101 +48,70 @@ pub enum ViewerError {
     Screenshot(String),
 }
 
-/// How the 3D scene texture reaches the window.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum SceneComposite {
-    /// Copied into the surface before egui paints over it (the surface allows copies: Vulkan here). The scene
-    /// texture has the surface's format. Cheapest: no fragment work.
+/// How the window image reaches the surface.
+enum Present {
+    /// Copied (the surface allows copies: Vulkan here). No fragment work.
     Copy,
-    /// Drawn by egui as an image (GL surfaces take no copies). The scene texture is Rgba8Unorm, gamma-encoded.
-    Image,
+    /// Drawn as one textured rectangle (GL surfaces take no copies), by a painter of its own.
+    Draw(Box<EguiPainter>),
 }
+
+/// The egui texture id the window image has in the [`Present::Draw`] painter.
+const WINDOW_IMAGE: egui::TextureId = egui::TextureId::User(0);
 
 struct Gpu {
     ctx: GpuContext,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
-    scene: Renderer,
-    composite: SceneComposite,
-    /// The 3D scene's texture, sized to the central area in physical pixels.
-    scene_target: Option<(wgpu::Texture, wgpu::TextureView)>,
-    painter: EguiPainter,
+    compositor: Compositor,
+    present: Present,
 }
 
 impl Gpu {
-    /// The scene texture for `size_px`, re-created (and, when egui draws it, re-registered) when the size changes.
-    fn scene_target(&mut self, size_px: (u32, u32)) -> (wgpu::Texture, wgpu::TextureView) {
-        if let Some((texture, view)) = &self.scene_target
-            && (texture.width(), texture.height()) == size_px
-        {
-            return (texture.clone(), view.clone());
-        }
-        let device = &self.ctx.device;
-        let texture = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("viewer scene"),
-            size: wgpu::Extent3d {
-                width: size_px.0,
-                height: size_px.1,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: self.scene.color_format(),
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                | wgpu::TextureUsages::TEXTURE_BINDING
-                | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        });
-        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        if self.composite == SceneComposite::Image {
-            self.painter.set_native_texture(SCENE_TEXTURE, &view);
-        }
-        self.scene_target = Some((texture.clone(), view.clone()));
-        (texture, view)
-    }
-
-    /// Records the frame into `target` (the surface texture or a screenshot's): clear, the scene copied in at
-    /// `scene_origin_px` (in [`SceneComposite::Copy`] mode), then egui.
-    fn record_frame(
-        &mut self,
-        encoder: &mut wgpu::CommandEncoder,
-        target: &wgpu::Texture,
-        clear: wgpu::Color,
-        scene: Option<(&wgpu::Texture, [u32; 2])>,
-        primitives: &[egui::ClippedPrimitive],
-        screen: ScreenSize,
-    ) {
-        let view = target.create_view(&wgpu::TextureViewDescriptor::default());
-        let mut load = wgpu::LoadOp::Clear(clear);
-        if self.composite == SceneComposite::Copy
-            && let Some((scene_texture, [x, y])) = scene
-        {
-            // An empty paint is a clear.
-            self.painter.paint(encoder, &view, load, &[], screen);
-            let width = scene_texture.width().min(target.width().saturating_sub(x));
-            let height = scene_texture
-                .height()
-                .min(target.height().saturating_sub(y));
-            if width > 0 && height > 0 {
-                encoder.copy_texture_to_texture(
-                    scene_texture.as_image_copy(),
-                    wgpu::TexelCopyTextureInfo {
-                        texture: target,
-                        mip_level: 0,
-                        origin: wgpu::Origin3d { x, y, z: 0 },
-                        aspect: wgpu::TextureAspect::All,
-                    },
-                    wgpu::Extent3d {
-                        width,
-                        height,
-                        depth_or_array_layers: 1,
+    /// Records the window image into the surface texture `target`.
+    fn record_present(&mut self, encoder: &mut wgpu::CommandEncoder, target: &wgpu::Texture) {
+        let Some(window) = self.compositor.window_image() else {
+            return;
+        };
+        let (w, h) = window.size();
+        let (w, h) = (w.min(target.width()), h.min(target.height()));
+        match &mut self.present {
+            Present::Copy => encoder.copy_texture_to_texture(
+                window.texture().as_image_copy(),
+                target.as_image_copy(),
+                wgpu::Extent3d {
+                    width: w,
+                    height: h,
+                    depth_or_array_layers: 1,
+                },
+            ),
+            Present::Draw(painter) => {
+                // Registered each frame: the window image is re-created on resize.
+                painter.set_native_texture(WINDOW_IMAGE, window.view());
+                let rect =
+                    egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w as f32, h as f32));
+                let mut mesh = egui::Mesh::with_texture(WINDOW_IMAGE);
+                mesh.add_rect_with_uv(
+                    rect,
+                    egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                    egui::Color32::WHITE,
+                );
+                let view = target.create_view(&wgpu::TextureViewDescriptor::default());
+                painter.paint(
+                    encoder,
+                    &view,
+                    wgpu::LoadOp::Clear(wgpu::Color::BLACK),
+                    &[egui::ClippedPrimitive {
+                        clip_rect: rect,
+                        primitive: egui::epaint::Primitive::Mesh(mesh),
+                    }],
+                    ScreenSize {
+                        size_px: [target.width(), target.height()],
+                        pixels_per_point: 1.0,
                     },
                 );
             }
-            load = wgpu::LoadOp::Load;
         }
-        self.painter.paint(encoder, &view, load, primitives, screen);
     }
 }
 
@@ -247,17 +215,12 @@ impl App {
                     ctx.adapter_description()
                 ))
             })?;
-        // Scene and surface must share a format for the copy; only 8-bit formats' copies are certain.
-        let composite = if caps.usages.contains(wgpu::TextureUsages::COPY_DST)
+        // The window image and the surface share a format for the copy; only 8-bit formats' copies are certain.
+        let copy = caps.usages.contains(wgpu::TextureUsages::COPY_DST)
             && !format.is_srgb()
-            && std::env::var_os("MECANUM_SCENE_AS_IMAGE").is_none()
-        {
-            SceneComposite::Copy
-        } else {
-            SceneComposite::Image
-        };
+            && std::env::var_os("MECANUM_PRESENT_BY_DRAW").is_none();
         let config = wgpu::SurfaceConfiguration {
-            usage: if composite == SceneComposite::Copy {
+            usage: if copy {
                 wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_DST
             } else {
                 wgpu::TextureUsages::RENDER_ATTACHMENT
@@ -289,13 +252,19 @@ impl App {
                 4
             },
         );
-        let scene_format = match composite {
-            SceneComposite::Copy => format,
-            // Plain 8-bit and gamma-encoded by the scene shader, as egui expects of an image.
-            SceneComposite::Image => wgpu::TextureFormat::Rgba8Unorm,
+        let mut compositor = Compositor::new(
+            &ctx.device,
+            &ctx.queue,
+            format,
+            msaa,
+            self.egui_ctx.global_style().visuals.panel_fill,
+        );
+        compositor.set_damage_tracking(std::env::var_os("MECANUM_FULL_REPAINT").is_none());
+        let present = if copy {
+            Present::Copy
+        } else {
+            Present::Draw(Box::new(EguiPainter::new(&ctx.device, &ctx.queue, format)))
         };
-        let scene = Renderer::new(&ctx.device, &ctx.queue, scene_format, msaa);
-        let painter = EguiPainter::new(&ctx.device, &ctx.queue, format);
         let egui_state = egui_winit::State::new(
             self.egui_ctx.clone(),
             egui::ViewportId::ROOT,
@@ -310,10 +279,8 @@ impl App {
                 ctx,
                 surface,
                 config,
-                scene,
-                composite,
-                scene_target: None,
-                painter,
+                compositor,
+                present,
             },
             egui_state,
         })
@@ -339,35 +306,24 @@ impl App {
             .egui_state
             .handle_platform_output(&running.window, std::mem::take(&mut output.platform_output));
         let t_ui = started.elapsed();
-        let primitives = self
-            .egui_ctx
-            .tessellate(std::mem::take(&mut output.shapes), output.pixels_per_point);
-        let t_tess = started.elapsed();
         let scene = self.state.frame_scene();
         let t_scene = started.elapsed();
-        let screen = ScreenSize {
-            size_px: [gpu.config.width, gpu.config.height],
-            pixels_per_point: output.pixels_per_point,
-        };
-        // The central area in physical pixels: origin and size.
-        let scene_px = self.state.scene_rect.map(|rect| {
-            let ppp = output.pixels_per_point;
-            let x = ((rect.min.x * ppp).round().max(0.0) as u32).min(gpu.config.width - 1);
-            let y = ((rect.min.y * ppp).round().max(0.0) as u32).min(gpu.config.height - 1);
-            let w = ((rect.width() * ppp).round() as u32).clamp(1, gpu.config.width - x);
-            let h = ((rect.height() * ppp).round() as u32).clamp(1, gpu.config.height - y);
-            ([x, y], (w, h))
-        });
+        let size_px = [gpu.config.width, gpu.config.height];
+        let ppp = output.pixels_per_point;
+        let scene_px = self
+            .state
+            .scene_rect
+            .and_then(|rect| scene_pixels(rect, ppp, size_px));
         let frame = match gpu.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t)
             | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
             wgpu::CurrentSurfaceTexture::Timeout | wgpu::CurrentSurfaceTexture::Occluded => {
-                output.textures_delta.clear();
+                gpu.compositor.update_textures(&mut output.textures_delta);
                 return;
             }
             _ => {
                 gpu.surface.configure(&gpu.ctx.device, &gpu.config);
-                output.textures_delta.clear();
+                gpu.compositor.update_textures(&mut output.textures_delta);
                 return;
             }
         };
@@ -377,38 +333,43 @@ impl App {
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("viewer"),
             });
-        let scene_texture = scene_px.map(|(origin, size)| {
-            let (texture, view) = gpu.scene_target(size);
-            gpu.scene.render(&mut encoder, &view, size, &scene);
-            (texture, origin)
-        });
-        // MECANUM_FRAME_TIMING: finish the scene on the GPU before painting the UI, to time each separately.
+        let ui = UiFrame {
+            shapes: std::mem::take(&mut output.shapes),
+            textures_delta: std::mem::take(&mut output.textures_delta),
+            pixels_per_point: ppp,
+        };
+        let stats = match gpu.compositor.record(
+            &mut encoder,
+            &self.egui_ctx,
+            size_px,
+            scene_px.map(|rect| (&scene, rect)),
+            ui,
+        ) {
+            Ok(stats) => stats,
+            Err(e) => {
+                self.error = Some(ViewerError::NoPresent(e.to_string()));
+                event_loop.exit();
+                return;
+            }
+        };
+        let t_record = started.elapsed();
+        // MECANUM_FRAME_TIMING: finish the window image on the GPU before presenting, to time each separately.
         let timing = self.frame_timing;
-        let mut t_gpu_scene = Duration::ZERO;
+        let (device, queue) = (&gpu.ctx.device, &gpu.ctx.queue);
+        let mut t_gpu = t_record;
         if timing {
-            let device = &gpu.ctx.device;
-            gpu.ctx.queue.submit([std::mem::replace(
+            queue.submit([std::mem::replace(
                 &mut encoder,
                 device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                    label: Some("viewer ui"),
+                    label: Some("viewer present"),
                 }),
             )
             .finish()]);
             // A diagnostic wait; an error here would show again at present.
             let _ = device.poll(wgpu::PollType::wait_indefinitely());
-            t_gpu_scene = started.elapsed();
+            t_gpu = started.elapsed();
         }
-        gpu.painter.update_textures(&output.textures_delta);
-        let clear = clear_color(&self.egui_ctx, gpu.config.format);
-        let scene_ref = scene_texture.as_ref().map(|(t, o)| (t, *o));
-        gpu.record_frame(
-            &mut encoder,
-            &frame.texture,
-            clear,
-            scene_ref,
-            &primitives,
-            screen,
-        );
+        gpu.record_present(&mut encoder, &frame.texture);
         let (device, queue) = (&gpu.ctx.device, &gpu.ctx.queue);
         queue.submit([encoder.finish()]);
         if timing {
@@ -419,15 +380,19 @@ impl App {
         if timing {
             let ms = |d: Duration| d.as_secs_f64() * 1e3;
             eprintln!(
-                "frame timing (ms): ui {:.2} tessellate {:.2} scene build {:.2} | GPU scene {:.2} GPU ui {:.2} | \
-                 present {:.2} | total {:.2}",
+                "frame timing (ms): ui {:.2} scene build {:.2} record {:.2} | GPU scene+ui {:.2} | to surface {:.2} \
+                 | present {:.2} | total {:.2} | repainted {:.0}% in {} regions, {} ui triangles{}",
                 ms(t_ui),
-                ms(t_tess - t_ui),
-                ms(t_scene - t_tess),
-                ms(t_gpu_scene.saturating_sub(t_scene)),
-                ms(t_submit - t_gpu_scene.max(t_scene)),
+                ms(t_scene - t_ui),
+                ms(t_record - t_scene),
+                ms(t_gpu - t_record),
+                ms(t_submit - t_gpu),
                 ms(started.elapsed() - t_submit),
                 ms(started.elapsed()),
+                100.0 * stats.repainted_px as f64 / stats.window_px.max(1) as f64,
+                stats.regions,
+                stats.ui_triangles,
+                if stats.full { " (full)" } else { "" },
             );
         }
         self.frames += 1;
@@ -450,66 +415,35 @@ impl App {
             None
         };
         if let Some(path) = shot_path {
-            match screenshot(gpu, clear, scene_ref, &primitives, screen, &path) {
+            match screenshot(gpu, &path) {
                 Ok(()) => self.state.status = format!("saved {}", path.display()),
                 Err(e) if last => self.error = Some(e),
                 Err(e) => self.state.status = e.to_string(),
             }
         }
-        gpu.painter.free_textures(&output.textures_delta);
-        output.textures_delta.clear();
         if last {
             event_loop.exit();
         }
     }
 }
 
-/// The colour the window is cleared to: egui's panel fill, in the target's encoding.
-fn clear_color(ctx: &egui::Context, format: wgpu::TextureFormat) -> wgpu::Color {
-    let fill = ctx.global_style().visuals.panel_fill;
-    let [r, g, b, a] = if format.is_srgb() {
-        egui::Rgba::from(fill).to_array()
-    } else {
-        fill.to_normalized_gamma_f32()
+/// Reads the window image back (the pixels the window showed) and writes it as a PNG.
+fn screenshot(gpu: &mut Gpu, path: &std::path::Path) -> Result<(), ViewerError> {
+    let Some(window) = gpu.compositor.window_image() else {
+        return Err(ViewerError::Screenshot(
+            "no frame has been drawn yet".into(),
+        ));
     };
-    wgpu::Color {
-        r: f64::from(r),
-        g: f64::from(g),
-        b: f64::from(b),
-        a: f64::from(a),
-    }
-}
-
-/// Records the same frame again (the scene texture as rendered, egui's output) into an offscreen target of the
-/// surface's format and writes it as a PNG: the pixels the window showed.
-fn screenshot(
-    gpu: &mut Gpu,
-    clear: wgpu::Color,
-    scene: Option<(&wgpu::Texture, [u32; 2])>,
-    primitives: &[egui::ClippedPrimitive],
-    screen: ScreenSize,
-    path: &std::path::Path,
-) -> Result<(), ViewerError> {
-    let [w, h] = screen.size_px;
-    let target = OffscreenTarget::with_format(&gpu.ctx.device, w, h, gpu.config.format)
-        .map_err(|e| ViewerError::Screenshot(e.to_string()))?;
+    let (w, h) = window.size();
     let mut encoder = gpu
         .ctx
         .device
         .create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("screenshot"),
         });
-    gpu.record_frame(
-        &mut encoder,
-        target.texture(),
-        clear,
-        scene,
-        primitives,
-        screen,
-    );
-    target.record_copy(&mut encoder);
+    window.record_copy(&mut encoder);
     gpu.ctx.queue.submit([encoder.finish()]);
-    let rgb = target
+    let rgb = window
         .read_rgb(&gpu.ctx.device)
         .map_err(|e| ViewerError::Screenshot(e.to_string()))?;
     let mut png = Vec::new();

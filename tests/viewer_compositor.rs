@@ -1,0 +1,218 @@
+//! The viewer's frame compositor with damage tracking against the same compositor painting every frame whole,
+//! offscreen on the software adapters CI installs (each backend in `MECANUM_RENDER_BACKENDS`, default
+//! `vulkan,gl`; a missing adapter fails the test). While the simulation runs, plots fill, the help window opens
+//! and closes, the pointer hovers a plot and a plot panel is hidden, both must show the same pixels every frame;
+//! and a frame in which only the time label changed must paint far less than the whole window.
+
+mod common;
+
+use egui::{Event, Pos2, RawInput, Rect, pos2, vec2};
+use mecanum_mrac::render::context::{BackendChoice, GpuContext};
+use mecanum_mrac::viewer::compositor::{Compositor, FrameStats, UiFrame, scene_pixels};
+use mecanum_mrac::viewer::state::{ViewerState, apply_style};
+use std::path::PathBuf;
+use std::time::Duration;
+
+const FRAMES: usize = 36;
+/// The last frame the script does anything in.
+const LAST_SCRIPTED: usize = 20;
+const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+
+fn backends() -> Vec<BackendChoice> {
+    let list = std::env::var("MECANUM_RENDER_BACKENDS").unwrap_or_else(|_| "vulkan,gl".to_string());
+    list.split(',')
+        .map(|b| {
+            BackendChoice::parse(b.trim())
+                .unwrap_or_else(|e| panic!("MECANUM_RENDER_BACKENDS: {e}"))
+        })
+        .collect()
+}
+
+/// What the user does before frame `frame`: the input events to send, and changes made as the UI would.
+fn script(frame: usize, state: &mut ViewerState, size_points: egui::Vec2) -> Vec<Event> {
+    match frame {
+        6 => {
+            state.show_help = true;
+            Vec::new()
+        }
+        // Over the first plot (bottom left of the central area): a hover crosshair and its label.
+        12 => vec![Event::PointerMoved(pos2(
+            size_points.x * 0.36,
+            size_points.y * 0.85,
+        ))],
+        16 => {
+            state.show_help = false;
+            vec![Event::PointerMoved(pos2(
+                size_points.x * 0.38,
+                size_points.y * 0.83,
+            ))]
+        }
+        20 => {
+            state.panels.forces = false;
+            vec![Event::PointerGone]
+        }
+        _ => Vec::new(),
+    }
+}
+
+fn read_window(gpu: &GpuContext, compositor: &Compositor) -> Vec<u8> {
+    let window = compositor.window_image().expect("a frame was recorded");
+    let mut encoder = gpu
+        .device
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
+    window.record_copy(&mut encoder);
+    gpu.queue.submit([encoder.finish()]);
+    window.read_rgb(&gpu.device).expect("readback")
+}
+
+fn write_png(path: &PathBuf, rgb: &[u8], size_px: [u32; 2]) {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).expect("output dir");
+    }
+    image::save_buffer(path, rgb, size_px[0], size_px[1], image::ColorType::Rgb8).expect("png");
+}
+
+/// One frame of the damage-tracked compositor.
+struct Tracked {
+    stats: FrameStats,
+    /// Nothing but the simulated time changed: past the script, no plot sample arrived.
+    quiet: bool,
+    /// Pixels of the central (scene) area.
+    scene_px: u64,
+}
+
+/// Runs the script at `pixels_per_point` and returns the damage-tracked compositor's frames; panics
+/// (writing both frames as PNGs) at the first frame whose pixels differ from the whole-frame compositor's.
+fn compare(backend: BackendChoice, size_px: [u32; 2], pixels_per_point: f32) -> Vec<Tracked> {
+    let gpu = GpuContext::headless(backend).unwrap_or_else(|e| panic!("backend {backend}: {e}"));
+    let egui_ctx = egui::Context::default();
+    apply_style(&egui_ctx);
+    let background = egui_ctx.global_style().visuals.panel_fill;
+    let mut tracked = Compositor::new(&gpu.device, &gpu.queue, FORMAT, 1, background);
+    let mut whole = Compositor::new(&gpu.device, &gpu.queue, FORMAT, 1, background);
+    whole.set_damage_tracking(false);
+    let mut state = ViewerState::new(common::scenario("paper-slope", &[]), true).expect("state");
+    let size_points = vec2(size_px[0] as f32, size_px[1] as f32) / pixels_per_point;
+    let mut stats = Vec::new();
+    for frame in 0..FRAMES {
+        let last_sample_s = state.plots.samples().back().map(|s| s.t_s);
+        // A fixed 60 frames/s clock, so the run is the same every time.
+        state.advance(1.0 / 60.0, Duration::from_secs(5));
+        let events = script(frame, &mut state, size_points);
+        let mut input = RawInput {
+            screen_rect: Some(Rect::from_min_size(Pos2::ZERO, size_points)),
+            events,
+            ..Default::default()
+        };
+        input
+            .viewports
+            .entry(egui::ViewportId::ROOT)
+            .or_default()
+            .native_pixels_per_point = Some(pixels_per_point);
+        let mut output = egui_ctx.run_ui(input, |ui| state.ui(ui));
+        assert_eq!(output.pixels_per_point, pixels_per_point);
+        let scene = state.frame_scene();
+        let scene_px = state
+            .scene_rect
+            .and_then(|rect| scene_pixels(rect, pixels_per_point, size_px));
+        let ui = UiFrame {
+            shapes: std::mem::take(&mut output.shapes),
+            textures_delta: std::mem::take(&mut output.textures_delta),
+            pixels_per_point,
+        };
+        let mut frames = Vec::new();
+        for (compositor, ui) in [(&mut tracked, ui.clone()), (&mut whole, ui)] {
+            let mut encoder = gpu
+                .device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
+            let frame_stats = compositor
+                .record(
+                    &mut encoder,
+                    &egui_ctx,
+                    size_px,
+                    scene_px.map(|r| (&scene, r)),
+                    ui,
+                )
+                .expect("record");
+            gpu.queue.submit([encoder.finish()]);
+            frames.push((read_window(&gpu, compositor), frame_stats));
+        }
+        let (tracked_rgb, tracked_stats) = &frames[0];
+        let (whole_rgb, whole_stats) = &frames[1];
+        assert!(whole_stats.full);
+        let differing = tracked_rgb
+            .chunks_exact(3)
+            .zip(whole_rgb.chunks_exact(3))
+            .filter(|(a, b)| a != b)
+            .count();
+        if differing > 0 {
+            let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+                .join(format!("compositor-{backend}-{pixels_per_point}x"));
+            write_png(
+                &dir.join(format!("frame{frame}-actual.png")),
+                tracked_rgb,
+                size_px,
+            );
+            write_png(
+                &dir.join(format!("frame{frame}-expected.png")),
+                whole_rgb,
+                size_px,
+            );
+            panic!(
+                "{backend}, {pixels_per_point}×, frame {frame}: {differing} pixels differ from painting the \
+                 whole frame ({tracked_stats:?}); written to {}",
+                dir.display()
+            );
+        }
+        stats.push(Tracked {
+            stats: *tracked_stats,
+            quiet: frame > LAST_SCRIPTED
+                && state.plots.samples().back().map(|s| s.t_s) == last_sample_s,
+            scene_px: scene_px.map_or(0, |r| r.area()),
+        });
+    }
+    stats
+}
+
+fn check_savings(backend: BackendChoice, frames: &[Tracked]) {
+    assert!(frames[0].stats.full, "the first frame is painted whole");
+    let whole_triangles = frames[0].stats.ui_triangles;
+    let quiet: Vec<&Tracked> = frames.iter().filter(|f| f.quiet).collect();
+    assert!(
+        quiet.len() >= 6,
+        "{backend}: only {} quiet frames",
+        quiet.len()
+    );
+    for f in quiet {
+        let s = &f.stats;
+        // The scene area, plus the time label (well under 1% of the window).
+        assert!(
+            !s.full && s.repainted_px <= f.scene_px + s.window_px / 100,
+            "{backend}: a frame in which only the time changed repainted {} px (scene {} px, window {} px)",
+            s.repainted_px,
+            f.scene_px,
+            s.window_px
+        );
+        assert!(
+            s.ui_triangles * 10 < whole_triangles,
+            "{backend}: a quiet frame painted {} of the whole frame's {whole_triangles} UI triangles",
+            s.ui_triangles
+        );
+    }
+}
+
+#[test]
+fn damage_tracked_frames_match_whole_frames_and_paint_less() {
+    for backend in backends() {
+        let stats = compare(backend, [1280, 800], 1.0);
+        check_savings(backend, &stats);
+    }
+}
+
+#[test]
+fn damage_tracking_holds_at_a_hidpi_scale() {
+    for backend in backends() {
+        let stats = compare(backend, [1280, 800], 2.0);
+        check_savings(backend, &stats);
+    }
+}
