@@ -153,10 +153,17 @@ fn prepare_dir(dir: &Path, overwrite: bool) -> Result<(), RenderError> {
 
 /// The reference path over the whole run, in plane coordinates.
 pub fn reference_path(scenario: &Scenario) -> Vec<Vec2> {
-    let n = (scenario.duration_s * 20.0).ceil().max(2.0) as usize;
+    reference_path_between(scenario, 0.0, scenario.duration_s)
+}
+
+/// The reference path from `start_s` to `end_s` (sampled at 20 Hz), in plane coordinates; the viewer, which runs
+/// past the scenario's duration, draws it ahead of the robot.
+pub fn reference_path_between(scenario: &Scenario, start_s: f64, end_s: f64) -> Vec<Vec2> {
+    let span_s = (end_s - start_s).max(0.0);
+    let n = (span_s * 20.0).ceil().max(2.0) as usize;
     (0..=n)
         .map(|k| {
-            let t = scenario.duration_s * k as f64 / n as f64;
+            let t = start_s + span_s * k as f64 / n as f64;
             let p = scenario.config.reference.sample(t).pose;
             Vec2::new(p.x as f32, p.y as f32)
         })

@@ -124,3 +124,69 @@ fn control_panel_snapshot() {
     h.run();
     h.snapshot("control_panel");
 }
+
+/// The plane rectangle drawn (plane coordinates, from the grid's uv) as (min, max).
+fn drawn_plane(scene: &mecanum_mrac::render::scene::FrameScene) -> ([f32; 2], [f32; 2]) {
+    let mut lo = [f32::INFINITY; 2];
+    let mut hi = [f32::NEG_INFINITY; 2];
+    for v in scene
+        .plane
+        .vertices
+        .iter()
+        .chain(&scene.plane_unshadowed.vertices)
+    {
+        for k in 0..2 {
+            lo[k] = lo[k].min(v.uv[k]);
+            hi[k] = hi[k].max(v.uv[k]);
+        }
+    }
+    (lo, hi)
+}
+
+#[test]
+fn past_the_scenario_duration_the_plane_and_path_stay_with_the_robot() {
+    let scenario = common::scenario("paper-slope", &[]);
+    let duration_s = scenario.duration_s;
+    let plane_from_world =
+        mecanum_mrac::render::scene::world_from_plane(scenario.config.plant.slope_rad).inverse();
+    let reference = scenario.config.reference.clone();
+    let mut state = ViewerState::new(scenario, false).expect("state");
+    for t_s in [duration_s + 20.0, duration_s + 90.0] {
+        state.run_to(t_s).expect("runs");
+        let scene = state.frame_scene();
+        let pose = state.sim.snapshot().pose;
+        let (lo, hi) = drawn_plane(&scene);
+        for (k, p) in [pose.x as f32, pose.y as f32].into_iter().enumerate() {
+            assert!(
+                p > lo[k] + 1.0 && p < hi[k] - 1.0,
+                "t = {t_s} s: robot at {p} m (axis {k}) not inside the drawn plane {lo:?}..{hi:?} by 1 m"
+            );
+        }
+        // The dashed reference is drawn ahead: the desired position 3 s from now lies on it (the ribbon is
+        // 3 cm wide; dashes are 15 cm with 10 cm gaps).
+        let ahead = reference.sample(t_s + 3.0).pose;
+        let ahead = glam::Vec2::new(ahead.x as f32, ahead.y as f32);
+        let nearest = scene
+            .overlay
+            .vertices
+            .iter()
+            .map(|v| {
+                plane_from_world
+                    .transform_point3(glam::Vec3::from(v.position))
+                    .truncate()
+                    .distance(ahead)
+            })
+            .fold(f32::INFINITY, f32::min);
+        assert!(
+            nearest < 0.15,
+            "t = {t_s} s: the path drawn passes {nearest} m from the reference 3 s ahead"
+        );
+    }
+    // Reset brings back the scenario's own plane.
+    let first = drawn_plane(&state.frame_scene());
+    state.reset();
+    let reset = drawn_plane(&state.frame_scene());
+    assert_ne!(first, reset);
+    let mut fresh = ViewerState::new(common::scenario("paper-slope", &[]), false).expect("state");
+    assert_eq!(reset, drawn_plane(&fresh.frame_scene()));
+}

@@ -3,7 +3,7 @@
 //! methods a test calls; `egui_kittest` drives [`ViewerState::controls_ui`] directly.
 
 use super::plots::PlotBuffers;
-use crate::headless::{camera_target, plane_extent, reference_path};
+use crate::headless::{camera_target, plane_extent, reference_path, reference_path_between};
 use crate::output::atomic;
 use crate::render::camera::Camera;
 use crate::render::scene::{FrameInput, FrameScene, PlaneExtent, SceneHistory, SceneOptions};
@@ -120,6 +120,8 @@ pub struct ViewerState {
     pub sim: Simulation,
     history: SceneHistory,
     path: Vec<Vec2>,
+    /// Simulated time (s) up to which `path` is drawn.
+    path_end_s: f64,
     extent: PlaneExtent,
     /// Scene drawing options.
     pub scene_options: SceneOptions,
@@ -189,12 +191,14 @@ impl ViewerState {
         let sim = Simulation::new(scenario.config.clone())?;
         let path = reference_path(&scenario);
         let extent = plane_extent(&scenario, &path);
+        let scenario_duration_s = scenario.duration_s;
         let mut state = Self {
             save_path: format!("{}-edited.toml", scenario.slug),
             scenario,
             sim,
             history: SceneHistory::default(),
             path,
+            path_end_s: scenario_duration_s,
             extent,
             scene_options: SceneOptions::default(),
             playing: play,
@@ -295,6 +299,9 @@ impl ViewerState {
     pub fn reset(&mut self) {
         self.sim.reset();
         self.history = SceneHistory::default();
+        self.path = reference_path(&self.scenario);
+        self.path_end_s = self.scenario.duration_s;
+        self.extent = plane_extent(&self.scenario, &self.path);
         self.plots.clear();
         self.debt_s = 0.0;
         self.status.clear();
@@ -322,8 +329,6 @@ impl ViewerState {
                 Ok((s, sim))
             }) {
             Ok((scenario, sim)) => {
-                self.path = reference_path(&scenario);
-                self.extent = plane_extent(&scenario, &self.path);
                 self.save_path = format!("{}-edited.toml", scenario.slug);
                 self.scenario = scenario;
                 self.sim = sim;
@@ -383,9 +388,28 @@ impl ViewerState {
         }
     }
 
+    /// Keeps the drawn reference path 5 s or more ahead of the simulated time and the robot on the drawn plane:
+    /// the viewer runs past the scenario's duration, where the headless frames stop. Past the duration the path
+    /// drawn is the last 60 s and the next 30 s (so its cost stays bounded) and the plane follows it.
+    fn keep_world_ahead(&mut self, snapshot: &crate::sim::Snapshot) {
+        let robot = Vec2::new(snapshot.pose.x as f32, snapshot.pose.y as f32);
+        let margin_m = 1.0;
+        let on_plane = robot.cmpge(self.extent.min + margin_m).all()
+            && robot.cmple(self.extent.max - margin_m).all();
+        if snapshot.t_s + 5.0 > self.path_end_s {
+            let start_s = (snapshot.t_s - 60.0).max(0.0);
+            self.path_end_s = snapshot.t_s + 30.0;
+            self.path = reference_path_between(&self.scenario, start_s, self.path_end_s);
+        } else if on_plane {
+            return;
+        }
+        self.extent = PlaneExtent::covering(self.path.iter().copied().chain([robot]), 2.5);
+    }
+
     /// The scene for this frame, with the camera advanced by the simulated time since the last frame.
     pub fn frame_scene(&mut self) -> FrameScene {
         let snapshot = self.sim.snapshot();
+        self.keep_world_ahead(&snapshot);
         let dt = self
             .last_camera_t
             .map_or(0.0, |t| (snapshot.t_s - t).max(0.0) as f32)
