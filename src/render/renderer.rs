@@ -9,6 +9,8 @@ use glam::{Mat4, Vec3};
 /// Size of the square shadow map, texels.
 pub const SHADOW_MAP_SIZE: u32 = 1024;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// Fraction of a surface's colour lit by ambient light alone (in shadow, or facing away from the light).
+const AMBIENT: f32 = 0.38;
 
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -33,8 +35,8 @@ pub struct Renderer {
     color_format: wgpu::TextureFormat,
     msaa_samples: u32,
     scene_pipeline: wgpu::RenderPipeline,
-    /// The scene pipeline with the shadow lookup compiled out, for the plane beyond the shadow's reach.
-    unshadowed_pipeline: wgpu::RenderPipeline,
+    /// The plane beyond the shadow's reach (`vs_plane`/`fs_plane`).
+    plane_pipeline: wgpu::RenderPipeline,
     ghost_pipeline: wgpu::RenderPipeline,
     shadow_pipeline: wgpu::RenderPipeline,
     globals_buffer: wgpu::Buffer,
@@ -183,54 +185,58 @@ impl Renderer {
             cull_mode: None,
             ..Default::default()
         };
-        let scene_pipeline_for =
-            |blend: Option<wgpu::BlendState>, depth_write: bool, shadows: bool, label: &str| {
-                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                    label: Some(label),
-                    layout: Some(&scene_pipeline_layout),
-                    vertex: wgpu::VertexState {
-                        module: &scene_shader,
-                        entry_point: Some("vs_main"),
-                        compilation_options: Default::default(),
-                        buffers: &vertex_layout,
-                    },
-                    primitive,
-                    depth_stencil: Some(wgpu::DepthStencilState {
-                        format: DEPTH_FORMAT,
-                        depth_write_enabled: Some(depth_write),
-                        depth_compare: Some(wgpu::CompareFunction::LessEqual),
-                        stencil: Default::default(),
-                        bias: Default::default(),
-                    }),
-                    multisample: wgpu::MultisampleState {
-                        count: msaa_samples,
+        let gamma_output = [(
+            "GAMMA_OUTPUT",
+            if color_format.is_srgb() { 0.0 } else { 1.0 },
+        )];
+        let scene_pipeline_for = |blend: Option<wgpu::BlendState>,
+                                  depth_write: bool,
+                                  [vs, fs]: [&str; 2],
+                                  label: &str| {
+            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some(label),
+                layout: Some(&scene_pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &scene_shader,
+                    entry_point: Some(vs),
+                    compilation_options: Default::default(),
+                    buffers: &vertex_layout,
+                },
+                primitive,
+                depth_stencil: Some(wgpu::DepthStencilState {
+                    format: DEPTH_FORMAT,
+                    depth_write_enabled: Some(depth_write),
+                    depth_compare: Some(wgpu::CompareFunction::LessEqual),
+                    stencil: Default::default(),
+                    bias: Default::default(),
+                }),
+                multisample: wgpu::MultisampleState {
+                    count: msaa_samples,
+                    ..Default::default()
+                },
+                fragment: Some(wgpu::FragmentState {
+                    module: &scene_shader,
+                    entry_point: Some(fs),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &gamma_output,
                         ..Default::default()
                     },
-                    fragment: Some(wgpu::FragmentState {
-                        module: &scene_shader,
-                        entry_point: Some(if color_format.is_srgb() {
-                            "fs_srgb_target"
-                        } else {
-                            "fs_gamma_target"
-                        }),
-                        compilation_options: wgpu::PipelineCompilationOptions {
-                            constants: &[("SHADOWS", if shadows { 1.0 } else { 0.0 })],
-                            ..Default::default()
-                        },
-                        targets: &[Some(wgpu::ColorTargetState {
-                            format: color_format,
-                            blend,
-                            write_mask: wgpu::ColorWrites::ALL,
-                        })],
-                    }),
-                    multiview_mask: None,
-                    cache: None,
-                })
-            };
-        let scene_pipeline = scene_pipeline_for(None, true, true, "scene");
-        let unshadowed_pipeline = scene_pipeline_for(None, true, false, "scene, no shadows");
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format: color_format,
+                        blend,
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
+                }),
+                multiview_mask: None,
+                cache: None,
+            })
+        };
+        let main = ["vs_main", "fs_main"];
+        let scene_pipeline = scene_pipeline_for(None, true, main, "scene");
+        let plane_pipeline =
+            scene_pipeline_for(None, true, ["vs_plane", "fs_plane"], "plane, unshadowed");
         let ghost_pipeline =
-            scene_pipeline_for(Some(wgpu::BlendState::ALPHA_BLENDING), false, true, "ghost");
+            scene_pipeline_for(Some(wgpu::BlendState::ALPHA_BLENDING), false, main, "ghost");
         let shadow_vertex_layout = [Some(wgpu::VertexBufferLayout {
             array_stride: stride,
             step_mode: wgpu::VertexStepMode::Vertex,
@@ -270,7 +276,7 @@ impl Renderer {
             color_format,
             msaa_samples,
             scene_pipeline,
-            unshadowed_pipeline,
+            plane_pipeline,
             ghost_pipeline,
             shadow_pipeline,
             globals_buffer,
@@ -360,7 +366,12 @@ impl Renderer {
             light_clip_from_world: light_clip.to_cols_array_2d(),
             eye_world: scene.camera.eye.extend(1.0).to_array(),
             light_direction: light.extend(0.0).to_array(),
-            params: [1.0 / SHADOW_MAP_SIZE as f32, 14.0, 0.0, 0.0],
+            params: [
+                1.0 / SHADOW_MAP_SIZE as f32,
+                14.0,
+                unshadowed_plane_light(scene, light),
+                AMBIENT,
+            ],
         };
         self.queue
             .write_buffer(&self.globals_buffer, 0, bytemuck::bytes_of(&globals));
@@ -455,7 +466,7 @@ impl Renderer {
         pass.set_bind_group(0, &self.scene_bind_group, &[]);
         pass.set_vertex_buffer(0, self.vertex_buffer.slice(..));
         if !unshadowed.is_empty() {
-            pass.set_pipeline(&self.unshadowed_pipeline);
+            pass.set_pipeline(&self.plane_pipeline);
             pass.draw(unshadowed, 0..1);
         }
         pass.set_pipeline(&self.scene_pipeline);
@@ -466,4 +477,17 @@ impl Renderer {
             pass.draw(ghost, 0..1);
         }
     }
+}
+
+/// The light factor of the plane where no shadow falls: ambient plus diffuse, the same at every point because
+/// the plane is flat (its normal turned towards the eye, as the shader turns every normal).
+fn unshadowed_plane_light(scene: &FrameScene, light: Vec3) -> f32 {
+    let Some(v) = scene.plane_unshadowed.vertices.first() else {
+        return 1.0;
+    };
+    let mut normal = Vec3::from(v.normal).normalize_or(Vec3::Z);
+    if normal.dot(scene.camera.eye - Vec3::from(v.position)) < 0.0 {
+        normal = -normal;
+    }
+    AMBIENT + (1.0 - AMBIENT) * normal.dot(-light).max(0.0)
 }

@@ -121,6 +121,16 @@ struct Running {
     egui_state: egui_winit::State,
 }
 
+/// A frame's CPU side (see [`App::prepare`]).
+struct PreparedFrame {
+    output: egui::FullOutput,
+    scene: crate::render::scene::FrameScene,
+    /// The central area the UI left for the scene, egui points.
+    scene_rect: Option<egui::Rect>,
+    /// Time it took.
+    cpu: Duration,
+}
+
 struct App {
     state: ViewerState,
     options: ViewerOptions,
@@ -130,7 +140,12 @@ struct App {
     frame_times: Vec<Duration>,
     /// `MECANUM_FRAME_TIMING` was set: finish and time each GPU phase, print a line per frame.
     frame_timing: bool,
-    last_frame: Option<Instant>,
+    /// When the last frame's CPU side was prepared (the simulation advances by the wall time between).
+    last_prepare: Option<Instant>,
+    /// When the last frame was presented (frame times are the intervals between presents).
+    last_present: Option<Instant>,
+    /// The next frame's CPU side, prepared while the GPU drew the last one.
+    pending: Option<PreparedFrame>,
     egui_ctx: egui::Context,
     display: OwnedDisplayHandle,
 }
@@ -152,7 +167,9 @@ pub fn run(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError
         frames: 0,
         frame_times: Vec::new(),
         frame_timing: std::env::var_os("MECANUM_FRAME_TIMING").is_some(),
-        last_frame: None,
+        last_prepare: None,
+        last_present: None,
+        pending: None,
         egui_ctx,
         display,
     };
@@ -168,8 +185,8 @@ pub fn run(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError
         let median = sorted[sorted.len() / 2];
         let p90 = sorted[(sorted.len() * 9 / 10).min(sorted.len() - 1)];
         println!(
-            "{} frames, median frame time {:.2} ms, 90th percentile {:.2} ms (scene, UI and plots, measured from \
-             the start of each redraw to after present)",
+            "{} frames, median frame time {:.2} ms, 90th percentile {:.2} ms (scene, UI and plots; the interval \
+             between successive presents)",
             app.frames,
             median.as_secs_f64() * 1e3,
             p90.as_secs_f64() * 1e3
@@ -286,17 +303,13 @@ impl App {
         })
     }
 
-    fn redraw(&mut self, event_loop: &ActiveEventLoop) {
+    /// The CPU side of a frame: the simulation advanced by the wall time since the last one, egui's UI run on
+    /// the input gathered since, the 3D scene built.
+    fn prepare(&mut self) -> Option<PreparedFrame> {
         let started = Instant::now();
-        let wall_dt = self.last_frame.map_or(0.0, |t| t.elapsed().as_secs_f64());
-        self.last_frame = Some(started);
-        let Some(running) = self.running.as_mut() else {
-            return;
-        };
-        let gpu = &mut running.gpu;
-        if gpu.config.width == 0 || gpu.config.height == 0 {
-            return;
-        }
+        let wall_dt = self.last_prepare.map_or(0.0, |t| t.elapsed().as_secs_f64());
+        self.last_prepare = Some(started);
+        let running = self.running.as_mut()?;
         // Simulate up to 8 ms per frame so drawing never waits on the simulation.
         self.state.advance(wall_dt, Duration::from_millis(8));
         let input = running.egui_state.take_egui_input(&running.window);
@@ -305,15 +318,41 @@ impl App {
         running
             .egui_state
             .handle_platform_output(&running.window, std::mem::take(&mut output.platform_output));
-        let t_ui = started.elapsed();
         let scene = self.state.frame_scene();
-        let t_scene = started.elapsed();
+        Some(PreparedFrame {
+            output,
+            scene,
+            scene_rect: self.state.scene_rect,
+            cpu: started.elapsed(),
+        })
+    }
+
+    fn redraw(&mut self, event_loop: &ActiveEventLoop) {
+        let started = Instant::now();
+        if self
+            .running
+            .as_ref()
+            .is_none_or(|r| r.gpu.config.width == 0 || r.gpu.config.height == 0)
+        {
+            return;
+        }
+        // Prepared while the GPU drew the previous frame (or now, for the first).
+        let Some(PreparedFrame {
+            mut output,
+            scene,
+            scene_rect,
+            cpu,
+        }) = self.pending.take().or_else(|| self.prepare())
+        else {
+            return;
+        };
+        let Some(running) = self.running.as_mut() else {
+            return;
+        };
+        let gpu = &mut running.gpu;
         let size_px = [gpu.config.width, gpu.config.height];
         let ppp = output.pixels_per_point;
-        let scene_px = self
-            .state
-            .scene_rect
-            .and_then(|rect| scene_pixels(rect, ppp, size_px));
+        let scene_px = scene_rect.and_then(|rect| scene_pixels(rect, ppp, size_px));
         let frame = match gpu.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t)
             | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
@@ -376,31 +415,43 @@ impl App {
             let _ = device.poll(wgpu::PollType::wait_indefinitely());
         }
         let t_submit = started.elapsed();
-        queue.present(frame);
+        self.frames += 1;
+        let last = self
+            .options
+            .exit_after_frames
+            .is_some_and(|n| self.frames >= n);
+        // The next frame's CPU side while the GPU draws this one: submitting returns at once, presenting waits
+        // for the GPU (and, under X11 on a software adapter, for the copy to the X server).
+        if !last && !timing {
+            self.pending = self.prepare();
+        }
+        let t_next = started.elapsed();
+        let Some(running) = self.running.as_mut() else {
+            return;
+        };
+        let gpu = &mut running.gpu;
+        gpu.ctx.queue.present(frame);
+        let presented = Instant::now();
+        if let Some(previous) = self.last_present.replace(presented) {
+            self.frame_times.push(presented - previous);
+        }
         if timing {
             let ms = |d: Duration| d.as_secs_f64() * 1e3;
             eprintln!(
-                "frame timing (ms): ui {:.2} scene build {:.2} record {:.2} | GPU scene+ui {:.2} | to surface {:.2} \
+                "frame timing (ms): sim+ui+scene build {:.2} record {:.2} | GPU scene+ui {:.2} | to surface {:.2} \
                  | present {:.2} | total {:.2} | repainted {:.0}% in {} regions, {} ui triangles{}",
-                ms(t_ui),
-                ms(t_scene - t_ui),
-                ms(t_record - t_scene),
+                ms(cpu),
+                ms(t_record),
                 ms(t_gpu - t_record),
                 ms(t_submit - t_gpu),
-                ms(started.elapsed() - t_submit),
-                ms(started.elapsed()),
+                ms(presented - started - t_next),
+                ms(presented - started) + ms(cpu),
                 100.0 * stats.repainted_px as f64 / stats.window_px.max(1) as f64,
                 stats.regions,
                 stats.ui_triangles,
                 if stats.full { " (full)" } else { "" },
             );
         }
-        self.frames += 1;
-        self.frame_times.push(started.elapsed());
-        let last = self
-            .options
-            .exit_after_frames
-            .is_some_and(|n| self.frames >= n);
         let shot_path = if last {
             self.options.screenshot.clone()
         } else if std::mem::take(&mut self.state.screenshot_requested) {
