@@ -4,8 +4,8 @@
 use super::compositor::{Compositor, UiFrame, scene_pixels};
 use super::state::ViewerState;
 use crate::output::atomic;
+use crate::render::blit::Blit;
 use crate::render::context::{BackendChoice, GpuContext};
-use crate::render::egui_painter::{EguiPainter, ScreenSize};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -52,12 +52,9 @@ pub enum ViewerError {
 enum Present {
     /// Copied (the surface allows copies: Vulkan here). No fragment work.
     Copy,
-    /// Drawn as one textured rectangle (GL surfaces take no copies), by a painter of its own.
-    Draw(Box<EguiPainter>),
+    /// Drawn, texel for texel (GL surfaces take no copies).
+    Draw(Blit),
 }
-
-/// The egui texture id the window image has in the [`Present::Draw`] painter.
-const WINDOW_IMAGE: egui::TextureId = egui::TextureId::User(0);
 
 struct Gpu {
     ctx: GpuContext,
@@ -73,43 +70,22 @@ impl Gpu {
         let Some(window) = self.compositor.window_image() else {
             return;
         };
-        let (w, h) = window.size();
-        let (w, h) = (w.min(target.width()), h.min(target.height()));
-        match &mut self.present {
-            Present::Copy => encoder.copy_texture_to_texture(
-                window.texture().as_image_copy(),
-                target.as_image_copy(),
-                wgpu::Extent3d {
-                    width: w,
-                    height: h,
-                    depth_or_array_layers: 1,
-                },
-            ),
-            Present::Draw(painter) => {
-                // Registered each frame: the window image is re-created on resize.
-                painter.set_native_texture(WINDOW_IMAGE, window.view());
-                let rect =
-                    egui::Rect::from_min_size(egui::Pos2::ZERO, egui::vec2(w as f32, h as f32));
-                let mut mesh = egui::Mesh::with_texture(WINDOW_IMAGE);
-                mesh.add_rect_with_uv(
-                    rect,
-                    egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
-                    egui::Color32::WHITE,
-                );
-                let view = target.create_view(&wgpu::TextureViewDescriptor::default());
-                painter.paint(
-                    encoder,
-                    &view,
-                    wgpu::LoadOp::Clear(wgpu::Color::BLACK),
-                    &[egui::ClippedPrimitive {
-                        clip_rect: rect,
-                        primitive: egui::epaint::Primitive::Mesh(mesh),
-                    }],
-                    ScreenSize {
-                        size_px: [target.width(), target.height()],
-                        pixels_per_point: 1.0,
+        match &self.present {
+            Present::Copy => {
+                let (w, h) = window.size();
+                encoder.copy_texture_to_texture(
+                    window.texture().as_image_copy(),
+                    target.as_image_copy(),
+                    wgpu::Extent3d {
+                        width: w.min(target.width()),
+                        height: h.min(target.height()),
+                        depth_or_array_layers: 1,
                     },
                 );
+            }
+            Present::Draw(blit) => {
+                let view = target.create_view(&wgpu::TextureViewDescriptor::default());
+                blit.record(encoder, window.view(), &view);
             }
         }
     }
@@ -280,7 +256,7 @@ impl App {
         let present = if copy {
             Present::Copy
         } else {
-            Present::Draw(Box::new(EguiPainter::new(&ctx.device, &ctx.queue, format)))
+            Present::Draw(Blit::new(&ctx.device, format))
         };
         let egui_state = egui_winit::State::new(
             self.egui_ctx.clone(),
@@ -392,7 +368,8 @@ impl App {
             }
         };
         let t_record = started.elapsed();
-        // MECANUM_FRAME_TIMING: finish the window image on the GPU before presenting, to time each separately.
+        // MECANUM_FRAME_TIMING: finish the window image on the GPU before presenting, to time each separately
+        // (and prepare no frame ahead, so each line is one whole frame).
         let timing = self.frame_timing;
         let (device, queue) = (&gpu.ctx.device, &gpu.ctx.queue);
         let mut t_gpu = t_record;
@@ -438,14 +415,14 @@ impl App {
         if timing {
             let ms = |d: Duration| d.as_secs_f64() * 1e3;
             eprintln!(
-                "frame timing (ms): sim+ui+scene build {:.2} record {:.2} | GPU scene+ui {:.2} | to surface {:.2} \
-                 | present {:.2} | total {:.2} | repainted {:.0}% in {} regions, {} ui triangles{}",
+                "frame timing (ms): sim+ui+scene build {:.2} acquire+record {:.2} | GPU scene+ui {:.2} | to surface \
+                 {:.2} | present {:.2} | total {:.2} | repainted {:.0}% in {} regions, {} ui triangles{}",
                 ms(cpu),
-                ms(t_record),
+                ms(t_record.saturating_sub(cpu)),
                 ms(t_gpu - t_record),
                 ms(t_submit - t_gpu),
                 ms(presented - started - t_next),
-                ms(presented - started) + ms(cpu),
+                ms(presented - started),
                 100.0 * stats.repainted_px as f64 / stats.window_px.max(1) as f64,
                 stats.regions,
                 stats.ui_triangles,
