@@ -122,6 +122,8 @@ struct App {
     last_present: Option<Instant>,
     /// The next frame's CPU side, prepared while the GPU drew the last one.
     pending: Option<PreparedFrame>,
+    /// egui took an input event since the last [`App::prepare`] (the pending frame has not seen it).
+    input_since_prepare: bool,
     egui_ctx: egui::Context,
     display: OwnedDisplayHandle,
 }
@@ -146,6 +148,7 @@ pub fn run(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError
         last_prepare: None,
         last_present: None,
         pending: None,
+        input_since_prepare: false,
         egui_ctx,
         display,
     };
@@ -286,6 +289,7 @@ impl App {
         let wall_dt = self.last_prepare.map_or(0.0, |t| t.elapsed().as_secs_f64());
         self.last_prepare = Some(started);
         let running = self.running.as_mut()?;
+        self.input_since_prepare = false;
         // Simulate up to 8 ms per frame so drawing never waits on the simulation.
         self.state.advance(wall_dt, Duration::from_millis(8));
         let input = running.egui_state.take_egui_input(&running.window);
@@ -303,6 +307,24 @@ impl App {
         })
     }
 
+    /// The frame prepared ahead, unless input arrived since (then it is dropped, its texture updates applied,
+    /// and the frame is prepared again, so that input shows in the next frame drawn, not the one after).
+    fn take_pending(&mut self) -> Option<PreparedFrame> {
+        let mut pending = self.pending.take()?;
+        if !self.input_since_prepare {
+            return Some(pending);
+        }
+        if let Some(running) = self.running.as_mut() {
+            running
+                .gpu
+                .compositor
+                .update_textures(&mut pending.output.textures_delta);
+        } else {
+            pending.output.textures_delta.clear();
+        }
+        None
+    }
+
     fn redraw(&mut self, event_loop: &ActiveEventLoop) {
         let started = Instant::now();
         if self
@@ -318,7 +340,7 @@ impl App {
             scene,
             scene_rect,
             cpu,
-        }) = self.pending.take().or_else(|| self.prepare())
+        }) = self.take_pending().or_else(|| self.prepare())
         else {
             return;
         };
@@ -506,6 +528,8 @@ impl ApplicationHandler for App {
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => {
+                // The pending frame was laid out for the old size.
+                self.input_since_prepare = true;
                 running.gpu.config.width = size.width;
                 running.gpu.config.height = size.height;
                 if size.width > 0 && size.height > 0 {
@@ -519,6 +543,7 @@ impl ApplicationHandler for App {
             WindowEvent::RedrawRequested => self.redraw(event_loop),
             _ => {
                 if response.repaint {
+                    self.input_since_prepare = true;
                     running.window.request_redraw();
                 }
             }
