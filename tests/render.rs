@@ -18,16 +18,6 @@ use mecanum_mrac::scenario::Scenario;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn backends() -> Vec<BackendChoice> {
-    let list = std::env::var("MECANUM_RENDER_BACKENDS").unwrap_or_else(|_| "vulkan,gl".to_string());
-    list.split(',')
-        .map(|b| {
-            BackendChoice::parse(b.trim())
-                .unwrap_or_else(|e| panic!("MECANUM_RENDER_BACKENDS: {e}"))
-        })
-        .collect()
-}
-
 fn frame_renderer(backend: BackendChoice, size: (u32, u32), hud: bool) -> FrameRenderer {
     FrameRenderer::new(backend, size, 4, hud).unwrap_or_else(|e| panic!("backend {backend}: {e}"))
 }
@@ -90,7 +80,7 @@ fn look_down_at(target: Vec3, height: f32) -> Camera {
 #[test]
 fn true_cog_marker_is_drawn_where_the_camera_projects_the_cog() {
     let scenario = common::scenario("paper-slope", &["robot.cog=[0.2, 0.25]"]);
-    for backend in backends() {
+    for backend in common::backends() {
         let size = (480, 360);
         let mut fr = frame_renderer(backend, size, false);
         let mut runner =
@@ -150,7 +140,7 @@ fn arrow_point(
 fn saturated_wheel_arrow_is_red_and_light_loads_are_green() {
     let slope = common::scenario("paper-slope", &[]);
     let flat = common::scenario("paper-flat", &[]);
-    for backend in backends() {
+    for backend in common::backends() {
         let size = (480, 360);
         let mut fr = frame_renderer(backend, size, false);
         // paper-slope at t = 0: wheel 2 is saturated (|u2| = 45.25 N > μN2 = 44.28 N).
@@ -215,7 +205,7 @@ fn top_of_ground(rgb: &[u8], size: (u32, u32), x: i32) -> i32 {
 
 #[test]
 fn a_steeper_slope_visibly_tilts_the_plane() {
-    for backend in backends() {
+    for backend in common::backends() {
         let size = (480, 270);
         let mut fr = frame_renderer(backend, size, false);
         let mut tilt = Vec::new();
@@ -254,7 +244,7 @@ fn a_steeper_slope_visibly_tilts_the_plane() {
 fn the_ghost_follows_the_desired_pose() {
     // A slow controller (K = 5) so the robot lags far behind and does not cover the ghost.
     let s = common::scenario("paper-flat", &["controller.k=[5, 5, 5]"]);
-    for backend in backends() {
+    for backend in common::backends() {
         let size = (480, 360);
         let mut fr = frame_renderer(backend, size, false);
         let mut runner =
@@ -337,7 +327,7 @@ fn golden_images_match_within_flip_tolerance() {
     let bless = std::env::var_os("MECANUM_BLESS").is_some();
     let failures_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("target/golden-failures");
     let mut failures = Vec::new();
-    for backend in backends() {
+    for backend in common::backends() {
         for (t, hud) in [
             (0.0, false),
             (2.0, false),
@@ -401,7 +391,7 @@ fn golden_images_match_within_flip_tolerance() {
 
 #[test]
 fn renders_are_byte_identical_from_run_to_run() {
-    for backend in backends() {
+    for backend in common::backends() {
         let (a, b) = (
             tempfile::tempdir().expect("dir"),
             tempfile::tempdir().expect("dir"),
@@ -477,7 +467,7 @@ fn bad_render_input_is_refused_clearly() {
     );
     assert_refused(&["--out", out_s, "--msaa", "2"], &["--msaa = 2", "1 or 4"]);
     assert!(!out.exists(), "nothing created for refused input");
-    for backend in backends() {
+    for backend in common::backends() {
         let b = backend.to_string();
         assert_refused(
             &["--out", out_s, "--backend", &b, "--size", "100000x100"],
@@ -526,7 +516,7 @@ fn missing_adapter_names_the_backends_and_what_to_install() {
 
 #[test]
 fn render_command_writes_frames_manifest_and_a_summary_line() {
-    for backend in backends() {
+    for backend in common::backends() {
         let d = tempfile::tempdir().expect("dir");
         let out = d.path().join("frames");
         let o = bin()

@@ -18,16 +18,6 @@ const FRAMES: usize = 36;
 const LAST_SCRIPTED: usize = 20;
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 
-fn backends() -> Vec<BackendChoice> {
-    let list = std::env::var("MECANUM_RENDER_BACKENDS").unwrap_or_else(|_| "vulkan,gl".to_string());
-    list.split(',')
-        .map(|b| {
-            BackendChoice::parse(b.trim())
-                .unwrap_or_else(|e| panic!("MECANUM_RENDER_BACKENDS: {e}"))
-        })
-        .collect()
-}
-
 /// What the user does before frame `frame`: the input events to send, and changes made as the UI would.
 fn script(frame: usize, state: &mut ViewerState, size_points: egui::Vec2) -> Vec<Event> {
     match frame {
@@ -203,7 +193,7 @@ fn check_savings(backend: BackendChoice, frames: &[Tracked]) {
 
 #[test]
 fn damage_tracked_frames_match_whole_frames_and_paint_less() {
-    for backend in backends() {
+    for backend in common::backends() {
         let stats = compare(backend, [1280, 800], 1.0);
         check_savings(backend, &stats);
     }
@@ -211,7 +201,7 @@ fn damage_tracked_frames_match_whole_frames_and_paint_less() {
 
 #[test]
 fn damage_tracking_holds_at_a_hidpi_scale() {
-    for backend in backends() {
+    for backend in common::backends() {
         let stats = compare(backend, [1280, 800], 2.0);
         check_savings(backend, &stats);
     }

@@ -82,6 +82,18 @@ fn no_display_is_a_clear_error_pointing_to_render() {
     );
 }
 
+/// The viewer, paused, drawing `frames` frames without MSAA on `backend`, with the default drawing paths.
+fn paused_viewer(backend: &str, frames: u64) -> Command {
+    let mut command = bin();
+    command
+        .args(["view", "--paused", "--backend", backend, "--msaa", "1"])
+        .arg("--exit-after-frames")
+        .arg(frames.to_string())
+        .env_remove("MECANUM_FULL_REPAINT")
+        .env_remove("MECANUM_PRESENT_BY_DRAW");
+    command
+}
+
 /// A paused window's screenshot after three frames, with the given backend and environment.
 fn screenshot(
     dir: &std::path::Path,
@@ -90,22 +102,8 @@ fn screenshot(
     env: &[(&str, &str)],
 ) -> image::RgbImage {
     let shot = dir.join(name);
-    let mut command = bin();
-    command
-        .args([
-            "view",
-            "--paused",
-            "--backend",
-            backend,
-            "--msaa",
-            "1",
-            "--exit-after-frames",
-            "3",
-            "--screenshot",
-        ])
-        .arg(&shot)
-        .env_remove("MECANUM_FULL_REPAINT")
-        .env_remove("MECANUM_PRESENT_BY_DRAW");
+    let mut command = paused_viewer(backend, 3);
+    command.arg("--screenshot").arg(&shot);
     for (k, v) in env {
         command.env(k, v);
     }
@@ -239,19 +237,7 @@ fn the_screen_shows_what_the_screenshot_shows() {
     let d = tempfile::tempdir().expect("dir");
     for backend in ["vulkan", "gl"] {
         let expected = screenshot(d.path(), &format!("{backend}.png"), backend, &[]);
-        let mut child = bin()
-            .args([
-                "view",
-                "--paused",
-                "--backend",
-                backend,
-                "--msaa",
-                "1",
-                "--exit-after-frames",
-                "100000",
-            ])
-            .env_remove("MECANUM_FULL_REPAINT")
-            .env_remove("MECANUM_PRESENT_BY_DRAW")
+        let mut child = paused_viewer(backend, 100_000)
             .stdout(std::process::Stdio::null())
             .stderr(std::process::Stdio::null())
             .spawn()

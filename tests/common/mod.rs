@@ -1,9 +1,22 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+use mecanum_mrac::render::context::BackendChoice;
 use mecanum_mrac::run::{self, RunSummary, Sampling};
 use mecanum_mrac::scenario::Scenario;
 use mecanum_mrac::sim::{ParamError, Snapshot};
+
+/// The backends GPU tests run on: `MECANUM_RENDER_BACKENDS` (default `vulkan,gl`). A missing adapter then
+/// fails the test rather than skipping it.
+pub fn backends() -> Vec<BackendChoice> {
+    let list = std::env::var("MECANUM_RENDER_BACKENDS").unwrap_or_else(|_| "vulkan,gl".to_string());
+    list.split(',')
+        .map(|b| {
+            BackendChoice::parse(b.trim())
+                .unwrap_or_else(|e| panic!("MECANUM_RENDER_BACKENDS: {e}"))
+        })
+        .collect()
+}
 
 /// Loads a built-in scenario with overrides.
 pub fn scenario(name: &str, overrides: &[&str]) -> Scenario {
