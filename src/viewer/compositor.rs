@@ -109,18 +109,13 @@ impl Compositor {
         self.damage_tracking = on;
     }
 
-    /// The window image's format.
-    pub fn format(&self) -> wgpu::TextureFormat {
-        self.format
-    }
-
     /// The window image, once a frame has been recorded.
     pub fn window_image(&self) -> Option<&OffscreenTarget> {
         self.window.as_ref()
     }
 
-    /// Records a frame of `size_px` into the window image: `scene` (with the physical-pixel rectangle it fills)
-    /// rendered and copied in, then the egui shapes over every changed region.
+    /// Records a frame of `size_px` into the window image: `scene` (with the physical-pixel rectangle it fills,
+    /// cut to the window) rendered and copied in, then the egui shapes over every changed region.
     ///
     /// # Errors
     /// [`OffscreenError`] when the window image cannot be created at `size_px` (zero or beyond the device limit).
@@ -145,6 +140,8 @@ impl Compositor {
                 max: self.device.limits().max_texture_dimension_2d,
             });
         };
+        // A scene rectangle reaching outside the window is cut to it.
+        let scene = scene.and_then(|(s, rect)| rect.intersection(&screen_rect).map(|r| (s, r)));
         let scene_px = scene.map(|(_, rect)| rect);
         let full = !self.damage_tracking
             || recreated

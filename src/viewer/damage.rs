@@ -68,6 +68,13 @@ impl PixelRect {
             && other.min[1] < self.max[1]
     }
 
+    /// The pixels both share, if any.
+    pub fn intersection(&self, other: &Self) -> Option<Self> {
+        let min = [self.min[0].max(other.min[0]), self.min[1].max(other.min[1])];
+        let max = [self.max[0].min(other.max[0]), self.max[1].min(other.max[1])];
+        (max[0] > min[0] && max[1] > min[1]).then_some(Self { min, max })
+    }
+
     /// The smallest rectangle holding both.
     pub fn union(&self, other: &Self) -> Self {
         Self {
@@ -477,5 +484,10 @@ mod tests {
         }
         assert_eq!(outer.minus(&px(0, 0, 100, 100)), vec![]);
         assert_eq!(outer.minus(&px(200, 0, 300, 10)), vec![outer]);
+        assert_eq!(
+            outer.intersection(&px(50, 90, 300, 300)),
+            Some(px(50, 90, 100, 100))
+        );
+        assert_eq!(outer.intersection(&px(100, 0, 300, 300)), None);
     }
 }
