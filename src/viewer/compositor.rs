@@ -197,6 +197,11 @@ impl Compositor {
         // Each region: the background where the scene is not, then every shape that reaches into it, clipped
         // to it. The regions are disjoint, so no pixel is blended twice.
         let mut painted = Vec::new();
+        let footprints: Vec<Option<PixelRect>> = ui
+            .shapes
+            .iter()
+            .map(|shape| damage::footprint(shape, ppp, size_px))
+            .collect();
         for region in &regions {
             let pieces = match scene_px {
                 Some(scene_rect) => region.minus(&scene_rect),
@@ -210,11 +215,9 @@ impl Compositor {
                 ));
             }
             let region_points = region.to_points(ppp);
-            for shape in &ui.shapes {
+            for (shape, footprint) in ui.shapes.iter().zip(&footprints) {
                 let clip_rect = shape.clip_rect.intersect(region_points);
-                if clip_rect.is_positive()
-                    && damage::footprint(shape, ppp, size_px).is_some_and(|f| f.intersects(region))
-                {
+                if clip_rect.is_positive() && footprint.is_some_and(|f| f.intersects(region)) {
                     painted.push(ClippedShape {
                         clip_rect,
                         ..shape.clone()
