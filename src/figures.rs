@@ -3,6 +3,7 @@
 //! (a) x, (b) y, (c) φ with their references; (d) the tracking errors; (e) the applied wheel forces with their
 //! ±μN_i limits; (f) θ̂(t) with the true θ dashed. With a baseline (adaptation off) its curves are overlaid.
 
+use crate::output::atomic::AtomicFile;
 use crate::sim::Snapshot;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -29,8 +30,8 @@ pub enum FigureError {
     #[error("drawing the figure failed: {0}")]
     Draw(String),
     /// Writing the file failed.
-    #[error(transparent)]
-    Output(#[from] crate::output::atomic::OutputError),
+    #[error("{0}")]
+    Output(#[from] crate::output::OutputError),
 }
 
 /// The time series a figure needs, one entry per sample.
@@ -118,7 +119,7 @@ fn register_font() -> Result<(), FigureError> {
     if ok { Ok(()) } else { Err(FigureError::Font) }
 }
 
-/// Draws the figure and writes `png_path` and `svg_path` atomically.
+/// Draws the figure and writes `png_path` and `svg_path`: both appear, or (on any error) neither.
 ///
 /// # Errors
 /// Font or drawing failure, no samples, or an output error.
@@ -140,7 +141,6 @@ pub fn write_figure(
             .map_err(|e| FigureError::Draw(e.to_string()))?;
     }
     let png = encode_png(&pixels, w, h).map_err(FigureError::Draw)?;
-    crate::output::atomic::write_bytes(png_path, &png)?;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
@@ -148,7 +148,11 @@ pub fn write_figure(
         root.present()
             .map_err(|e| FigureError::Draw(e.to_string()))?;
     }
-    crate::output::atomic::write_bytes(svg_path, svg.as_bytes())?;
+    let mut png_file = AtomicFile::create("--out", png_path)?;
+    png_file.write_all(&png)?;
+    let mut svg_file = AtomicFile::create("--out", svg_path)?;
+    svg_file.write_all(svg.as_bytes())?;
+    crate::output::atomic::commit_all(vec![png_file, svg_file])?;
     Ok(())
 }
 

@@ -3,19 +3,24 @@
 //! Simulation and drawing run on the calling thread; PNG encoding and the atomic file writes run on worker
 //! threads fed through a bounded queue, so memory stays flat however many frames are written.
 
-use crate::output::atomic::{self, OutputError};
+use crate::interrupt::{self, Interrupted};
+use crate::output::OutputError;
+use crate::output::atomic;
+use crate::output::dir::{Contents, OutputDir};
 use crate::render::camera::{CameraPreset, CameraRig};
 use crate::render::context::{BackendChoice, ContextError, GpuContext};
+use crate::render::limits::FrameLimits;
 use crate::render::offscreen::{OFFSCREEN_FORMAT, OffscreenError, OffscreenTarget};
-use crate::render::renderer::Renderer;
+use crate::render::renderer::{DEPTH_FORMAT, Renderer};
 use crate::render::scene::{
     FrameInput, FrameScene, PlaneExtent, SceneHistory, SceneOptions, world_from_plane,
 };
 use crate::scenario::Scenario;
 use crate::sim::{Divergence, ParamError, Simulation, Snapshot};
 use glam::{Vec2, Vec3};
-use std::path::{Path, PathBuf};
-use std::sync::mpsc;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, mpsc};
 
 /// Everything `render` is asked to do.
 #[derive(Debug, Clone)]
@@ -56,9 +61,15 @@ pub enum RenderError {
     /// Offscreen target or readback.
     #[error(transparent)]
     Offscreen(#[from] OffscreenError),
-    /// The output directory is not usable.
-    #[error("{0}")]
-    OutputDir(String),
+    /// The device refused to create the frame's resources (out of memory, or a limit not checked above).
+    #[error("the graphics device could not create the frame's resources: {0}")]
+    Device(String),
+    /// A PNG worker thread ended without a result.
+    #[error("a PNG worker thread stopped unexpectedly")]
+    Worker,
+    /// A signal ended the run.
+    #[error(transparent)]
+    Interrupted(#[from] Interrupted),
     /// Writing a frame or the manifest failed.
     #[error(transparent)]
     Output(#[from] OutputError),
@@ -74,6 +85,23 @@ pub enum RenderError {
     #[error("{0}; the frames before it were written")]
     Diverged(Divergence),
 }
+
+impl RenderError {
+    /// The exit status this error deserves: 2 for input the user can correct, 3 for a divergence, 128 + the
+    /// signal for an interrupt, 1 for a failure while working.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Self::Param(_) => 2,
+            Self::Output(e) if e.is_usage() => 2,
+            Self::Diverged(_) => 3,
+            Self::Interrupted(i) => i.exit_code(),
+            _ => 1,
+        }
+    }
+}
+
+/// The most frames one render writes.
+pub const MAX_FRAMES: u64 = 1_000_000;
 
 /// What a finished render reports.
 #[derive(Debug, Clone, PartialEq)]
@@ -114,41 +142,26 @@ pub fn frame_count(fps: f64, start_s: f64, end_s: f64, duration_s: f64) -> Resul
             ),
         ));
     }
-    Ok(((end_s - start_s) * fps + 1e-9).floor() as u64 + 1)
-}
-
-fn prepare_dir(dir: &Path, overwrite: bool) -> Result<(), RenderError> {
-    if dir.exists() && !dir.is_dir() {
-        return Err(RenderError::OutputDir(format!(
-            "--out {}: is a file, not a directory",
-            dir.display()
-        )));
+    let frames = ((end_s - start_s) * fps + 1e-9).floor() + 1.0;
+    if !(frames.is_finite() && frames <= MAX_FRAMES as f64) {
+        let span_s = end_s - start_s;
+        let largest = if span_s > 0.0 {
+            format!(
+                "; from --start {} s to --end {} s the largest --fps is {}",
+                crate::sim::params::number(start_s),
+                crate::sim::params::number(end_s),
+                crate::sim::params::number(((MAX_FRAMES - 1) as f64 / span_s).floor())
+            )
+        } else {
+            String::new()
+        };
+        return Err(ParamError::new(
+            "--fps",
+            fps,
+            format!("gives more than {MAX_FRAMES} frames{largest}"),
+        ));
     }
-    if !dir.exists() {
-        std::fs::create_dir(dir).map_err(|e| {
-            RenderError::OutputDir(format!(
-                "--out {}: cannot create the directory: {e}",
-                dir.display()
-            ))
-        })?;
-        return Ok(());
-    }
-    let non_empty = std::fs::read_dir(dir)
-        .map_err(|e| {
-            RenderError::OutputDir(format!(
-                "--out {}: cannot read the directory: {e}",
-                dir.display()
-            ))
-        })?
-        .next()
-        .is_some();
-    if non_empty && !overwrite {
-        return Err(RenderError::OutputDir(format!(
-            "--out {}: the directory is not empty; pass --overwrite to write into it",
-            dir.display()
-        )));
-    }
-    Ok(())
+    Ok(frames as u64)
 }
 
 /// The reference path over the whole run, in plane coordinates.
@@ -216,10 +229,19 @@ impl FrameRenderer {
         hud: bool,
     ) -> Result<Self, RenderError> {
         let gpu = GpuContext::headless(backend)?;
+        FrameLimits::of(&gpu.adapter, &gpu.device, OFFSCREEN_FORMAT, DEPTH_FORMAT)
+            .check(size, msaa)?;
+        let out_of_memory = gpu.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let invalid = gpu.device.push_error_scope(wgpu::ErrorFilter::Validation);
         let target = OffscreenTarget::new(&gpu.device, size.0, size.1)?;
         let renderer = Renderer::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT, msaa);
         let hud =
             hud.then(|| crate::render::hud::Hud::new(&gpu.device, &gpu.queue, OFFSCREEN_FORMAT));
+        let refused =
+            pollster::block_on(invalid.pop()).or_else(|| pollster::block_on(out_of_memory.pop()));
+        if let Some(error) = refused {
+            return Err(RenderError::Device(error.to_string()));
+        }
         Ok(Self {
             gpu,
             renderer,
@@ -361,28 +383,73 @@ fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, String> {
     Ok(out)
 }
 
+/// Encodes and writes frames until the queue closes or `stop` is set; on an error it sets `stop`, so the
+/// other worker and the frame loop end too.
 fn encode_worker(
-    jobs: std::sync::Arc<std::sync::Mutex<mpsc::Receiver<EncodeJob>>>,
+    jobs: Arc<Mutex<mpsc::Receiver<EncodeJob>>>,
+    stop: Arc<AtomicBool>,
 ) -> Result<(), RenderError> {
     loop {
         let job = {
-            let Ok(guard) = jobs.lock() else {
-                return Ok(());
-            };
+            let guard = jobs
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
             guard.recv()
         };
         let Ok(job) = job else {
             return Ok(());
         };
-        let png = encode_png(&job.rgb, job.size).map_err(|message| RenderError::Encode {
-            path: job.path.clone(),
-            message,
-        })?;
-        atomic::write_bytes(&job.path, &png)?;
+        if stop.load(Ordering::Relaxed) {
+            return Ok(());
+        }
+        let written = encode_png(&job.rgb, job.size)
+            .map_err(|message| RenderError::Encode {
+                path: job.path.clone(),
+                message,
+            })
+            .and_then(|png| Ok(atomic::write_bytes("--out", &job.path, &png)?));
+        if let Err(e) = written {
+            stop.store(true, Ordering::Relaxed);
+            return Err(e);
+        }
     }
 }
 
+/// `frame_NNNNNN.png`'s number, for any file name this tool writes frames under.
+fn frame_number(name: &str) -> Option<u64> {
+    let digits = name.strip_prefix("frame_")?.strip_suffix(".png")?;
+    if digits.len() >= 6 && digits.bytes().all(|b| b.is_ascii_digit()) {
+        digits.parse().ok()
+    } else {
+        None
+    }
+}
+
+/// Before a run into a directory that may hold an earlier one: its manifest goes first (the directory no longer
+/// claims to be a finished render), then every frame this run will not write, so that when the new manifest is
+/// written the directory holds exactly its frames.
+fn remove_previous_render(dir: &OutputDir, frames: u64) -> Result<(), OutputError> {
+    let manifest = dir.join("manifest.json");
+    match std::fs::remove_file(&manifest) {
+        Ok(()) => {}
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(e) => return Err(OutputError::io(&manifest, e)),
+    }
+    let entries = std::fs::read_dir(dir.path()).map_err(|e| OutputError::io(dir.path(), e))?;
+    for entry in entries {
+        let entry = entry.map_err(|e| OutputError::io(dir.path(), e))?;
+        let stale = frame_number(&entry.file_name().to_string_lossy()).is_some_and(|k| k >= frames);
+        if stale {
+            std::fs::remove_file(entry.path()).map_err(|e| OutputError::io(&entry.path(), e))?;
+        }
+    }
+    Ok(())
+}
+
 /// Renders the frames and the manifest. `progress(done, total)` is called after each frame is queued.
+///
+/// Everything the user can get wrong (options, frame size against the adapter's limits, the output directory
+/// and its lock) is checked before the first frame is drawn.
 ///
 /// # Errors
 /// Any [`RenderError`]; frames already written stay (each is whole), the manifest is written only on success.
@@ -407,19 +474,37 @@ pub fn render(
     }
     let mut frame_renderer =
         FrameRenderer::new(options.backend, options.size, options.msaa, options.hud)?;
-    prepare_dir(&options.out_dir, options.overwrite)?;
+    let dir = OutputDir::claim(
+        "--out",
+        &options.out_dir,
+        Contents::EmptyUnless {
+            overwrite: options.overwrite,
+        },
+    )?;
+    remove_previous_render(&dir, frames)?;
     let mut runner = SceneRunner::new(scenario, options.camera, options.scene)?;
 
+    let stop = Arc::new(AtomicBool::new(false));
     let (sender, receiver) = mpsc::sync_channel::<EncodeJob>(3);
-    let receiver = std::sync::Arc::new(std::sync::Mutex::new(receiver));
+    let receiver = Arc::new(Mutex::new(receiver));
     let workers: Vec<_> = (0..2)
         .map(|_| {
             let jobs = receiver.clone();
-            std::thread::spawn(move || encode_worker(jobs))
+            let stop = stop.clone();
+            std::thread::spawn(move || encode_worker(jobs, stop))
         })
         .collect();
+    // Only the workers hold the receiver: when both have stopped, a send fails instead of blocking.
+    drop(receiver);
     let mut failure: Option<RenderError> = None;
     for k in 0..frames {
+        if stop.load(Ordering::Relaxed) {
+            break;
+        }
+        if let Err(e) = interrupt::check() {
+            failure = Some(e.into());
+            break;
+        }
         let t = options.start_s + k as f64 / options.fps;
         let snapshot = match runner.advance_to(t) {
             Ok(snapshot) => snapshot,
@@ -437,31 +522,33 @@ pub fn render(
             }
         };
         let job = EncodeJob {
-            path: options.out_dir.join(format!("frame_{k:06}.png")),
+            path: dir.join(&format!("frame_{k:06}.png")),
             rgb,
             size: frame_renderer.size(),
         };
         if sender.send(job).is_err() {
-            // A worker stopped on an error; collect it below.
+            // Both workers stopped on an error; collect it below.
             break;
         }
         progress(k + 1, frames);
     }
+    if failure.is_some() {
+        stop.store(true, Ordering::Relaxed);
+    }
     drop(sender);
+    let mut worker_failure = None;
     for worker in workers {
         match worker.join() {
             Ok(Ok(())) => {}
-            Ok(Err(e)) => failure = failure.or(Some(e)),
-            Err(_) => {
-                failure = failure.or(Some(RenderError::OutputDir(
-                    "a PNG worker thread panicked".into(),
-                )))
-            }
+            Ok(Err(e)) => worker_failure = worker_failure.or(Some(e)),
+            Err(_) => worker_failure = worker_failure.or(Some(RenderError::Worker)),
         }
     }
-    if let Some(e) = failure {
+    // A write error explains a stop better than the interrupt or divergence noticed after it.
+    if let Some(e) = worker_failure.or(failure) {
         return Err(e);
     }
+    interrupt::check()?;
     let manifest = serde_json::json!({
         "scenario": scenario.slug,
         "name": scenario.file.name,
@@ -479,15 +566,41 @@ pub fn render(
         "backend": frame_renderer.gpu().backend_name(),
         "crate_version": env!("CARGO_PKG_VERSION"),
     });
+    let manifest_path = dir.join("manifest.json");
     let mut bytes = serde_json::to_vec_pretty(&manifest).map_err(|e| RenderError::Encode {
-        path: options.out_dir.join("manifest.json"),
+        path: manifest_path.clone(),
         message: e.to_string(),
     })?;
     bytes.push(b'\n');
-    atomic::write_bytes(&options.out_dir.join("manifest.json"), &bytes)?;
+    atomic::write_bytes("--out", &manifest_path, &bytes)?;
     Ok(RenderSummary {
         frames,
         adapter: frame_renderer.gpu().adapter_description(),
         wall_s: started.elapsed().as_secs_f64(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_numbers_are_read_from_this_tools_names_only() {
+        assert_eq!(frame_number("frame_000012.png"), Some(12));
+        assert_eq!(frame_number("frame_1234567.png"), Some(1_234_567));
+        assert_eq!(frame_number("frame_12.png"), None);
+        assert_eq!(frame_number("frame_00001x.png"), None);
+        assert_eq!(frame_number("notes.txt"), None);
+    }
+
+    #[test]
+    fn frame_count_is_capped() {
+        assert_eq!(frame_count(30.0, 0.0, 1.0, 40.0).expect("ok"), 31);
+        assert_eq!(frame_count(1e300, 1.0, 1.0, 40.0).expect("one frame"), 1);
+        for fps in [1e300, 1e19, 25_000.0] {
+            let err = frame_count(fps, 0.0, 40.0, 40.0).expect_err("too many");
+            assert!(err.to_string().contains("1000000 frames"), "{err}");
+            assert!(err.to_string().contains("largest --fps is 24999"), "{err}");
+        }
+    }
 }

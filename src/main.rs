@@ -3,21 +3,29 @@
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand};
 use mecanum_mrac::figures::{self, FigureInput, Series};
+use mecanum_mrac::headless::RenderError;
+use mecanum_mrac::interrupt::{self, Interrupted};
 use mecanum_mrac::output::atomic::{self, AtomicFile};
-use mecanum_mrac::output::csv;
+use mecanum_mrac::output::dir::{Contents, OutputDir};
+use mecanum_mrac::output::target::{self, Target};
+use mecanum_mrac::output::{OutputError, csv};
 use mecanum_mrac::run::{self, RunSummary, Sampling};
 use mecanum_mrac::scenario::{Scenario, ScenarioError, builtin};
 use mecanum_mrac::sim::ParamError;
+use mecanum_mrac::viewer::window::ViewerError;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// Exit status for invalid input (scenario, flag or value), as clap uses for usage errors.
+/// Exit status for input the user can correct: an option, a scenario field, or an output path of the wrong
+/// kind (as clap uses for usage errors). Always found before any work.
 const EXIT_INVALID_INPUT: u8 = 2;
 /// Exit status when the simulation diverged (outputs up to the divergence were written).
 const EXIT_DIVERGED: u8 = 3;
-/// Exit status for any other failure (I/O).
+/// Exit status when a file-system operation failed while working (disk full, permission denied, read-only).
 const EXIT_FAILURE: u8 = 1;
+/// Exit status when standard output was closed by its reader (`| head`), as a shell reports SIGPIPE.
+const EXIT_BROKEN_PIPE: u8 = 141;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -25,8 +33,15 @@ const EXIT_FAILURE: u8 = 1;
     version,
     about = "A four-Mecanum-wheel robot on a slope under Model Reference Adaptive Control: simulate, plot, render.",
     long_about = None,
-    after_help = "Scenarios are TOML files or built-in names (see `mecanum-mrac scenarios`). \
-                  Exit status: 0 ok, 1 I/O failure, 2 invalid input, 3 the simulation diverged."
+    after_help = concat!(
+        "Scenarios are TOML files or built-in names (see `mecanum-mrac scenarios`).\n\n",
+        "Exit status: 0 ok; 1 a file-system operation failed while working (disk full, permission denied, ",
+        "read-only file system); 2 invalid input: an option, a scenario field, or an output path that cannot be ",
+        "used (a directory for a file, a file for a directory, a directory another run holds), found before any ",
+        "work, the message naming it and what is allowed; 3 the simulation diverged (what was computed up to then ",
+        "is written); 130, 143, 129 interrupted by Ctrl-C, SIGTERM, SIGHUP (temporary files removed). Every ",
+        "output appears whole or not at all."
+    )
 )]
 struct Cli {
     #[command(subcommand)]
@@ -55,20 +70,20 @@ struct ViewArgs {
     #[arg(long)]
     screenshot: Option<PathBuf>,
     /// Run this many frames, then exit 0 (with --screenshot: for tests under Xvfb); prints the median frame time.
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u64).range(1..))]
     exit_after_frames: Option<u64>,
     /// Graphics backend: auto (WGPU_BACKEND, else Vulkan, then GL), vulkan or gl.
     #[arg(long, default_value = "auto")]
     backend: String,
     /// Window size WIDTHxHEIGHT in logical pixels.
-    #[arg(long, default_value = "1280x800")]
+    #[arg(long, default_value = "1280x800", allow_hyphen_values = true)]
     size: String,
     /// Start paused.
     #[arg(long)]
     paused: bool,
     /// Multisample anti-aliasing of the 3D scene: 1, 4, or auto (4 on a GPU, 1 on a software rasteriser such as
     /// llvmpipe, where 4× costs about 10 ms per frame).
-    #[arg(long, default_value = "auto")]
+    #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     msaa: String,
     /// Simulate to this time (s) before the first frame, so the plots' 30 s window is already full.
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
@@ -79,38 +94,39 @@ struct ViewArgs {
 struct RenderArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// Directory for frame_000000.png, … and manifest.json (created if missing; must be empty unless --overwrite).
+    /// Directory for frame_000000.png, … and manifest.json (created with its parents if missing; must be empty
+    /// unless --overwrite; locked while the render runs).
     #[arg(long, short = 'o')]
     out: PathBuf,
     /// Frame size WIDTHxHEIGHT in pixels.
-    #[arg(long, default_value = "1280x720")]
+    #[arg(long, default_value = "1280x720", allow_hyphen_values = true)]
     size: String,
-    /// Frames per simulated second: frame k shows t = start + k/fps.
-    #[arg(long, default_value_t = 30.0)]
+    /// Frames per simulated second: frame k shows t = start + k/fps (at most 1,000,000 frames).
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
     fps: f64,
     /// Time of the first frame, s.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     start: f64,
     /// Time of the last frame at most, s (default: the scenario's duration).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     end: Option<f64>,
     /// Camera: default, chase, top, side, or AZIMUTH_DEG,ELEVATION_DEG,DISTANCE_M.
     #[arg(long, default_value = "default", allow_hyphen_values = true)]
     camera: String,
     /// Multisample anti-aliasing: 1 or 4.
-    #[arg(long, default_value_t = 4)]
-    msaa: u32,
+    #[arg(long, default_value = "4", allow_hyphen_values = true)]
+    msaa: String,
     /// Draw the HUD (time, slope, CoG true and estimated, errors, arrow legend).
     #[arg(long)]
     hud: bool,
     /// Graphics backend: auto (WGPU_BACKEND, else Vulkan, then GL), vulkan or gl.
     #[arg(long, default_value = "auto")]
     backend: String,
-    /// Write into a non-empty output directory.
+    /// Write into a non-empty output directory (frames of an earlier render beyond this one's are removed).
     #[arg(long)]
     overwrite: bool,
     /// Force arrow scale, newtons per metre of arrow.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
     force_scale: f32,
     /// Also draw the downhill gravity component m·g·sin α at the CoG.
     #[arg(long)]
@@ -124,7 +140,7 @@ struct ScenarioArgs {
     scenario: String,
     /// Override a field by its dotted path with a TOML value, e.g. `--set terrain.slope=0.2`
     /// or `--set controller.k=[100,100,100]`; repeatable, applied in order.
-    #[arg(long = "set", value_name = "KEY=VALUE")]
+    #[arg(long = "set", value_name = "KEY=VALUE", allow_hyphen_values = true)]
     overrides: Vec<String>,
 }
 
@@ -132,11 +148,11 @@ struct ScenarioArgs {
 struct SimulateArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// Output CSV path, or `-` for standard output.
+    /// Output CSV path (missing directories are created), or `-` for standard output.
     #[arg(long, short = 'o')]
     out: PathBuf,
     /// Rows per simulated second; must divide 1/sim.dt evenly.
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
     sample_hz: f64,
     /// Also write the metrics (settling times, peaks, saturation, final errors and estimates) as JSON here.
     #[arg(long)]
@@ -147,14 +163,14 @@ struct SimulateArgs {
 struct FiguresArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// Directory to write `<scenario>.png` and `<scenario>.svg` into (must exist).
+    /// Directory to write `<scenario>.png` and `<scenario>.svg` into (created with its parents if missing).
     #[arg(long, short = 'o')]
     out: PathBuf,
     /// Overlay the non-adaptive baseline (adaptation off, θ̂ frozen at θ̂(0)).
     #[arg(long)]
     compare: bool,
     /// Samples per simulated second in the plots; must divide 1/sim.dt evenly.
-    #[arg(long, default_value_t = 100.0)]
+    #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
     sample_hz: f64,
 }
 
@@ -174,22 +190,102 @@ struct Failure {
 impl<E: Into<anyhow::Error>> From<E> for Failure {
     fn from(error: E) -> Self {
         let error = error.into();
-        let invalid = error
-            .chain()
-            .any(|cause| cause.is::<ScenarioError>() || cause.is::<ParamError>());
         Self {
-            code: if invalid {
-                EXIT_INVALID_INPUT
-            } else {
-                EXIT_FAILURE
-            },
+            code: exit_code(&error),
             error,
         }
     }
 }
 
+/// One rule for every command: the first cause in the chain that knows its class decides.
+fn exit_code(error: &anyhow::Error) -> u8 {
+    let code = |code: i32| u8::try_from(code).unwrap_or(EXIT_FAILURE);
+    for cause in error.chain() {
+        if let Some(e) = cause.downcast_ref::<RenderError>() {
+            return code(e.exit_code());
+        }
+        if let Some(e) = cause.downcast_ref::<ViewerError>() {
+            return code(e.exit_code());
+        }
+        if let Some(e) = cause.downcast_ref::<Interrupted>() {
+            return code(e.exit_code());
+        }
+        if let Some(e) = cause.downcast_ref::<OutputError>() {
+            return if e.is_usage() {
+                EXIT_INVALID_INPUT
+            } else {
+                EXIT_FAILURE
+            };
+        }
+        if cause.is::<ScenarioError>() || cause.is::<ParamError>() {
+            return EXIT_INVALID_INPUT;
+        }
+    }
+    EXIT_FAILURE
+}
+
+/// The message: each cause once (a cause whose text its parent already includes is not repeated).
+fn message(error: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in error.chain() {
+        let part = cause.to_string();
+        if !text.contains(&part) {
+            if !text.is_empty() {
+                text.push_str(": ");
+            }
+            text.push_str(&part);
+        }
+    }
+    text
+}
+
+/// True when the error is standard output's reader going away (`simulate --out - | head`).
+fn broken_pipe(error: &anyhow::Error) -> bool {
+    error.chain().any(|cause| {
+        cause
+            .downcast_ref::<std::io::Error>()
+            .is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
+    })
+}
+
+fn init_logging() {
+    env_logger::Builder::from_env(
+        env_logger::Env::default()
+            .default_filter_or("warn,wgpu_core=error,wgpu_hal=off,naga=error"),
+    )
+    .format(|out, record| {
+        writeln!(
+            out,
+            "{}: {}",
+            record.level().as_str().to_lowercase(),
+            record.args()
+        )
+    })
+    .init();
+}
+
 fn main() -> ExitCode {
+    init_logging();
     let cli = Cli::parse();
+    let draws = matches!(
+        cli.command,
+        None | Some(Command::Render(_)) | Some(Command::View(_))
+    );
+    // SAFETY: first thing in main, before the signal thread or any other is started.
+    let runtime_dir = draws
+        .then(|| unsafe { mecanum_mrac::render::context::ensure_runtime_dir() })
+        .transpose();
+    let runtime_dir = match runtime_dir {
+        Ok(dir) => dir,
+        Err(e) => {
+            log::warn!("cannot make a private XDG_RUNTIME_DIR: {e}");
+            None
+        }
+    };
+    if let Err(e) = interrupt::install() {
+        eprintln!("error: cannot install the signal handlers: {e}");
+        return ExitCode::from(EXIT_FAILURE);
+    }
     let result = match cli.command {
         None => view_command(&ViewArgs {
             scenario: ScenarioArgs {
@@ -210,10 +306,12 @@ fn main() -> ExitCode {
         Some(Command::Render(args)) => render_command(&args),
         Some(Command::View(args)) => view_command(&args),
     };
+    drop(runtime_dir);
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(failure) if broken_pipe(&failure.error) => ExitCode::from(EXIT_BROKEN_PIPE),
         Err(failure) => {
-            eprintln!("error: {:#}", failure.error);
+            eprintln!("error: {}", message(&failure.error));
             ExitCode::from(failure.code)
         }
     }
@@ -257,56 +355,68 @@ fn metrics_json(scenario: &Scenario, summary: &RunSummary) -> Result<Vec<u8>> {
     Ok(bytes)
 }
 
+/// Removes what killed runs left beside an output file.
+fn clean_beside(target: &Target) -> Result<(), OutputError> {
+    if let Target::Replace(path) = target {
+        atomic::remove_stale_temporaries(&target::parent_dir(path))?;
+    }
+    Ok(())
+}
+
 fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
     let scenario = load(&args.scenario)?;
     let sampling = Sampling::from_hz(args.sample_hz, scenario.config.dt_s)?;
+    let csv_target = atomic::check_target("--out", &args.out)?;
     if let Some(path) = &args.metrics {
-        atomic::check_target(path)?;
+        let metrics_target = atomic::check_target("--metrics", path)?;
+        if target::same_file(&csv_target, &metrics_target) {
+            return Err(OutputError::SameFile {
+                first: "--out".into(),
+                second: "--metrics".into(),
+                path: path.clone(),
+            }
+            .into());
+        }
+        clean_beside(&metrics_target)?;
     }
-    let to_stdout = args.out.as_os_str() == "-";
-    let summary = if to_stdout {
-        let stdout = std::io::stdout();
-        let mut out = std::io::BufWriter::new(stdout.lock());
-        csv::write_header(&mut out).context("writing to standard output")?;
-        let summary = run::run(&scenario, sampling, |s| -> Result<(), anyhow::Error> {
-            csv::write_row(&mut out, s).context("writing to standard output")
-        })?;
-        out.flush().context("writing to standard output")?;
-        summary
-    } else {
-        let mut file = AtomicFile::create(&args.out)?;
-        csv::write_header(file.writer()).map_err(|e| file.io_error(e))?;
-        let summary = run::run(&scenario, sampling, |s| -> Result<(), anyhow::Error> {
-            csv::write_row(file.writer(), s).map_err(|e| file.io_error(e).into())
-        })?;
-        file.commit()?;
-        summary
-    };
-    if let Some(path) = &args.metrics {
-        atomic::write_bytes(path, &metrics_json(&scenario, &summary)?)?;
+    clean_beside(&csv_target)?;
+    // Both outputs exist as temporary files before the run, and are renamed into place together after it.
+    let mut csv_file = AtomicFile::create("--out", &args.out)?;
+    let mut metrics_file = args
+        .metrics
+        .as_deref()
+        .map(|path| AtomicFile::create("--metrics", path))
+        .transpose()?;
+    csv::write_header(csv_file.writer()).map_err(|e| csv_file.io_error(e))?;
+    let summary = run::run(&scenario, sampling, |s| -> Result<(), anyhow::Error> {
+        interrupt::check()?;
+        csv::write_row(csv_file.writer(), s).map_err(|e| csv_file.io_error(e))?;
+        Ok(())
+    })?;
+    let mut files = vec![csv_file];
+    if let Some(mut file) = metrics_file.take() {
+        file.write_all(&metrics_json(&scenario, &summary)?)?;
+        files.push(file);
     }
+    interrupt::check()?;
+    atomic::commit_all(files)?;
     diverged(&summary, "samples and metrics")
 }
 
 fn collect(scenario: &Scenario, sampling: Sampling) -> Result<(Series, RunSummary), Failure> {
     let mut series = Series::default();
-    let summary = run::run(
-        &scenario.clone(),
-        sampling,
-        |s| -> Result<(), anyhow::Error> {
-            series.push(s);
-            Ok(())
-        },
-    )?;
+    let summary = run::run(scenario, sampling, |s| -> Result<(), anyhow::Error> {
+        interrupt::check()?;
+        series.push(s);
+        Ok(())
+    })?;
     Ok((series, summary))
 }
 
 fn figures_command(args: &FiguresArgs) -> Result<(), Failure> {
     let scenario = load(&args.scenario)?;
     let sampling = Sampling::from_hz(args.sample_hz, scenario.config.dt_s)?;
-    if !args.out.is_dir() {
-        return Err(atomic::OutputError::MissingDirectory(args.out.clone()).into());
-    }
+    let dir = OutputDir::claim("--out", &args.out, Contents::Any)?;
     let (mrac, summary) = collect(&scenario, sampling)?;
     let baseline = if args.compare {
         let mut fixed = scenario.clone();
@@ -316,8 +426,9 @@ fn figures_command(args: &FiguresArgs) -> Result<(), Failure> {
     } else {
         None
     };
-    let png = args.out.join(format!("{}.png", scenario.slug));
-    let svg = args.out.join(format!("{}.svg", scenario.slug));
+    let png = dir.join(&format!("{}.png", scenario.slug));
+    let svg = dir.join(&format!("{}.svg", scenario.slug));
+    interrupt::check()?;
     figures::write_figure(
         &FigureInput {
             title: &scenario.file.name,
@@ -350,7 +461,7 @@ fn parse_size(text: &str) -> Result<(u32, u32), Failure> {
 }
 
 fn render_command(args: &RenderArgs) -> Result<(), Failure> {
-    use mecanum_mrac::headless::{self, RenderError, RenderOptions};
+    use mecanum_mrac::headless::{self, RenderOptions};
     use mecanum_mrac::render::camera::CameraPreset;
     use mecanum_mrac::render::context::BackendChoice;
     use mecanum_mrac::render::scene::SceneOptions;
@@ -358,6 +469,11 @@ fn render_command(args: &RenderArgs) -> Result<(), Failure> {
     let size = parse_size(&args.size)?;
     let camera = CameraPreset::parse(&args.camera).map_err(invalid)?;
     let backend = BackendChoice::parse(&args.backend).map_err(invalid)?;
+    let msaa = match args.msaa.as_str() {
+        "1" => 1,
+        "4" => 4,
+        other => return Err(ParamError::new("--msaa", other, "must be 1 or 4").into()),
+    };
     if !(args.force_scale.is_finite() && args.force_scale > 0.0) {
         return Err(invalid(format!(
             "--force-scale {}: must be a positive number of N per m",
@@ -371,7 +487,7 @@ fn render_command(args: &RenderArgs) -> Result<(), Failure> {
         start_s: args.start,
         end_s: args.end,
         camera,
-        msaa: args.msaa,
+        msaa,
         hud: args.hud,
         backend,
         overwrite: args.overwrite,
@@ -413,17 +529,8 @@ fn render_command(args: &RenderArgs) -> Result<(), Failure> {
             );
             Ok(())
         }
-        Err(RenderError::Diverged(d)) => Err(Failure {
-            code: EXIT_DIVERGED,
-            error: anyhow::anyhow!("{d}; the frames before it were written"),
-        }),
-        Err(RenderError::Param(p)) => Err(invalid(p.to_string())),
-        Err(RenderError::Offscreen(
-            e @ mecanum_mrac::render::offscreen::OffscreenError::Size { .. },
-        )) => Err(invalid(e.to_string())),
-        Err(RenderError::OutputDir(message)) => Err(invalid(message)),
         Err(e) => Err(Failure {
-            code: EXIT_FAILURE,
+            code: u8::try_from(e.exit_code()).unwrap_or(EXIT_FAILURE),
             error: e.into(),
         }),
     }
@@ -459,18 +566,13 @@ fn view_command(args: &ViewArgs) -> Result<(), Failure> {
             args.start_at
         )));
     }
-    if args.exit_after_frames == Some(0) {
-        return Err(invalid(
-            "--exit-after-frames 0: must be at least 1".to_string(),
-        ));
-    }
     if let Some(path) = &args.screenshot {
         if args.exit_after_frames.is_none() {
             return Err(invalid(
                 "--screenshot needs --exit-after-frames N (the frame to capture)".to_string(),
             ));
         }
-        atomic::check_target(path)?;
+        atomic::check_target("--screenshot", path)?;
     }
     let mut state = ViewerState::new(scenario, !args.paused)?;
     state.run_to(args.start_at).map_err(|e| Failure {
@@ -487,10 +589,7 @@ fn view_command(args: &ViewArgs) -> Result<(), Failure> {
             msaa,
         },
     )
-    .map_err(|e| Failure {
-        code: EXIT_FAILURE,
-        error: e.into(),
-    })
+    .map_err(Failure::from)
 }
 
 fn display(path: &Path) -> String {

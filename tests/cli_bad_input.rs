@@ -177,20 +177,10 @@ fn unreadable_scenario_path_is_named() {
 }
 
 #[test]
-fn missing_output_directory_is_named() {
+fn an_output_under_a_file_is_named_before_any_work() {
     let d = tmp();
-    let missing = d.path().join("no-such-dir");
-    let o = bin()
-        .args(["simulate", "--set", "sim.duration=1", "--out"])
-        .arg(missing.join("run.csv"))
-        .output()
-        .expect("runs");
-    assert_eq!(o.status.code(), Some(1));
-    let stderr = String::from_utf8_lossy(&o.stderr);
-    assert!(
-        stderr.contains("no-such-dir") && stderr.contains("does not exist"),
-        "{stderr}"
-    );
+    let file = d.path().join("a-file");
+    std::fs::write(&file, "x").expect("write");
     let o = bin()
         .args([
             "simulate",
@@ -200,21 +190,27 @@ fn missing_output_directory_is_named() {
             "-",
             "--metrics",
         ])
-        .arg(missing.join("m.json"))
+        .arg(file.join("m.json"))
         .output()
         .expect("runs");
-    assert_ne!(o.status.code(), Some(0));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("a-file") && stderr.contains("is a file, not a directory"),
+        "{stderr}"
+    );
     assert!(
         o.stdout.is_empty(),
         "nothing simulated before the output check"
     );
     let o = bin()
         .args(["figures", "--out"])
-        .arg(&missing)
+        .arg(file.join("figs"))
         .output()
         .expect("runs");
-    assert_eq!(o.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("does not exist"));
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("is a file, not a directory"));
+    assert_eq!(std::fs::read_dir(d.path()).expect("dir").count(), 1);
 }
 
 #[test]

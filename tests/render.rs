@@ -471,7 +471,7 @@ fn bad_render_input_is_refused_clearly() {
         let b = backend.to_string();
         assert_refused(
             &["--out", out_s, "--backend", &b, "--size", "100000x100"],
-            &["--size 100000x100", "limit"],
+            &["--size = 100000x100", "limit"],
         );
     }
     let file = d.path().join("a-file");

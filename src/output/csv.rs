@@ -11,7 +11,7 @@ theta_hat1,theta_hat2,theta_hat3,theta_hat4,theta_hat5,theta_hat6,theta_hat7,V";
 ///
 /// # Errors
 /// Any write error.
-pub fn write_header(out: &mut impl Write) -> io::Result<()> {
+pub fn write_header(out: &mut (impl Write + ?Sized)) -> io::Result<()> {
     writeln!(out, "{HEADER}")
 }
 
@@ -19,7 +19,7 @@ pub fn write_header(out: &mut impl Write) -> io::Result<()> {
 ///
 /// # Errors
 /// Any write error.
-pub fn write_row(out: &mut impl Write, s: &Snapshot) -> io::Result<()> {
+pub fn write_row(out: &mut (impl Write + ?Sized), s: &Snapshot) -> io::Result<()> {
     write!(out, "{:?}", s.t_s)?;
     let groups: [&[f64]; 8] = [
         s.pose.as_slice(),

@@ -1,4 +1,9 @@
-//! Writing results: atomic files, the CSV time series, the metrics JSON.
+//! Writing results: what an output path names, atomic files, output directories, the CSV format.
 
 pub mod atomic;
 pub mod csv;
+pub mod dir;
+pub mod error;
+pub mod target;
+
+pub use error::OutputError;

@@ -156,3 +156,40 @@ impl GpuContext {
         })
     }
 }
+
+/// A private runtime directory made for this process because `XDG_RUNTIME_DIR` was unset or empty; removed
+/// when dropped. Without one, the Wayland client library that Mesa's Vulkan drivers load prints
+/// "error: XDG_RUNTIME_DIR is invalid or not set" even though nothing is wrong.
+#[derive(Debug)]
+pub struct RuntimeDir(Option<tempfile::TempDir>);
+
+impl RuntimeDir {
+    /// The directory made, if one was.
+    pub fn made(&self) -> Option<&std::path::Path> {
+        self.0.as_ref().map(tempfile::TempDir::path)
+    }
+}
+
+/// Points `XDG_RUNTIME_DIR` at a new private (0700) directory when it is unset or empty.
+///
+/// # Safety
+/// Sets an environment variable: call it before any other thread is started (first thing in `main`).
+///
+/// # Errors
+/// The directory cannot be created.
+pub unsafe fn ensure_runtime_dir() -> std::io::Result<RuntimeDir> {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|v| !v.is_empty()) {
+        return Ok(RuntimeDir(None));
+    }
+    let dir = tempfile::Builder::new()
+        .prefix("mecanum-mrac-runtime-")
+        .tempdir()?;
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(dir.path(), std::fs::Permissions::from_mode(0o700))?;
+    }
+    // SAFETY: the caller guarantees no other thread runs yet, so nothing reads the environment concurrently.
+    unsafe { std::env::set_var("XDG_RUNTIME_DIR", dir.path()) };
+    Ok(RuntimeDir(Some(dir)))
+}

@@ -6,6 +6,7 @@ pub mod camera;
 pub mod context;
 pub mod egui_painter;
 pub mod hud;
+pub mod limits;
 pub mod mesh;
 pub mod offscreen;
 pub mod renderer;

@@ -8,7 +8,8 @@ use glam::{Mat4, Vec3};
 
 /// Size of the square shadow map, texels.
 pub const SHADOW_MAP_SIZE: u32 = 1024;
-const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+/// The depth buffer format of the scene pass.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// Fraction of a surface's colour lit by ambient light alone (in shadow, or facing away from the light).
 const AMBIENT: f32 = 0.38;
 

@@ -6,7 +6,7 @@
 pub mod builtin;
 pub mod schema;
 
-use crate::sim::params::format_list;
+use crate::sim::params::{clip, clip_message, format_list, number};
 use crate::sim::{
     AxisReference, ControllerConfig, CoriolisModel, Gains, ParamError, PlantParams, Reference,
     RegressorVariant, SimulationConfig, SineTerm,
@@ -29,7 +29,7 @@ pub enum ScenarioError {
         source: std::io::Error,
     },
     /// The text is not valid TOML.
-    #[error("scenario `{origin}` is not valid TOML: {message}")]
+    #[error("{origin} is not valid TOML: {message}")]
     Syntax {
         /// Where the text came from.
         origin: String,
@@ -37,21 +37,19 @@ pub enum ScenarioError {
         message: String,
     },
     /// A field the schema does not have.
-    #[error(
-        "unknown field `{field}` in scenario `{origin}`: did you mean `{nearest}`? (valid here: {valid})"
-    )]
+    #[error("unknown field `{field}` in {origin}: {}", suggestion(nearest, valid))]
     UnknownField {
         /// Where the text came from.
         origin: String,
         /// The unknown dotted path.
         field: String,
-        /// The closest valid field.
-        nearest: String,
+        /// The closest valid field, if there are any.
+        nearest: Option<String>,
         /// All valid fields at that level.
         valid: String,
     },
-    /// A field of the wrong type (or a missing required field).
-    #[error("{field}: {message} (in scenario `{origin}`)")]
+    /// A field of the wrong type (or a missing required field; `field` is then empty).
+    #[error("{}{message} (in {origin})", if field.is_empty() { String::new() } else { format!("{field}: ") })]
     Type {
         /// Where the text came from.
         origin: String,
@@ -67,8 +65,15 @@ pub enum ScenarioError {
         argument: String,
     },
     /// A value out of range.
-    #[error("{0}")]
+    #[error(transparent)]
     Param(#[from] ParamError),
+}
+
+fn suggestion(nearest: &Option<String>, valid: &str) -> String {
+    match nearest {
+        Some(nearest) => format!("did you mean `{nearest}`? (valid here: {valid})"),
+        None => "this field has no sub-fields".to_string(),
+    }
 }
 
 fn builtin_names() -> String {
@@ -96,6 +101,9 @@ pub struct Scenario {
 
 /// Largest number of steps a scenario may ask for (about a day at 1 ms).
 pub const MAX_STEPS: u64 = 100_000_000;
+
+/// How far from a whole number of steps a duration may be, in steps (floating-point rounding only).
+const WHOLE_STEP_TOLERANCE: f64 = 1e-6;
 
 impl Scenario {
     /// Loads `spec` (a built-in name or a path) and applies `overrides` (`key=value` strings, in order).
@@ -132,31 +140,55 @@ impl Scenario {
         text: &str,
         overrides: &[String],
     ) -> Result<Self, ScenarioError> {
-        let user = parse_table(origin, text)?;
-        check_fields(origin, "", &user)?;
-        let mut merged = parse_table("paper-flat", builtin::defaults_toml())?;
+        let file_origin = format!("scenario `{origin}`");
+        let user = parse_table(&file_origin, text)?;
+        check_fields(&file_origin, "", &user)?;
+        let mut set_in_file = Vec::new();
+        leaf_paths("", &user, &mut set_in_file);
+        let mut merged = parse_table("scenario `paper-flat`", builtin::defaults_toml())?;
         merged.remove("name");
         merged.remove("description");
         merge(&mut merged, user, "");
+        let mut set_by_override = Vec::new();
         for argument in overrides {
-            apply_override(&mut merged, argument)?;
+            set_by_override.push((apply_override(&mut merged, argument)?, argument.as_str()));
         }
-        let file: ScenarioFile =
-            serde_path_to_error::deserialize(Value::Table(merged)).map_err(|e| {
+        let origin_of = |field: &str| {
+            set_by_override
+                .iter()
+                .rev()
+                .find(|(key, _)| covers(key, field) || covers(field, key))
+                .map_or_else(
+                    || file_origin.clone(),
+                    |(_, argument)| format!("`--set {}`", clip(argument)),
+                )
+        };
+        check_choices(&merged)?;
+        let file: ScenarioFile = serde_path_to_error::deserialize(Value::Table(merged.clone()))
+            .map_err(|e| {
+                let field = match e.path().to_string() {
+                    root if root == "." => String::new(),
+                    path => path,
+                };
                 ScenarioError::Type {
-                    origin: origin.to_string(),
-                    field: e.path().to_string(),
+                    origin: origin_of(&field),
                     // toml appends its own "in `key`" context on a second line; the field is already named.
-                    message: e
-                        .inner()
-                        .to_string()
-                        .lines()
-                        .next()
-                        .unwrap_or_default()
-                        .to_string(),
+                    message: clip_message(e.inner().to_string().lines().next().unwrap_or_default()),
+                    field,
                 }
             })?;
-        Self::from_file(slug, file)
+        Self::from_file(slug, file).map_err(|e| match e {
+            ScenarioError::Param(p) => {
+                let overridden: Vec<&str> = set_by_override
+                    .iter()
+                    .rev()
+                    .map(|(key, _)| key.as_str())
+                    .collect();
+                let in_file: Vec<&str> = set_in_file.iter().map(String::as_str).collect();
+                ScenarioError::Param(blame(p, &merged, &overridden, &in_file))
+            }
+            other => other,
+        })
     }
 
     /// Validates a typed scenario file.
@@ -235,8 +267,7 @@ fn unknown_field(origin: &str, parent: &str, path: &str) -> ScenarioError {
             let score = |p: &str| strsim::jaro_winkler(last, p.rsplit('.').next().unwrap_or(p));
             score(a).total_cmp(&score(b))
         })
-        .unwrap_or("name")
-        .to_string();
+        .map(str::to_string);
     ScenarioError::UnknownField {
         origin: origin.to_string(),
         field: path.to_string(),
@@ -285,17 +316,18 @@ fn parse_override_value(text: &str) -> Value {
     }
 }
 
-fn apply_override(merged: &mut Table, argument: &str) -> Result<(), ScenarioError> {
-    let origin = format!("--set {argument}");
+/// Applies one `--set KEY=VALUE`; returns the key.
+fn apply_override(merged: &mut Table, argument: &str) -> Result<String, ScenarioError> {
+    let origin = format!("`--set {}`", clip(argument));
     let Some((key, value_text)) = argument.split_once('=') else {
         return Err(ScenarioError::SetSyntax {
-            argument: argument.to_string(),
+            argument: clip(argument),
         });
     };
     let key = key.trim();
     if key.is_empty() {
         return Err(ScenarioError::SetSyntax {
-            argument: argument.to_string(),
+            argument: clip(argument),
         });
     }
     let value = parse_override_value(value_text.trim());
@@ -308,11 +340,11 @@ fn apply_override(merged: &mut Table, argument: &str) -> Result<(), ScenarioErro
             return Err(unknown_field(&origin, &prefix, &path));
         };
         if i + 1 == segments.len() {
-            if let Value::Table(inner) = &value {
+            if let (FieldKind::Table | FieldKind::Axis, Value::Table(inner)) = (kind, &value) {
                 check_fields(&origin, &path, inner)?;
             }
             table.insert((*segment).to_string(), value);
-            return Ok(());
+            return Ok(path);
         }
         if kind == FieldKind::Value {
             return Err(ScenarioError::Type {
@@ -333,6 +365,111 @@ fn apply_override(merged: &mut Table, argument: &str) -> Result<(), ScenarioErro
         };
         table = inner;
         prefix = path;
+    }
+    Ok(prefix)
+}
+
+/// True when field path `outer` is `inner` or one of its parents (`controller` covers `controller.k[0]`).
+fn covers(outer: &str, inner: &str) -> bool {
+    inner == outer
+        || inner
+            .strip_prefix(outer)
+            .is_some_and(|rest| rest.starts_with(['.', '[']))
+}
+
+/// Every value's dotted path in `table` (tables are walked, not listed).
+fn leaf_paths(prefix: &str, table: &Table, out: &mut Vec<String>) {
+    for (key, value) in table {
+        let path = join(prefix, key);
+        match value {
+            Value::Table(inner) => leaf_paths(&path, inner, out),
+            _ => out.push(path),
+        }
+    }
+}
+
+/// Fields whose check also depends on other fields: the first is refused, but when the user changed one of the
+/// others and not it, the one they changed is what the message blames.
+const DEPENDS_ON: &[(&str, &[&str])] = &[
+    ("robot.inertia", &["robot.mass", "robot.cog"]),
+    ("robot.cog", &["robot.half_width", "robot.half_length"]),
+    ("sim.dt", &["sim.duration"]),
+    ("sim.duration", &["sim.dt"]),
+];
+
+/// Re-addresses `error` to the field the user changed: the overrides first (latest first), then the file.
+fn blame(error: ParamError, merged: &Table, overridden: &[&str], in_file: &[&str]) -> ParamError {
+    let Some((_, depends)) = DEPENDS_ON.iter().find(|(field, _)| *field == error.field) else {
+        return error;
+    };
+    let changed = |set: &[&str]| set.iter().any(|key| covers(key, &error.field));
+    let pick = |set: &[&str]| {
+        set.iter()
+            .find(|key| depends.iter().any(|d| covers(key, d)))
+            .map(|key| (*key).to_string())
+    };
+    let culprit = if changed(overridden) {
+        None
+    } else {
+        pick(overridden).or_else(|| {
+            if changed(in_file) {
+                None
+            } else {
+                pick(in_file)
+            }
+        })
+    };
+    let Some(culprit) = culprit else {
+        return error;
+    };
+    let value = lookup(merged, &culprit).map_or_else(String::new, value_text);
+    ParamError::new(
+        culprit,
+        value,
+        format!(
+            "conflicts with {} = {}, which {}",
+            error.field, error.value, error.allowed
+        ),
+    )
+}
+
+/// A TOML value as a message shows it: numbers compact, like every number in a message.
+fn value_text(value: &Value) -> String {
+    match value {
+        Value::Float(x) => number(*x),
+        Value::Array(items) => {
+            let parts: Vec<String> = items.iter().map(value_text).collect();
+            format!("[{}]", parts.join(", "))
+        }
+        other => other.to_string(),
+    }
+}
+
+/// The value at a dotted path.
+fn lookup<'a>(table: &'a Table, path: &str) -> Option<&'a Value> {
+    let mut segments = path.split('.');
+    let mut value = table.get(segments.next()?)?;
+    for segment in segments {
+        value = value.as_table()?.get(segment)?;
+    }
+    Some(value)
+}
+
+/// Fields that take one of a few words, checked before serde so the message lists the words.
+fn check_choices(merged: &Table) -> Result<(), ParamError> {
+    for (field, words) in schema::CHOICES {
+        let Some(value) = lookup(merged, field) else {
+            continue;
+        };
+        if value.as_str().is_some_and(|text| words.contains(&text)) {
+            continue;
+        }
+        let quoted: Vec<String> = words.iter().map(|w| format!("\"{w}\"")).collect();
+        return Err(ParamError::new(
+            *field,
+            value_text(value),
+            format!("must be one of {}", quoted.join(", ")),
+        ));
     }
     Ok(())
 }
@@ -433,24 +570,32 @@ fn check_timing(duration_s: f64, dt_s: f64) -> Result<(f64, u64), ParamError> {
         return Err(ParamError::new(
             "sim.dt",
             dt_s,
-            format!("must not exceed sim.duration = {duration_s} s"),
+            format!("must not exceed sim.duration = {} s", number(duration_s)),
         ));
     }
-    let steps_f = (duration_s / dt_s).round();
+    let exact_steps = duration_s / dt_s;
+    let steps_f = exact_steps.round();
     if steps_f > MAX_STEPS as f64 {
         return Err(ParamError::new(
             "sim.duration",
             duration_s,
             format!(
-                "needs {steps_f:.0} steps of sim.dt = {dt_s} s; at most {MAX_STEPS} are allowed"
+                "needs {} steps of sim.dt = {} s; at most {MAX_STEPS} are allowed",
+                number(steps_f),
+                number(dt_s)
             ),
         ));
     }
-    if (steps_f * dt_s - duration_s).abs() > 1e-9 * duration_s.max(1.0) {
+    // Measured in steps, so the tolerance scales with dt: a millionth of a step is rounding, more is not.
+    if (exact_steps - steps_f).abs() > WHOLE_STEP_TOLERANCE {
         return Err(ParamError::new(
             "sim.duration",
             duration_s,
-            format!("must be a whole number of steps of sim.dt = {dt_s} s"),
+            format!(
+                "must be a whole number of steps of sim.dt = {} s (it is {} steps)",
+                number(dt_s),
+                number(exact_steps)
+            ),
         ));
     }
     Ok((duration_s, steps_f as u64))

@@ -215,3 +215,9 @@ pub fn children_of(parent: &str) -> Vec<&'static str> {
         })
         .collect()
 }
+
+/// Fields that take one of a few words, with the words (kept beside the enums above; a test checks they agree).
+pub const CHOICES: &[(&str, &[&str])] = &[
+    ("robot.coriolis", &["exact", "paper"]),
+    ("controller.regressor", &["matched", "printed"]),
+];

@@ -222,3 +222,77 @@ fn steep_slope_beyond_friction_is_warned_not_refused() {
     assert!(warnings[0].contains("terrain.slope"), "{}", warnings[0]);
     assert!(load("name = \"n\"", &[]).expect("ok").warnings().is_empty());
 }
+
+#[test]
+fn whole_steps_are_judged_in_steps_not_seconds() {
+    let err =
+        load("name = \"n\"\n[sim]\ndt = 3e-11\nduration = 1e-10", &[]).expect_err("3.33 steps");
+    assert!(err.to_string().contains("3.33"), "{err}");
+    let s = load("name = \"n\"\n[sim]\ndt = 3e-11\nduration = 3e-10", &[]).expect("10 steps");
+    assert_eq!(s.steps, 10);
+    let s = load("name = \"n\"\n[sim]\ndt = 0.1\nduration = 0.3", &[]).expect("0.3/0.1 rounds");
+    assert_eq!(s.steps, 3);
+}
+
+#[test]
+fn choice_fields_list_their_words_and_match_the_enums() {
+    for (field, words) in schema::CHOICES {
+        for word in *words {
+            let set = format!("{field}=\"{word}\"");
+            let s = load("name = \"n\"", &[&set]).unwrap_or_else(|e| panic!("{set}: {e}"));
+            let text = s.to_toml().expect("toml");
+            assert!(text.contains(&format!("\"{word}\"")), "{set} round-trips");
+        }
+        let err = load("name = \"n\"", &[&format!("{field}=1.5")]).expect_err("a number");
+        let text = err.to_string();
+        assert!(
+            text.starts_with(&format!("{field} = 1.5: must be one of")),
+            "{text}"
+        );
+        for word in *words {
+            assert!(text.contains(&format!("\"{word}\"")), "{text}");
+        }
+    }
+}
+
+#[test]
+fn the_field_the_user_changed_is_blamed() {
+    let off_centre = "name = \"n\"\n[robot]\ncog = [0.1, 0.1]";
+    let err = load(off_centre, &["robot.mass=1000"]).expect_err("inertia too small");
+    let ScenarioError::Param(p) = err else {
+        panic!("a range error")
+    };
+    assert_eq!(p.field, "robot.mass");
+    assert!(p.allowed.contains("robot.inertia = 3.46"), "{}", p.allowed);
+    // In a file that moves the CoG and sets the mass, one of those is blamed, not the inertia it never set.
+    let err = load(&format!("{off_centre}\nmass = 1000.0"), &[]).expect_err("inertia too small");
+    let text = err.to_string();
+    assert!(
+        text.starts_with("robot.mass = 1000") || text.starts_with("robot.cog = [0.1, 0.1]"),
+        "{text}"
+    );
+    // Changing the inertia itself blames the inertia, even when the file set the mass.
+    let err = load(
+        &format!("{off_centre}\nmass = 30.0"),
+        &["robot.inertia=0.001"],
+    )
+    .expect_err("inertia too small");
+    assert!(
+        err.to_string().starts_with("robot.inertia = 0.001"),
+        "{err}"
+    );
+    // The file set the inertia too: the check's own field.
+    let err = load(&format!("{off_centre}\nmass = 1000.0\ninertia = 3.0"), &[])
+        .expect_err("all in the file");
+    assert!(err.to_string().starts_with("robot.inertia = 3"), "{err}");
+}
+
+#[test]
+fn a_table_given_for_a_value_is_a_type_error_not_an_unknown_field() {
+    let err = load("name = \"n\"", &["robot.mass={a=1}"]).expect_err("a table");
+    let text = err.to_string();
+    assert!(text.starts_with("robot.mass: invalid type: map"), "{text}");
+    assert!(!text.contains("valid here"), "{text}");
+    let err = load("[robot]\nmass = 2.0", &[]).expect_err("no name");
+    assert!(err.to_string().starts_with("missing field `name`"), "{err}");
+}

@@ -4,7 +4,6 @@
 //! changed live (a viewer slider, a test) is refused with the same message as the same value in a file.
 
 use nalgebra::{SVector, Vector3};
-use std::fmt;
 
 /// Which Coriolis/centrifugal matrix C(ω) the plant integrates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -44,20 +43,112 @@ impl ParamError {
     /// Builds an error for `field` holding `value`, with the rule `allowed`.
     pub fn new(
         field: impl Into<String>,
-        value: impl fmt::Display,
+        value: impl ValueText,
         allowed: impl Into<String>,
     ) -> Self {
         Self {
             field: field.into(),
-            value: value.to_string(),
+            value: clip(&value.value_text()),
             allowed: allowed.into(),
         }
     }
 }
 
+/// Longest value text a message repeats; longer ones are cut with their length noted.
+const MAX_VALUE_CHARS: usize = 80;
+
+/// `text`, cut to [`MAX_VALUE_CHARS`] characters with "… (N characters)" when longer.
+pub fn clip(text: &str) -> String {
+    let count = text.chars().count();
+    if count <= MAX_VALUE_CHARS {
+        text.to_string()
+    } else {
+        let head: String = text.chars().take(MAX_VALUE_CHARS - 20).collect();
+        format!("{head}… ({count} characters)")
+    }
+}
+
+/// Longest message kept whole; a longer one (quoting a long value) keeps its start and its end.
+const MAX_MESSAGE_CHARS: usize = 200;
+
+/// `message` with its middle cut out when it is longer than [`MAX_MESSAGE_CHARS`], so that what it says
+/// after a long quoted value ("expected f64") survives.
+pub fn clip_message(message: &str) -> String {
+    let chars: Vec<char> = message.chars().collect();
+    if chars.len() <= MAX_MESSAGE_CHARS {
+        return message.to_string();
+    }
+    let head: String = chars[..100].iter().collect();
+    let tail: String = chars[chars.len() - 60..].iter().collect();
+    format!("{head} … {tail} ({} characters)", chars.len())
+}
+
+/// A value as a message shows it: numbers compact (`1e-300`, `0.25`, `3`), text as given.
+pub trait ValueText {
+    /// The text.
+    fn value_text(&self) -> String;
+}
+
+impl ValueText for f64 {
+    fn value_text(&self) -> String {
+        number(*self)
+    }
+}
+
+impl ValueText for f32 {
+    fn value_text(&self) -> String {
+        number(f64::from(*self))
+    }
+}
+
+impl ValueText for u32 {
+    fn value_text(&self) -> String {
+        self.to_string()
+    }
+}
+
+impl ValueText for u64 {
+    fn value_text(&self) -> String {
+        self.to_string()
+    }
+}
+
+impl ValueText for &str {
+    fn value_text(&self) -> String {
+        (*self).to_string()
+    }
+}
+
+impl ValueText for String {
+    fn value_text(&self) -> String {
+        self.clone()
+    }
+}
+
+/// A number the way a person would type it: plain between 1e-4 and 1e15, in exponent form outside (the
+/// shortest text that reads back as the same number either way).
+pub fn number(value: f64) -> String {
+    let magnitude = value.abs();
+    if value == 0.0 || !value.is_finite() || (1e-4..1e15).contains(&magnitude) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
+}
+
 /// Formats a slice of numbers the way a scenario file writes them: `[0.1, 0.2]`.
 pub fn format_list(values: &[f64]) -> String {
-    let parts: Vec<String> = values.iter().map(|v| format!("{v:?}")).collect();
+    let parts: Vec<String> = values
+        .iter()
+        .map(|&v| {
+            let text = number(v);
+            if v.is_finite() && !text.contains(['.', 'e']) {
+                format!("{text}.0")
+            } else {
+                text
+            }
+        })
+        .collect();
     format!("[{}]", parts.join(", "))
 }
 
@@ -82,6 +173,36 @@ fn check_positive(field: &str, value: f64, unit: &str) -> Result<(), ParamError>
             field,
             value,
             format!("must be positive (> 0 {unit})"),
+        ))
+    }
+}
+
+/// Smallest and largest mass accepted, kg: beyond these the model's matrices lose all precision.
+pub const MASS_RANGE_KG: (f64, f64) = (1e-3, 1e6);
+/// Inertia about c accepted, kg·m².
+pub const INERTIA_RANGE_KG_M2: (f64, f64) = (1e-9, 1e9);
+/// Half-width, half-length, wheel radius and moment arm accepted, m.
+pub const LENGTH_RANGE_M: (f64, f64) = (1e-3, 1e3);
+/// Friction coefficient accepted (μ = 1e9 stands for "never slips").
+pub const FRICTION_RANGE: (f64, f64) = (1e-6, 1e12);
+/// Gravitational acceleration accepted, m/s².
+pub const GRAVITY_RANGE_M_S2: (f64, f64) = (1e-6, 1e4);
+
+/// Positive (the message a zero or negative value gets), then inside `lo..=hi`.
+fn check_range(
+    field: &str,
+    value: f64,
+    (lo, hi): (f64, f64),
+    unit: &str,
+) -> Result<(), ParamError> {
+    check_positive(field, value, unit)?;
+    if (lo..=hi).contains(&value) {
+        Ok(())
+    } else {
+        Err(ParamError::new(
+            field,
+            value,
+            format!("must lie between {} and {} {unit}", number(lo), number(hi)),
         ))
     }
 }
@@ -168,13 +289,23 @@ impl PlantParams {
     /// allowed: non-positive mass, inertia, dimensions, μ or g; |α| ≥ π/2; a CoG outside the wheel rectangle or
     /// so far off-centre that a wheel lifts off; an inertia about c below m·|cog|².
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("robot.mass", self.mass_kg, "kg")?;
-        check_positive("robot.inertia", self.inertia_kg_m2, "kg·m²")?;
-        check_positive("robot.half_width", self.half_width_m, "m")?;
-        check_positive("robot.half_length", self.half_length_m, "m")?;
-        check_positive("robot.wheel_radius", self.wheel_radius_m, "m")?;
+        check_range("robot.mass", self.mass_kg, MASS_RANGE_KG, "kg")?;
+        check_range(
+            "robot.inertia",
+            self.inertia_kg_m2,
+            INERTIA_RANGE_KG_M2,
+            "kg·m²",
+        )?;
+        check_range("robot.half_width", self.half_width_m, LENGTH_RANGE_M, "m")?;
+        check_range("robot.half_length", self.half_length_m, LENGTH_RANGE_M, "m")?;
+        check_range(
+            "robot.wheel_radius",
+            self.wheel_radius_m,
+            LENGTH_RANGE_M,
+            "m",
+        )?;
         if let Some(arm) = self.moment_arm_m {
-            check_positive("robot.moment_arm", arm, "m")?;
+            check_range("robot.moment_arm", arm, LENGTH_RANGE_M, "m")?;
         }
         check_finite("terrain.slope", self.slope_rad)?;
         if self.slope_rad.abs() >= std::f64::consts::FRAC_PI_2 {
@@ -184,8 +315,18 @@ impl PlantParams {
                 "must satisfy |α| < π/2 (1.5707963 rad); the slope is in radians",
             ));
         }
-        check_positive("terrain.friction", self.friction, "(μ is dimensionless)")?;
-        check_positive("terrain.gravity", self.gravity_m_s2, "m/s²")?;
+        check_range(
+            "terrain.friction",
+            self.friction,
+            FRICTION_RANGE,
+            "(μ is dimensionless)",
+        )?;
+        check_range(
+            "terrain.gravity",
+            self.gravity_m_s2,
+            GRAVITY_RANGE_M_S2,
+            "m/s²",
+        )?;
         let [x_g, y_g] = self.cog_m;
         let cog_text = format_list(&self.cog_m);
         if !x_g.is_finite() || !y_g.is_finite() {

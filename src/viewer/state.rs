@@ -368,7 +368,7 @@ impl ViewerState {
     fn save(&mut self) {
         let path = std::path::PathBuf::from(self.save_path.trim());
         self.status = match self.current_scenario_toml() {
-            Ok(text) => match atomic::write_bytes(&path, text.as_bytes()) {
+            Ok(text) => match atomic::write_bytes("save", &path, text.as_bytes()) {
                 Ok(()) => format!("saved {}", path.display()),
                 Err(e) => e.to_string(),
             },

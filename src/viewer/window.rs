@@ -43,9 +43,26 @@ pub enum ViewerError {
         "no graphics adapter can present to this window: {0}. Without one, use `mecanum-mrac render`"
     )]
     NoPresent(String),
-    /// A screenshot could not be written.
+    /// A screenshot could not be read back or encoded.
     #[error("screenshot failed: {0}")]
     Screenshot(String),
+    /// The screenshot file could not be written.
+    #[error(transparent)]
+    Output(#[from] crate::output::OutputError),
+    /// A signal ended the viewer.
+    #[error(transparent)]
+    Interrupted(#[from] crate::interrupt::Interrupted),
+}
+
+impl ViewerError {
+    /// The exit status this error deserves (see `mecanum-mrac --help`).
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            Self::Output(e) if e.is_usage() => 2,
+            Self::Interrupted(i) => i.exit_code(),
+            _ => 1,
+        }
+    }
 }
 
 /// How the window image reaches the surface.
@@ -500,7 +517,7 @@ fn screenshot(gpu: &mut Gpu, path: &std::path::Path) -> Result<(), ViewerError> 
     let encoder = image::codecs::png::PngEncoder::new(&mut png);
     image::ImageEncoder::write_image(encoder, &rgb, w, h, image::ExtendedColorType::Rgb8)
         .map_err(|e| ViewerError::Screenshot(e.to_string()))?;
-    atomic::write_bytes(path, &png).map_err(|e| ViewerError::Screenshot(e.to_string()))
+    Ok(atomic::write_bytes("--screenshot", path, &png)?)
 }
 
 impl ApplicationHandler for App {
@@ -550,7 +567,12 @@ impl ApplicationHandler for App {
         }
     }
 
-    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
+    fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        if let Err(e) = crate::interrupt::check() {
+            self.error = Some(e.into());
+            event_loop.exit();
+            return;
+        }
         if let Some(running) = &self.running {
             running.window.request_redraw();
         }
