@@ -112,6 +112,7 @@ fn compare(backend: BackendChoice, size_px: [u32; 2], pixels_per_point: f32) -> 
         };
         let mut frames = Vec::new();
         for (compositor, ui) in [(&mut tracked, ui.clone()), (&mut whole, ui)] {
+            let scene = scene.clone();
             let mut encoder = gpu
                 .device
                 .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
@@ -120,7 +121,7 @@ fn compare(backend: BackendChoice, size_px: [u32; 2], pixels_per_point: f32) -> 
                     &mut encoder,
                     &egui_ctx,
                     size_px,
-                    scene_px.map(|r| (&scene, r)),
+                    scene_px.map(|r| (scene, r)),
                     ui,
                 )
                 .expect("record");

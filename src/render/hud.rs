@@ -1,13 +1,13 @@
-//! The HUD: an egui overlay drawn by [`EguiPainter`] into the same frame (no window needed): time, slope, true and
+//! The HUD: an egui overlay drawn by [`EguiPass`] into the same frame (no window needed): time, slope, true and
 //! estimated CoG, tracking errors, the arrow colour legend and the force scale.
 
-use super::egui_painter::{EguiPainter, ScreenSize};
+use super::egui_pass::{EguiPass, ScreenSize};
 use super::scene::{HudInfo, utilisation_color};
 
 /// egui context and renderer for the overlay.
 pub struct Hud {
     ctx: egui::Context,
-    painter: EguiPainter,
+    painter: EguiPass,
 }
 
 fn color32(linear: [f32; 4]) -> egui::Color32 {
@@ -19,7 +19,7 @@ impl Hud {
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, format: wgpu::TextureFormat) -> Self {
         let ctx = egui::Context::default();
         ctx.set_visuals(egui::Visuals::light());
-        let painter = EguiPainter::new(device, queue, format);
+        let painter = EguiPass::new(device, queue, format);
         Self { ctx, painter }
     }
 
@@ -52,13 +52,12 @@ impl Hud {
         let primitives = self
             .ctx
             .tessellate(std::mem::take(&mut output.shapes), output.pixels_per_point);
-        self.painter.update_textures(&output.textures_delta);
+        self.painter.set_textures(&output.textures_delta);
         let screen = ScreenSize {
             size_px: [size.0, size.1],
             pixels_per_point: output.pixels_per_point,
         };
-        self.painter
-            .paint(encoder, view, wgpu::LoadOp::Load, &primitives, screen);
+        self.painter.paint(encoder, view, &primitives, screen);
         self.painter.free_textures(&output.textures_delta);
         // epaint asserts (in debug builds) that every delta was taken.
         output.textures_delta.clear();

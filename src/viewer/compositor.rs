@@ -1,16 +1,20 @@
-//! Composes a viewer frame into a persistent window image: the 3D scene in the central area, egui over it, and
-//! only the pixels that changed since the last frame painted again (see [`super::damage`]).
+//! Composes a viewer frame into a persistent window image: egui painted by egui-wgpu, the 3D scene placed by an
+//! `egui_wgpu::Callback` in the central area, and only the pixels that changed since the last frame painted
+//! again (see [`super::damage`]).
 //!
-//! The window image outlives the frame, unlike a swapchain texture, so unchanged UI pixels can stay. The window
-//! loop then copies it (or, where the surface takes no copies, draws it) into the surface; a screenshot reads it
-//! back, so it is exactly what the window showed. No winit here: the offscreen tests drive the same code.
+//! The scene's callback renders in `prepare` (shadow and scene passes into the scene texture) and copies the
+//! result into the window image at its rectangle, so its pixels reach the window without being shaded again;
+//! `paint` then has nothing left to draw. The window image outlives the frame, unlike a swapchain texture, so
+//! unchanged UI pixels can stay. The window loop copies it (or, where the surface takes no copies, blits it)
+//! into the surface; a screenshot reads it back, so it is exactly what the window showed. No winit here: the
+//! offscreen tests drive the same code.
 
 use super::damage::{self, PixelRect};
-use crate::render::egui_painter::{EguiPainter, ScreenSize};
+use crate::render::egui_pass::{EguiPass, ScreenSize};
 use crate::render::offscreen::{OffscreenError, OffscreenTarget};
 use crate::render::renderer::Renderer;
 use crate::render::scene::FrameScene;
-use egui::epaint::{ClippedShape, Shape};
+use egui::epaint::ClippedShape;
 
 /// At most this many separately painted rectangles per frame; more are merged.
 const MAX_REGIONS: usize = 8;
@@ -66,14 +70,124 @@ struct PreviousFrame {
     scene_px: Option<PixelRect>,
 }
 
+/// What the scene callback draws with, kept in egui-wgpu's callback resources.
+struct SceneResources {
+    renderer: Renderer,
+    target: Option<(wgpu::Texture, wgpu::TextureView)>,
+    /// This frame's scene, until the callback has drawn it.
+    pending: Option<FrameScene>,
+    /// The window image the scene is copied into.
+    window: Option<wgpu::Texture>,
+}
+
+impl SceneResources {
+    /// Renders the pending scene into the scene texture and copies it into the window image at `rect`.
+    fn draw(&mut self, device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, rect: PixelRect) {
+        let (Some(frame), Some(window)) = (self.pending.take(), self.window.clone()) else {
+            return;
+        };
+        let (texture, view) = self.target(device, rect.size());
+        let [width, height] = rect.size();
+        self.renderer
+            .render(encoder, &view, (width, height), &frame);
+        encoder.copy_texture_to_texture(
+            texture.as_image_copy(),
+            wgpu::TexelCopyTextureInfo {
+                texture: &window,
+                mip_level: 0,
+                origin: wgpu::Origin3d {
+                    x: rect.min[0],
+                    y: rect.min[1],
+                    z: 0,
+                },
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+    }
+
+    /// The scene texture for `size_px`, re-created when the size changes.
+    fn target(
+        &mut self,
+        device: &wgpu::Device,
+        size_px: [u32; 2],
+    ) -> (wgpu::Texture, wgpu::TextureView) {
+        if let Some((texture, view)) = &self.target
+            && [texture.width(), texture.height()] == size_px
+        {
+            return (texture.clone(), view.clone());
+        }
+        let texture = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("viewer scene"),
+            size: wgpu::Extent3d {
+                width: size_px[0],
+                height: size_px[1],
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: self.renderer.color_format(),
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        self.target = Some((texture.clone(), view.clone()));
+        (texture, view)
+    }
+}
+
+/// The 3D scene as an egui shape: the UI adds it where the scene goes (the central area, on whole pixels).
+pub struct SceneCallback {
+    rect: egui::Rect,
+}
+
+impl SceneCallback {
+    /// The scene filling `rect` (egui points).
+    pub fn shape(rect: egui::Rect) -> egui::Shape {
+        egui::Shape::Callback(egui_wgpu::Callback::new_paint_callback(rect, Self { rect }))
+    }
+}
+
+impl egui_wgpu::CallbackTrait for SceneCallback {
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        _queue: &wgpu::Queue,
+        screen: &egui_wgpu::ScreenDescriptor,
+        encoder: &mut wgpu::CommandEncoder,
+        resources: &mut egui_wgpu::CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
+        // Called once per damaged region the scene reaches into; only the first call has a pending scene.
+        let rect = scene_pixels(self.rect, screen.pixels_per_point, screen.size_in_pixels);
+        if let (Some(scene), Some(rect)) = (resources.get_mut::<SceneResources>(), rect) {
+            scene.draw(device, encoder, rect);
+        }
+        Vec::new()
+    }
+
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        _pass: &mut wgpu::RenderPass<'static>,
+        _resources: &egui_wgpu::CallbackResources,
+    ) {
+        // The pixels were copied into the window image in `prepare`.
+    }
+}
+
 /// The persistent window image and what paints into it.
 pub struct Compositor {
     device: wgpu::Device,
     format: wgpu::TextureFormat,
-    scene: Renderer,
-    painter: EguiPainter,
-    scene_target: Option<(wgpu::Texture, wgpu::TextureView)>,
+    painter: EguiPass,
     window: Option<OffscreenTarget>,
+    /// The window-sized background colour, copied under the UI wherever a region is repainted.
+    backdrop: Option<wgpu::Texture>,
     previous: Option<PreviousFrame>,
     damage_tracking: bool,
     background: egui::Color32,
@@ -89,15 +203,21 @@ impl Compositor {
         msaa_samples: u32,
         background: egui::Color32,
     ) -> Self {
+        let mut painter = EguiPass::new(device, queue, format);
+        painter.callback_resources().insert(SceneResources {
+            // The scene in the sRGB twin of the window's format: the rasteriser encodes (cheaper than the shader
+            // doing it on the software adapters), and the copy into the window image moves the encoded bytes.
+            renderer: Renderer::new(device, queue, format.add_srgb_suffix(), msaa_samples),
+            target: None,
+            pending: None,
+            window: None,
+        });
         Self {
             device: device.clone(),
             format,
-            // The scene in the sRGB twin of the window's format: the rasteriser encodes (cheaper than the shader
-            // doing it on the software adapters), and the copy into the window image moves the encoded bytes.
-            scene: Renderer::new(device, queue, format.add_srgb_suffix(), msaa_samples),
-            painter: EguiPainter::new(device, queue, format),
-            scene_target: None,
+            painter,
             window: None,
+            backdrop: None,
             previous: None,
             damage_tracking: true,
             background,
@@ -114,8 +234,9 @@ impl Compositor {
         self.window.as_ref()
     }
 
-    /// Records a frame of `size_px` into the window image: `scene` (with the physical-pixel rectangle it fills,
-    /// cut to the window) rendered and copied in, then the egui shapes over every changed region.
+    /// Records a frame of `size_px` into the window image: egui's shapes over every changed region, among them
+    /// the [`SceneCallback`] that draws `scene` (given with the physical-pixel rectangle it fills, which is
+    /// repainted; `None` when the scene is unchanged or not shown).
     ///
     /// # Errors
     /// [`OffscreenError`] when the window image cannot be created at `size_px` (zero or beyond the device limit).
@@ -124,7 +245,7 @@ impl Compositor {
         encoder: &mut wgpu::CommandEncoder,
         ctx: &egui::Context,
         size_px: [u32; 2],
-        scene: Option<(&FrameScene, PixelRect)>,
+        scene: Option<(FrameScene, PixelRect)>,
         mut ui: UiFrame,
     ) -> Result<FrameStats, OffscreenError> {
         let ppp = ui.pixels_per_point;
@@ -142,7 +263,7 @@ impl Compositor {
         };
         // A scene rectangle reaching outside the window is cut to it.
         let scene = scene.and_then(|(s, rect)| rect.intersection(&screen_rect).map(|r| (s, r)));
-        let scene_px = scene.map(|(_, rect)| rect);
+        let scene_px = scene.as_ref().map(|(_, rect)| *rect);
         let full = !self.damage_tracking
             || recreated
             || atlas_changed
@@ -164,38 +285,21 @@ impl Compositor {
         };
         regions.retain(|r| r.intersects(&screen_rect));
 
-        if let Some((frame_scene, rect)) = scene {
-            let (texture, view) = self.scene_target(rect.size());
-            self.scene.render(
-                encoder,
-                &view,
-                (rect.size()[0], rect.size()[1]),
-                frame_scene,
-            );
-            if let Some(window) = &self.window {
-                encoder.copy_texture_to_texture(
-                    texture.as_image_copy(),
-                    wgpu::TexelCopyTextureInfo {
-                        texture: window.texture(),
-                        mip_level: 0,
-                        origin: wgpu::Origin3d {
-                            x: rect.min[0],
-                            y: rect.min[1],
-                            z: 0,
-                        },
-                        aspect: wgpu::TextureAspect::All,
-                    },
-                    wgpu::Extent3d {
-                        width: rect.size()[0],
-                        height: rect.size()[1],
-                        depth_or_array_layers: 1,
-                    },
-                );
-            }
+        if let Some(resources) = self
+            .painter
+            .callback_resources()
+            .get_mut::<SceneResources>()
+        {
+            resources.pending = scene.map(|(frame, _)| frame);
+            resources.window = self.window.as_ref().map(|w| w.texture().clone());
         }
 
-        // Each region: the background where the scene is not, then every shape that reaches into it, clipped
-        // to it. The regions are disjoint, so no pixel is blended twice.
+        // Each region: the background where the scene is not (copied from the backdrop: a copy shades no
+        // pixel), then every shape that reaches into it, clipped to it. The regions are disjoint, so no pixel is
+        // blended twice.
+        if recreated {
+            self.clear_backdrop(encoder);
+        }
         let mut painted = Vec::new();
         let footprints: Vec<Option<PixelRect>> = ui
             .shapes
@@ -208,11 +312,7 @@ impl Compositor {
                 None => vec![*region],
             };
             for piece in pieces {
-                let rect = piece.to_points(ppp);
-                painted.push(ClippedShape::new(
-                    rect,
-                    Shape::rect_filled(rect, 0.0, self.background),
-                ));
+                self.copy_backdrop(encoder, piece);
             }
             let region_points = region.to_points(ppp);
             for (shape, footprint) in ui.shapes.iter().zip(&footprints) {
@@ -238,7 +338,6 @@ impl Compositor {
             self.painter.paint(
                 encoder,
                 window.view(),
-                wgpu::LoadOp::Load,
                 &primitives,
                 ScreenSize {
                     size_px,
@@ -269,7 +368,7 @@ impl Compositor {
     /// Applies egui's texture updates and frees (and empties `delta`); [`Self::record`] does this itself, a
     /// frame that is skipped (no surface texture) must still call it.
     pub fn update_textures(&mut self, delta: &mut egui::TexturesDelta) {
-        self.painter.update_textures(delta);
+        self.painter.set_textures(delta);
         self.painter.free_textures(delta);
         delta.clear();
     }
@@ -290,18 +389,8 @@ impl Compositor {
             size_px[1],
             self.format,
         )?);
-        Ok(true)
-    }
-
-    /// The scene texture for `size_px`, re-created when the size changes.
-    fn scene_target(&mut self, size_px: [u32; 2]) -> (wgpu::Texture, wgpu::TextureView) {
-        if let Some((texture, view)) = &self.scene_target
-            && [texture.width(), texture.height()] == size_px
-        {
-            return (texture.clone(), view.clone());
-        }
-        let texture = self.device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("viewer scene"),
+        self.backdrop = Some(self.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("viewer backdrop"),
             size: wgpu::Extent3d {
                 width: size_px[0],
                 height: size_px[1],
@@ -310,12 +399,68 @@ impl Compositor {
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: self.scene.color_format(),
+            format: self.format,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
+        }));
+        Ok(true)
+    }
+
+    /// Fills the backdrop with the background colour (once per window size).
+    fn clear_backdrop(&self, encoder: &mut wgpu::CommandEncoder) {
+        let Some(backdrop) = &self.backdrop else {
+            return;
+        };
+        // A plain (not sRGB) target takes the gamma-encoded bytes as they are.
+        let [r, g, b, a] = self.background.to_array().map(|c| f64::from(c) / 255.0);
+        let view = backdrop.create_view(&wgpu::TextureViewDescriptor::default());
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("viewer backdrop"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
         });
-        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-        self.scene_target = Some((texture.clone(), view.clone()));
-        (texture, view)
+    }
+
+    /// Copies the backdrop's `rect` into the window image.
+    fn copy_backdrop(&self, encoder: &mut wgpu::CommandEncoder, rect: PixelRect) {
+        let (Some(backdrop), Some(window)) = (&self.backdrop, &self.window) else {
+            return;
+        };
+        let origin = wgpu::Origin3d {
+            x: rect.min[0],
+            y: rect.min[1],
+            z: 0,
+        };
+        let [width, height] = rect.size();
+        encoder.copy_texture_to_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: backdrop,
+                mip_level: 0,
+                origin,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyTextureInfo {
+                texture: window.texture(),
+                mip_level: 0,
+                origin,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
     }
 }

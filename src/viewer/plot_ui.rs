@@ -94,7 +94,10 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
     let size_px = [f64::from(width) * ppp, f64::from(height) * ppp];
     let link = egui::Id::unique("mecanum-mrac time axis");
     let plot = |id: &str| {
+        // No background fill of its own: the panel colour under it is the window's backdrop, which costs no
+        // shading when a plot is repainted.
         Plot::new(id.to_string())
+            .show_background(false)
             .width(width)
             .height(height)
             .legend(Legend::default())

@@ -468,7 +468,12 @@ impl ViewerState {
     pub fn ui(&mut self, root: &mut egui::Ui) {
         let ctx = root.ctx().clone();
         self.handle_shortcuts(&ctx);
+        // Panels without a fill of their own: the window image's backdrop is the panel colour already, and a
+        // fill would shade every panel pixel again whenever a part of the panel is repainted.
+        let panel_frame =
+            egui::Frame::side_top_panel(&ctx.global_style()).fill(egui::Color32::TRANSPARENT);
         egui::Panel::left("controls")
+            .frame(panel_frame)
             .resizable(true)
             .default_size(300.0)
             .show(root, |ui| {
@@ -481,6 +486,7 @@ impl ViewerState {
             || self.panels.lyapunov
         {
             egui::Panel::bottom("plots")
+                .frame(panel_frame)
                 .resizable(true)
                 .default_size(260.0)
                 .show(root, |ui| {
@@ -523,7 +529,13 @@ impl ViewerState {
 
     fn camera_input(&mut self, ui: &mut egui::Ui) {
         let response = ui.allocate_response(ui.available_size(), egui::Sense::click_and_drag());
-        self.scene_rect = Some(response.rect);
+        // On whole physical pixels, the rectangle the scene is copied to.
+        let ppp = ui.ctx().pixels_per_point();
+        let snap = |p: egui::Pos2| egui::pos2((p.x * ppp).round() / ppp, (p.y * ppp).round() / ppp);
+        let rect = egui::Rect::from_min_max(snap(response.rect.min), snap(response.rect.max));
+        self.scene_rect = Some(rect);
+        ui.painter()
+            .add(super::compositor::SceneCallback::shape(rect));
         let shift = ui.input(|i| i.modifiers.shift);
         let delta = response.drag_delta();
         if response.dragged_by(egui::PointerButton::Secondary)

@@ -4,7 +4,6 @@
 use super::compositor::{Compositor, UiFrame, scene_pixels};
 use super::state::ViewerState;
 use crate::output::atomic;
-use crate::render::blit::Blit;
 use crate::render::context::{BackendChoice, GpuContext};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -69,8 +68,8 @@ impl ViewerError {
 enum Present {
     /// Copied (the surface allows copies: Vulkan here). No fragment work.
     Copy,
-    /// Drawn, texel for texel (GL surfaces take no copies).
-    Draw(Blit),
+    /// Drawn by wgpu's texture blitter, nearest sampling of a same-sized image (GL surfaces take no copies).
+    Draw(wgpu::util::TextureBlitter),
 }
 
 struct Gpu {
@@ -100,9 +99,9 @@ impl Gpu {
                     },
                 );
             }
-            Present::Draw(blit) => {
+            Present::Draw(blitter) => {
                 let view = target.create_view(&wgpu::TextureViewDescriptor::default());
-                blit.record(encoder, window.view(), &view);
+                blitter.copy(&self.ctx.device, encoder, window.view(), &view);
             }
         }
     }
@@ -276,7 +275,7 @@ impl App {
         let present = if copy {
             Present::Copy
         } else {
-            Present::Draw(Blit::new(&ctx.device, format))
+            Present::Draw(wgpu::util::TextureBlitter::new(&ctx.device, format))
         };
         let egui_state = egui_winit::State::new(
             self.egui_ctx.clone(),
@@ -396,7 +395,7 @@ impl App {
             &mut encoder,
             &self.egui_ctx,
             size_px,
-            scene_px.map(|rect| (&scene, rect)),
+            scene_px.map(|rect| (scene, rect)),
             ui,
         ) {
             Ok(stats) => stats,
