@@ -117,13 +117,7 @@ fn compare(backend: BackendChoice, size_px: [u32; 2], pixels_per_point: f32) -> 
                 .device
                 .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
             let frame_stats = compositor
-                .record(
-                    &mut encoder,
-                    &egui_ctx,
-                    size_px,
-                    scene_px.map(|r| (scene, r)),
-                    ui,
-                )
+                .record(&mut encoder, &egui_ctx, size_px, scene_px, Some(scene), ui)
                 .expect("record");
             gpu.queue.submit([encoder.finish()]);
             frames.push((read_window(&gpu, compositor), frame_stats));

@@ -272,3 +272,87 @@ fn the_screen_shows_what_the_screenshot_shows() {
         }
     }
 }
+
+/// CPU time (user + system) the process has used, in clock ticks, from `/proc/PID/stat`.
+fn cpu_ticks(pid: u32) -> u64 {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).expect("the viewer runs");
+    // Fields after the command name (which is in parentheses): state is field 3, utime 14, stime 15.
+    let after = stat.rsplit_once(')').expect("stat format").1;
+    let fields: Vec<&str> = after.split_whitespace().collect();
+    fields[11].parse::<u64>().expect("utime") + fields[12].parse::<u64>().expect("stime")
+}
+
+fn ticks_per_second() -> f64 {
+    let out = Command::new("getconf")
+        .arg("CLK_TCK")
+        .output()
+        .expect("getconf");
+    String::from_utf8_lossy(&out.stdout)
+        .trim()
+        .parse()
+        .expect("CLK_TCK")
+}
+
+/// The share of one core the process used over `span` (after `settle` for start-up).
+fn core_share(pid: u32, settle: std::time::Duration, span: std::time::Duration) -> f64 {
+    std::thread::sleep(settle);
+    let before = cpu_ticks(pid);
+    std::thread::sleep(span);
+    let used = cpu_ticks(pid) - before;
+    used as f64 / ticks_per_second() / span.as_secs_f64()
+}
+
+fn stop(mut child: std::process::Child) -> std::process::Output {
+    let sent = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .expect("kill");
+    assert!(sent.success());
+    let started = std::time::Instant::now();
+    while child.try_wait().expect("poll").is_none() {
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(30),
+            "the viewer did not stop on SIGINT"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().expect("output")
+}
+
+#[test]
+fn a_paused_viewer_with_no_input_sleeps() {
+    require_display();
+    let secs = std::time::Duration::from_secs;
+    let spawn = |extra: &[&str]| {
+        bin()
+            .args(["view", "--msaa", "1"])
+            .args(extra)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .expect("spawns")
+    };
+    let paused = spawn(&["--paused"]);
+    let share = core_share(paused.id(), secs(6), secs(10));
+    let o = stop(paused);
+    assert_eq!(
+        o.status.code(),
+        Some(130),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(
+        share < 0.02,
+        "a paused viewer with no input used {:.1} % of a core over 10 s",
+        share * 100.0
+    );
+    // The same measurement sees a running viewer work, so the bound above is not met by accident.
+    let playing = spawn(&[]);
+    let share_playing = core_share(playing.id(), secs(6), secs(3));
+    stop(playing);
+    assert!(
+        share_playing > 0.2,
+        "a running viewer used only {:.1} % of a core",
+        share_playing * 100.0
+    );
+}

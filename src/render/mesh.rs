@@ -69,7 +69,7 @@ pub fn simplify_polyline(points: &[Vec3], tolerance_m: f32) -> Vec<Vec3> {
 }
 
 /// Accumulates triangles in world space.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct MeshBuilder {
     /// The vertices, three per triangle.
     pub vertices: Vec<Vertex>,

@@ -126,7 +126,7 @@ pub struct HudInfo {
 }
 
 /// Everything one frame draws.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct FrameScene {
     /// The camera.
     pub camera: Camera,

@@ -81,15 +81,26 @@ struct SceneResources {
 }
 
 impl SceneResources {
-    /// Renders the pending scene into the scene texture and copies it into the window image at `rect`.
+    /// Renders the pending scene (if there is one) into the scene texture and copies the texture into the
+    /// window image at `rect`; with none pending, the last scene drawn is copied again (what the region held).
     fn draw(&mut self, device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, rect: PixelRect) {
-        let (Some(frame), Some(window)) = (self.pending.take(), self.window.clone()) else {
+        let Some(window) = self.window.clone() else {
             return;
         };
+        let fresh = self
+            .target
+            .as_ref()
+            .is_none_or(|(t, _)| [t.width(), t.height()] != rect.size());
         let (texture, view) = self.target(device, rect.size());
         let [width, height] = rect.size();
-        self.renderer
-            .render(encoder, &view, (width, height), &frame);
+        match self.pending.take() {
+            Some(frame) => self
+                .renderer
+                .render(encoder, &view, (width, height), &frame),
+            // A new texture has nothing in it to copy yet.
+            None if fresh => return,
+            None => {}
+        }
         encoder.copy_texture_to_texture(
             texture.as_image_copy(),
             wgpu::TexelCopyTextureInfo {
@@ -235,8 +246,8 @@ impl Compositor {
     }
 
     /// Records a frame of `size_px` into the window image: egui's shapes over every changed region, among them
-    /// the [`SceneCallback`] that draws `scene` (given with the physical-pixel rectangle it fills, which is
-    /// repainted; `None` when the scene is unchanged or not shown).
+    /// the [`SceneCallback`] that shows the 3D scene at `scene_px` (physical pixels, cut to the window). A new
+    /// `scene` is rendered and its rectangle repainted; with `None`, the last one rendered stays.
     ///
     /// # Errors
     /// [`OffscreenError`] when the window image cannot be created at `size_px` (zero or beyond the device limit).
@@ -245,7 +256,8 @@ impl Compositor {
         encoder: &mut wgpu::CommandEncoder,
         ctx: &egui::Context,
         size_px: [u32; 2],
-        scene: Option<(FrameScene, PixelRect)>,
+        scene_px: Option<PixelRect>,
+        scene: Option<FrameScene>,
         mut ui: UiFrame,
     ) -> Result<FrameStats, OffscreenError> {
         let ppp = ui.pixels_per_point;
@@ -262,8 +274,7 @@ impl Compositor {
             });
         };
         // A scene rectangle reaching outside the window is cut to it.
-        let scene = scene.and_then(|(s, rect)| rect.intersection(&screen_rect).map(|r| (s, r)));
-        let scene_px = scene.as_ref().map(|(_, rect)| *rect);
+        let scene_px = scene_px.and_then(|rect| rect.intersection(&screen_rect));
         let full = !self.damage_tracking
             || recreated
             || atlas_changed
@@ -277,8 +288,10 @@ impl Compositor {
                     damage::changed_regions(&previous.shapes, &ui.shapes, ppp, size_px);
                 if previous.scene_px != scene_px {
                     regions.extend(previous.scene_px);
+                    regions.extend(scene_px);
+                } else if scene.is_some() {
+                    regions.extend(scene_px);
                 }
-                regions.extend(scene_px);
                 damage::disjoint(regions, MAX_REGIONS)
             }
             _ => vec![screen_rect],
@@ -290,7 +303,7 @@ impl Compositor {
             .callback_resources()
             .get_mut::<SceneResources>()
         {
-            resources.pending = scene.map(|(frame, _)| frame);
+            resources.pending = scene;
             resources.window = self.window.as_ref().map(|w| w.texture().clone());
         }
 

@@ -152,6 +152,7 @@ pub struct ViewerState {
     pub status: String,
     /// Where the 3D scene is drawn, egui points (the central area left by the panels); set by [`Self::ui`].
     pub scene_rect: Option<egui::Rect>,
+    scene_shape: Option<(egui::Rect, egui::Shape)>,
     last_camera_t: Option<f64>,
 }
 
@@ -214,6 +215,7 @@ impl ViewerState {
             open_path: String::new(),
             status: String::new(),
             scene_rect: None,
+            scene_shape: None,
             last_camera_t: None,
         };
         state.record();
@@ -534,8 +536,13 @@ impl ViewerState {
         let snap = |p: egui::Pos2| egui::pos2((p.x * ppp).round() / ppp, (p.y * ppp).round() / ppp);
         let rect = egui::Rect::from_min_max(snap(response.rect.min), snap(response.rect.max));
         self.scene_rect = Some(rect);
-        ui.painter()
-            .add(super::compositor::SceneCallback::shape(rect));
+        // The same shape while the rectangle stays, so that the damage tracker sees no change in it.
+        let shape = match &self.scene_shape {
+            Some((at, shape)) if *at == rect => shape.clone(),
+            _ => super::compositor::SceneCallback::shape(rect),
+        };
+        self.scene_shape = Some((rect, shape.clone()));
+        ui.painter().add(shape);
         let shift = ui.input(|i| i.modifiers.shift);
         let delta = response.drag_delta();
         if response.dragged_by(egui::PointerButton::Secondary)

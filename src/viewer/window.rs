@@ -10,7 +10,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 use winit::application::ApplicationHandler;
 use winit::event::WindowEvent;
-use winit::event_loop::{ActiveEventLoop, EventLoop, OwnedDisplayHandle};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, OwnedDisplayHandle};
 use winit::window::{Window, WindowId};
 
 /// How the viewer is started.
@@ -138,6 +138,13 @@ struct App {
     last_present: Option<Instant>,
     /// The next frame's CPU side, prepared while the GPU drew the last one.
     pending: Option<PreparedFrame>,
+    /// The scene last drawn and where: an unchanged scene is not rendered again.
+    last_scene: Option<(
+        Option<super::damage::PixelRect>,
+        crate::render::scene::FrameScene,
+    )>,
+    /// When egui asked to be run again (an animation, a tooltip's delay); `None`: only on input.
+    repaint_at: Option<Instant>,
     /// egui took an input event since the last [`App::prepare`] (the pending frame has not seen it).
     input_since_prepare: bool,
     egui_ctx: egui::Context,
@@ -164,6 +171,8 @@ pub fn run(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError
         last_prepare: None,
         last_present: None,
         pending: None,
+        last_scene: None,
+        repaint_at: None,
         input_since_prepare: false,
         egui_ctx,
         display,
@@ -190,7 +199,16 @@ pub fn run(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError
     Ok(())
 }
 
+/// How often a sleeping viewer wakes to look for a Ctrl-C.
+const IDLE_POLL: Duration = Duration::from_millis(250);
+
 impl App {
+    /// Frames follow one another: the simulation runs, or a timed run counts frames.
+    fn continuous(&self) -> bool {
+        self.options.exit_after_frames.is_some()
+            || (self.state.playing && self.state.sim.divergence().is_none())
+    }
+
     fn init(&mut self, event_loop: &ActiveEventLoop) -> Result<Running, ViewerError> {
         let (w, h) = self.options.size;
         let attributes = Window::default_attributes()
@@ -314,6 +332,11 @@ impl App {
         running
             .egui_state
             .handle_platform_output(&running.window, std::mem::take(&mut output.platform_output));
+        // egui's "run me again in …" (Duration::MAX when it needs nothing until the next input).
+        self.repaint_at = output
+            .viewport_output
+            .get(&egui::ViewportId::ROOT)
+            .and_then(|v| Instant::now().checked_add(v.repaint_delay));
         let scene = self.state.frame_scene();
         Some(PreparedFrame {
             output,
@@ -391,11 +414,19 @@ impl App {
             textures_delta: std::mem::take(&mut output.textures_delta),
             pixels_per_point: ppp,
         };
+        // The scene is rendered again only when it changed (or moved); otherwise its pixels stay.
+        let changed = self
+            .last_scene
+            .as_ref()
+            .is_none_or(|(px, last)| *px != scene_px || *last != scene);
+        let new_scene = changed.then(|| scene.clone());
+        self.last_scene = Some((scene_px, scene));
         let stats = match gpu.compositor.record(
             &mut encoder,
             &self.egui_ctx,
             size_px,
-            scene_px.map(|rect| (scene, rect)),
+            scene_px,
+            new_scene,
             ui,
         ) {
             Ok(stats) => stats,
@@ -436,8 +467,9 @@ impl App {
             .exit_after_frames
             .is_some_and(|n| self.frames >= n);
         // The next frame's CPU side while the GPU draws this one: submitting returns at once, presenting waits
-        // for the GPU (and, under X11 on a software adapter, for the copy to the X server).
-        if !last && !timing {
+        // for the GPU (and, under X11 on a software adapter, for the copy to the X server). Only when frames
+        // follow one another: an idle viewer prepares nothing.
+        if !last && !timing && self.continuous() {
             self.pending = self.prepare();
         }
         let t_next = started.elapsed();
@@ -566,14 +598,29 @@ impl ApplicationHandler for App {
         }
     }
 
+    /// Draws a frame when something changed, and otherwise sleeps: continuously while the simulation runs
+    /// (or for a timed `--exit-after-frames` run), when egui asked for it, or on input (see `window_event`).
+    /// Sleeping wakes every [`IDLE_POLL`] to notice a Ctrl-C.
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
         if let Err(e) = crate::interrupt::check() {
             self.error = Some(e.into());
             event_loop.exit();
             return;
         }
-        if let Some(running) = &self.running {
+        let Some(running) = &self.running else {
+            return;
+        };
+        let now = Instant::now();
+        let due = self.repaint_at.is_some_and(|at| at <= now);
+        if self.continuous() || due {
+            self.repaint_at = None;
             running.window.request_redraw();
+            event_loop.set_control_flow(ControlFlow::Poll);
+            return;
         }
+        let wake = self
+            .repaint_at
+            .map_or(now + IDLE_POLL, |at| at.min(now + IDLE_POLL));
+        event_loop.set_control_flow(ControlFlow::WaitUntil(wake));
     }
 }
