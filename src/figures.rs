@@ -4,6 +4,7 @@
 //! ±μN_i limits; (f) θ̂(t) with the true θ dashed. With a baseline (adaptation off) its curves are overlaid.
 
 use crate::output::atomic::AtomicFile;
+use crate::palette;
 use crate::sim::Snapshot;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -27,11 +28,14 @@ pub enum FigureError {
     #[error("no samples to plot")]
     Empty,
     /// The drawing backend failed.
-    #[error("drawing the figure failed: {0}")]
-    Draw(String),
+    #[error("drawing the figure failed")]
+    Draw(#[source] Box<dyn std::error::Error + Send + Sync>),
     /// Writing the file failed.
     #[error("{0}")]
     Output(#[from] crate::output::OutputError),
+    /// Encoding the PNG failed.
+    #[error(transparent)]
+    Png(#[from] crate::output::png::PngError),
 }
 
 /// The time series a figure needs, one entry per sample.
@@ -88,27 +92,31 @@ pub struct FigureInput<'a> {
     pub baseline: Option<&'a Series>,
 }
 
+const fn rgb([r, g, b]: palette::Srgb8) -> RGBColor {
+    RGBColor(r, g, b)
+}
+
 const AXIS_COLORS: [RGBColor; 3] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
+    rgb(palette::AXES[0]),
+    rgb(palette::AXES[1]),
+    rgb(palette::AXES[2]),
 ];
 const WHEEL_COLORS: [RGBColor; 4] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
+    rgb(palette::WHEELS[0]),
+    rgb(palette::WHEELS[1]),
+    rgb(palette::WHEELS[2]),
+    rgb(palette::WHEELS[3]),
 ];
 const THETA_COLORS: [RGBColor; 7] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
+    rgb(palette::PARAMETERS[0]),
+    rgb(palette::PARAMETERS[1]),
+    rgb(palette::PARAMETERS[2]),
+    rgb(palette::PARAMETERS[3]),
+    rgb(palette::PARAMETERS[4]),
+    rgb(palette::PARAMETERS[5]),
+    rgb(palette::PARAMETERS[6]),
 ];
-const BASELINE_COLOR: RGBColor = RGBColor(120, 120, 120);
+const BASELINE_COLOR: RGBColor = rgb(palette::BASELINE);
 
 fn register_font() -> Result<(), FigureError> {
     static REGISTERED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
@@ -136,17 +144,15 @@ pub fn write_figure(
     let mut pixels = vec![0_u8; w as usize * h as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
-        draw(&root, input).map_err(|e| FigureError::Draw(e.to_string()))?;
-        root.present()
-            .map_err(|e| FigureError::Draw(e.to_string()))?;
+        draw(&root, input).map_err(|e| FigureError::Draw(Box::new(e)))?;
+        root.present().map_err(|e| FigureError::Draw(Box::new(e)))?;
     }
-    let png = encode_png(&pixels, w, h).map_err(FigureError::Draw)?;
+    let png = crate::output::png::encode_rgb(&pixels, w, h)?;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-        draw(&root, input).map_err(|e| FigureError::Draw(e.to_string()))?;
-        root.present()
-            .map_err(|e| FigureError::Draw(e.to_string()))?;
+        draw(&root, input).map_err(|e| FigureError::Draw(Box::new(e)))?;
+        root.present().map_err(|e| FigureError::Draw(Box::new(e)))?;
     }
     let mut png_file = AtomicFile::create("--out", png_path)?;
     png_file.write_all(&png)?;
@@ -154,16 +160,6 @@ pub fn write_figure(
     svg_file.write_all(svg.as_bytes())?;
     crate::output::atomic::commit_all(vec![png_file, svg_file])?;
     Ok(())
-}
-
-fn encode_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, String> {
-    let mut out = Vec::new();
-    {
-        let encoder = image::codecs::png::PngEncoder::new(&mut out);
-        image::ImageEncoder::write_image(encoder, rgb, w, h, image::ExtendedColorType::Rgb8)
-            .map_err(|e| e.to_string())?;
-    }
-    Ok(out)
 }
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;

@@ -7,17 +7,15 @@ use crate::interrupt::{self, Interrupted};
 use crate::output::OutputError;
 use crate::output::atomic;
 use crate::output::dir::{Contents, OutputDir};
-use crate::render::camera::{CameraPreset, CameraRig};
+use crate::render::camera::{Camera, CameraPreset, CameraRig};
 use crate::render::context::{BackendChoice, ContextError, GpuContext};
 use crate::render::limits::FrameLimits;
 use crate::render::offscreen::{OFFSCREEN_FORMAT, OffscreenError, OffscreenTarget};
 use crate::render::renderer::{DEPTH_FORMAT, Renderer};
-use crate::render::scene::{
-    FrameInput, FrameScene, PlaneExtent, SceneHistory, SceneOptions, world_from_plane,
-};
+use crate::render::scene::{FrameScene, SceneOptions};
 use crate::scenario::Scenario;
 use crate::sim::{Divergence, ParamError, Simulation, Snapshot};
-use glam::{Vec2, Vec3};
+use crate::world::{Horizon, World};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex, mpsc};
@@ -61,9 +59,10 @@ pub enum RenderError {
     /// Offscreen target or readback.
     #[error(transparent)]
     Offscreen(#[from] OffscreenError),
-    /// The device refused to create the frame's resources (out of memory, or a limit not checked above).
-    #[error("the graphics device could not create the frame's resources: {0}")]
-    Device(String),
+    /// The device refused to create the frame's resources (out of memory, or a limit not checked above), or
+    /// reported an error while drawing.
+    #[error("the graphics device refused the frame")]
+    Device(#[source] wgpu::Error),
     /// A PNG worker thread ended without a result.
     #[error("a PNG worker thread stopped unexpectedly")]
     Worker,
@@ -73,14 +72,18 @@ pub enum RenderError {
     /// Writing a frame or the manifest failed.
     #[error(transparent)]
     Output(#[from] OutputError),
-    /// PNG encoding failed.
-    #[error("encoding {path} failed: {message}")]
+    /// PNG encoding of a frame failed.
+    #[error("encoding {} failed", path.display())]
     Encode {
         /// The frame being encoded.
         path: PathBuf,
-        /// The encoder's message.
-        message: String,
+        /// The encoder's error.
+        #[source]
+        source: crate::output::png::PngError,
     },
+    /// The manifest could not be serialised.
+    #[error("writing the manifest failed")]
+    Manifest(#[source] serde_json::Error),
     /// The simulation diverged before the last frame.
     #[error("{0}; the frames before it were written")]
     Diverged(Divergence),
@@ -164,51 +167,6 @@ pub fn frame_count(fps: f64, start_s: f64, end_s: f64, duration_s: f64) -> Resul
     Ok(frames as u64)
 }
 
-/// The reference path over the whole run, in plane coordinates.
-pub fn reference_path(scenario: &Scenario) -> Vec<Vec2> {
-    reference_path_between(scenario, 0.0, scenario.duration_s)
-}
-
-/// The reference path from `start_s` to `end_s` (sampled at 20 Hz), in plane coordinates; the viewer, which runs
-/// past the scenario's duration, draws it ahead of the robot.
-pub fn reference_path_between(scenario: &Scenario, start_s: f64, end_s: f64) -> Vec<Vec2> {
-    let span_s = (end_s - start_s).max(0.0);
-    let n = (span_s * 20.0).ceil().max(2.0) as usize;
-    (0..=n)
-        .map(|k| {
-            let t = start_s + span_s * k as f64 / n as f64;
-            let p = scenario.config.reference.sample(t).pose;
-            Vec2::new(p.x as f32, p.y as f32)
-        })
-        .collect()
-}
-
-/// The drawn part of the plane: the reference path and the start, with a margin.
-pub fn plane_extent(scenario: &Scenario, path: &[Vec2]) -> PlaneExtent {
-    let start = scenario.config.initial_pose;
-    PlaneExtent::covering(
-        path.iter()
-            .copied()
-            .chain([Vec2::new(start.x as f32, start.y as f32)]),
-        2.5,
-    )
-}
-
-/// The camera's follow target: the robot, pulled a little towards where the reference is 2 s ahead.
-pub fn camera_target(scenario: &Scenario, snapshot: &Snapshot) -> (Vec3, f32) {
-    let ahead = scenario
-        .config
-        .reference
-        .sample((snapshot.t_s + 2.0).min(scenario.duration_s))
-        .pose;
-    let robot = Vec2::new(snapshot.pose.x as f32, snapshot.pose.y as f32);
-    let offset = (Vec2::new(ahead.x as f32, ahead.y as f32) - robot).clamp_length_max(2.5) * 0.35;
-    let plane = world_from_plane(scenario.config.plant.slope_rad);
-    let target = plane.transform_point3((robot + offset).extend(0.2));
-    let heading = snapshot.pose.z as f32 + std::f32::consts::FRAC_PI_2;
-    (target, heading)
-}
-
 /// A GPU, a renderer, an offscreen target and (optionally) the HUD: draws [`FrameScene`]s to RGB8 buffers.
 pub struct FrameRenderer {
     gpu: GpuContext,
@@ -240,7 +198,7 @@ impl FrameRenderer {
         let refused =
             pollster::block_on(invalid.pop()).or_else(|| pollster::block_on(out_of_memory.pop()));
         if let Some(error) = refused {
-            return Err(RenderError::Device(error.to_string()));
+            return Err(RenderError::Device(error));
         }
         Ok(Self {
             gpu,
@@ -263,7 +221,7 @@ impl FrameRenderer {
     /// Draws `scene` (and the HUD, if enabled) and reads it back as RGB8 rows, top first.
     ///
     /// # Errors
-    /// A failed readback.
+    /// A failed readback, or an error the device reported while drawing.
     pub fn draw(&mut self, scene: &FrameScene) -> Result<Vec<u8>, RenderError> {
         let device = &self.gpu.device;
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -281,89 +239,68 @@ impl FrameRenderer {
         }
         self.target.record_copy(&mut encoder);
         self.gpu.queue.submit([encoder.finish()]);
-        Ok(self.target.read_rgb(device)?)
+        let rgb = self.target.read_rgb(device)?;
+        match self.gpu.take_error() {
+            Some(error) => Err(RenderError::Device(error)),
+            None => Ok(rgb),
+        }
     }
 }
 
 /// Runs the simulation forward to frame times and builds each frame's scene (trail, wheel spin, camera).
-pub struct SceneRunner<'a> {
-    scenario: &'a Scenario,
+pub struct SceneRunner {
     sim: Simulation,
-    history: SceneHistory,
-    path: Vec<Vec2>,
-    extent: PlaneExtent,
+    world: World,
     rig: CameraRig,
-    options: SceneOptions,
     last_frame_t: Option<f64>,
 }
 
-impl<'a> SceneRunner<'a> {
+impl SceneRunner {
     /// Starts at t = 0.
     ///
     /// # Errors
     /// An invalid scenario configuration.
     pub fn new(
-        scenario: &'a Scenario,
+        scenario: &Scenario,
         camera: CameraPreset,
         options: SceneOptions,
     ) -> Result<Self, ParamError> {
         let sim = Simulation::new(scenario.config.clone())?;
-        let mut history = SceneHistory::default();
-        history.record(
-            &sim.snapshot(),
-            scenario.config.plant.wheel_radius_m,
-            options.trail_max_points,
-        );
-        let path = reference_path(scenario);
-        let extent = plane_extent(scenario, &path);
+        let mut world = World::new(scenario, options, Horizon::Scenario);
+        world.record(&sim.snapshot(), scenario.config.plant.wheel_radius_m);
         Ok(Self {
-            scenario,
             sim,
-            history,
-            path,
-            extent,
+            world,
             rig: CameraRig::new(camera),
-            options,
             last_frame_t: None,
         })
     }
 
-    /// Steps to the step nearest `t_s` (never backwards), recording the history at every step.
+    /// Steps to the step nearest `t_s` (never backwards), recording the world at every step.
     ///
     /// # Errors
     /// [`Divergence`] if the state blows up on the way.
     pub fn advance_to(&mut self, t_s: f64) -> Result<Snapshot, Divergence> {
         let step = (t_s / self.sim.dt_s()).round().max(0.0) as u64;
-        let radius = self.scenario.config.plant.wheel_radius_m;
+        let radius = self.sim.model().params().wheel_radius_m;
         while self.sim.step_count() < step {
             self.sim.step()?;
-            self.history
-                .record(&self.sim.snapshot(), radius, self.options.trail_max_points);
+            self.world.record(&self.sim.snapshot(), radius);
         }
         Ok(self.sim.snapshot())
     }
 
     /// The scene for `snapshot`, with the camera rig advanced to its time (or `camera` if given).
-    pub fn scene(
-        &mut self,
-        snapshot: &Snapshot,
-        camera: Option<crate::render::camera::Camera>,
-    ) -> FrameScene {
-        let (target_point, heading) = camera_target(self.scenario, snapshot);
+    pub fn scene(&mut self, snapshot: &Snapshot, camera: Option<Camera>) -> FrameScene {
+        let plant = self.sim.model().params().clone();
+        let (target_point, heading) = self.world.camera_target(snapshot, plant.slope_rad);
         let frame_dt = self
             .last_frame_t
             .map_or(0.0, |last| (snapshot.t_s - last) as f32);
         self.last_frame_t = Some(snapshot.t_s);
         let rig_camera = self.rig.update(target_point, heading, frame_dt);
-        FrameScene::build(&FrameInput {
-            snapshot,
-            plant: self.sim.model().params(),
-            history: &self.history,
-            reference_path: &self.path,
-            extent: self.extent,
-            options: self.options,
-            camera: camera.unwrap_or(rig_camera),
-        })
+        self.world
+            .frame(snapshot, &plant, camera.unwrap_or(rig_camera))
     }
 }
 
@@ -371,16 +308,6 @@ struct EncodeJob {
     path: PathBuf,
     rgb: Vec<u8>,
     size: (u32, u32),
-}
-
-fn encode_png(rgb: &[u8], (w, h): (u32, u32)) -> Result<Vec<u8>, String> {
-    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-    let mut out = Vec::with_capacity(rgb.len() / 3);
-    let encoder =
-        PngEncoder::new_with_quality(&mut out, CompressionType::Fast, FilterType::Adaptive);
-    image::ImageEncoder::write_image(encoder, rgb, w, h, image::ExtendedColorType::Rgb8)
-        .map_err(|e| e.to_string())?;
-    Ok(out)
 }
 
 /// Encodes and writes frames until the queue closes or `stop` is set; on an error it sets `stop`, so the
@@ -402,10 +329,10 @@ fn encode_worker(
         if stop.load(Ordering::Relaxed) {
             return Ok(());
         }
-        let written = encode_png(&job.rgb, job.size)
-            .map_err(|message| RenderError::Encode {
+        let written = crate::output::png::encode_rgb(&job.rgb, job.size.0, job.size.1)
+            .map_err(|source| RenderError::Encode {
                 path: job.path.clone(),
-                message,
+                source,
             })
             .and_then(|png| Ok(atomic::write_bytes("--out", &job.path, &png)?));
         if let Err(e) = written {
@@ -567,10 +494,7 @@ pub fn render(
         "crate_version": env!("CARGO_PKG_VERSION"),
     });
     let manifest_path = dir.join("manifest.json");
-    let mut bytes = serde_json::to_vec_pretty(&manifest).map_err(|e| RenderError::Encode {
-        path: manifest_path.clone(),
-        message: e.to_string(),
-    })?;
+    let mut bytes = serde_json::to_vec_pretty(&manifest).map_err(RenderError::Manifest)?;
     bytes.push(b'\n');
     atomic::write_bytes("--out", &manifest_path, &bytes)?;
     Ok(RenderSummary {

@@ -82,7 +82,7 @@ struct ViewArgs {
     #[arg(long)]
     paused: bool,
     /// Multisample anti-aliasing of the 3D scene: 1, 4, or auto (4 on a GPU, 1 on a software rasteriser such as
-    /// llvmpipe, where 4× costs about 10 ms per frame).
+    /// llvmpipe, where multisampling costs a large share of the frame).
     #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     msaa: String,
     /// Simulate to this time (s) before the first frame, so the plots' 30 s window is already full.
@@ -251,15 +251,14 @@ fn broken_pipe(error: &anyhow::Error) -> bool {
 fn init_logging() {
     env_logger::Builder::from_env(
         env_logger::Env::default()
-            .default_filter_or("warn,wgpu_core=error,wgpu_hal=off,naga=error"),
+            .default_filter_or("warn,mecanum_mrac=info,wgpu_core=error,wgpu_hal=off,naga=error"),
     )
     .format(|out, record| {
-        writeln!(
-            out,
-            "{}: {}",
-            record.level().as_str().to_lowercase(),
-            record.args()
-        )
+        let level = match record.level() {
+            log::Level::Warn => "warning".to_string(),
+            other => other.as_str().to_lowercase(),
+        };
+        writeln!(out, "{level}: {}", record.args())
     })
     .init();
 }
@@ -320,7 +319,7 @@ fn main() -> ExitCode {
 fn load(args: &ScenarioArgs) -> Result<Scenario, Failure> {
     let scenario = Scenario::load(&args.scenario, &args.overrides)?;
     for warning in scenario.warnings() {
-        eprintln!("warning: {warning}");
+        log::warn!("{warning}");
     }
     Ok(scenario)
 }
@@ -467,8 +466,8 @@ fn render_command(args: &RenderArgs) -> Result<(), Failure> {
     use mecanum_mrac::render::scene::SceneOptions;
     let scenario = load(&args.scenario)?;
     let size = parse_size(&args.size)?;
-    let camera = CameraPreset::parse(&args.camera).map_err(invalid)?;
-    let backend = BackendChoice::parse(&args.backend).map_err(invalid)?;
+    let camera = CameraPreset::parse(&args.camera)?;
+    let backend = BackendChoice::parse(&args.backend)?;
     let msaa = match args.msaa.as_str() {
         "1" => 1,
         "4" => 4,
@@ -551,7 +550,7 @@ fn view_command(args: &ViewArgs) -> Result<(), Failure> {
             args.size
         )));
     }
-    let backend = BackendChoice::parse(&args.backend).map_err(invalid)?;
+    let backend = BackendChoice::parse(&args.backend)?;
     let msaa = match args.msaa.as_str() {
         "auto" => None,
         "1" => Some(1),
@@ -579,7 +578,7 @@ fn view_command(args: &ViewArgs) -> Result<(), Failure> {
         code: EXIT_DIVERGED,
         error: anyhow::anyhow!("--start-at {}: {e}", args.start_at),
     })?;
-    window::run(
+    let summary = window::run(
         state,
         ViewerOptions {
             screenshot: args.screenshot.clone(),
@@ -588,8 +587,17 @@ fn view_command(args: &ViewArgs) -> Result<(), Failure> {
             size,
             msaa,
         },
-    )
-    .map_err(Failure::from)
+    )?;
+    if let (Some(median), Some(p90)) = (summary.median_frame, summary.p90_frame) {
+        println!(
+            "{} frames, median frame time {:.2} ms, 90th percentile {:.2} ms (scene, UI and plots; the interval \
+             between successive presents)",
+            summary.frames,
+            median.as_secs_f64() * 1e3,
+            p90.as_secs_f64() * 1e3
+        );
+    }
+    Ok(())
 }
 
 fn display(path: &Path) -> String {

@@ -365,14 +365,29 @@ fn reference_csv() -> Vec<u8> {
 fn devices_fifos_and_stdout_are_written_in_place_and_links_kept() {
     use std::os::unix::fs::FileTypeExt;
     let expected = reference_csv();
-    let o = simulate_to(Path::new("/dev/null"));
+    let d = tmp();
+    // As root a broken tool could replace the system's /dev/null, so root tests a null device of its own.
+    let null = if is_root() {
+        let own = d.path().join("null");
+        let made = Command::new("mknod")
+            .arg(&own)
+            .args(["c", "1", "3"])
+            .status()
+            .expect("mknod");
+        assert!(made.success(), "mknod a null device");
+        own
+    } else {
+        PathBuf::from("/dev/null")
+    };
+    let o = simulate_to(&null);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
-        std::fs::metadata("/dev/null")
+        std::fs::metadata(&null)
             .expect("null")
             .file_type()
             .is_char_device(),
-        "/dev/null is still the device"
+        "{} is still the device",
+        null.display()
     );
 
     let mut cmd = bin();
@@ -387,7 +402,6 @@ fn devices_fifos_and_stdout_are_written_in_place_and_links_kept() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(o.stdout, expected, "/dev/stdout equals --out -");
 
-    let d = tmp();
     let fifo = d.path().join("pipe");
     let made = Command::new("mkfifo").arg(&fifo).status().expect("mkfifo");
     assert!(made.success());
@@ -427,7 +441,11 @@ fn devices_fifos_and_stdout_are_written_in_place_and_links_kept() {
         "the link stays a link"
     );
     assert_eq!(std::fs::read(&target).expect("target"), expected);
-    assert_eq!(names(d.path()), ["link.csv", "pipe", "real.csv"]);
+    let mut expected_names = vec!["link.csv", "pipe", "real.csv"];
+    if is_root() {
+        expected_names.insert(1, "null");
+    }
+    assert_eq!(names(d.path()), expected_names);
 }
 
 // 5. Several outputs are all or nothing --------------------------------------------------------------------------

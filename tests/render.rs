@@ -460,10 +460,13 @@ fn bad_render_input_is_refused_clearly() {
         &["--out", out_s, "--end", "41"],
         &["--end = 41", "duration 40"],
     );
-    assert_refused(&["--out", out_s, "--camera", "front"], &["--camera front"]);
+    assert_refused(
+        &["--out", out_s, "--camera", "front"],
+        &["--camera = front"],
+    );
     assert_refused(
         &["--out", out_s, "--backend", "metal"],
-        &["--backend metal"],
+        &["--backend = metal"],
     );
     assert_refused(&["--out", out_s, "--msaa", "2"], &["--msaa = 2", "1 or 4"]);
     assert!(!out.exists(), "nothing created for refused input");

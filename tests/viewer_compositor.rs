@@ -9,7 +9,8 @@ mod common;
 use egui::{Event, Pos2, RawInput, Rect, pos2, vec2};
 use mecanum_mrac::render::context::{BackendChoice, GpuContext};
 use mecanum_mrac::viewer::compositor::{Compositor, FrameStats, UiFrame, scene_pixels};
-use mecanum_mrac::viewer::state::{ViewerState, apply_style};
+use mecanum_mrac::viewer::state::ViewerState;
+use mecanum_mrac::viewer::style::apply_style;
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -85,7 +86,7 @@ fn compare(backend: BackendChoice, size_px: [u32; 2], pixels_per_point: f32) -> 
     let size_points = vec2(size_px[0] as f32, size_px[1] as f32) / pixels_per_point;
     let mut stats = Vec::new();
     for frame in 0..FRAMES {
-        let last_sample_s = state.plots.samples().back().map(|s| s.t_s);
+        let last_sample_s = state.session.plots.samples().back().map(|s| s.t_s);
         // A fixed 60 frames/s clock, so the run is the same every time.
         state.advance(1.0 / 60.0, Duration::from_secs(5));
         let events = script(frame, &mut state, size_points);
@@ -99,11 +100,16 @@ fn compare(backend: BackendChoice, size_px: [u32; 2], pixels_per_point: f32) -> 
             .entry(egui::ViewportId::ROOT)
             .or_default()
             .native_pixels_per_point = Some(pixels_per_point);
-        let mut output = egui_ctx.run_ui(input, |ui| state.ui(ui));
+        let mut output = egui_ctx.run_ui(input, |ui| {
+            for action in state.ui(ui) {
+                state.apply(action);
+            }
+        });
         assert_eq!(output.pixels_per_point, pixels_per_point);
         let scene = state.frame_scene();
         let scene_px = state
-            .scene_rect
+            .scene_view
+            .rect
             .and_then(|rect| scene_pixels(rect, pixels_per_point, size_px));
         let ui = UiFrame {
             shapes: std::mem::take(&mut output.shapes),
@@ -152,7 +158,7 @@ fn compare(backend: BackendChoice, size_px: [u32; 2], pixels_per_point: f32) -> 
         stats.push(Tracked {
             stats: *tracked_stats,
             quiet: frame > LAST_SCRIPTED
-                && state.plots.samples().back().map(|s| s.t_s) == last_sample_s,
+                && state.session.plots.samples().back().map(|s| s.t_s) == last_sample_s,
             scene_px: scene_px.map_or(0, |r| r.area()),
         });
     }

@@ -18,8 +18,11 @@ fn harness() -> Harness<'static, ViewerState> {
         .with_size(egui::vec2(340.0, 1100.0))
         .build_ui_state(
             |ui, state: &mut ViewerState| {
-                mecanum_mrac::viewer::state::apply_style(ui.ctx());
-                state.controls_ui(ui);
+                mecanum_mrac::viewer::style::apply_style(ui.ctx());
+                // As the window does: the panel's actions are carried out after it is drawn.
+                for action in state.controls_ui(ui) {
+                    state.apply(action);
+                }
             },
             state,
         )
@@ -29,34 +32,36 @@ fn harness() -> Harness<'static, ViewerState> {
 fn slope_slider_changes_the_plant_and_not_the_controller() {
     let mut h = harness();
     h.run();
-    let controller_before = h.state().sim.controller().clone();
+    let controller_before = h.state().session.sim.controller().clone();
     slider(&h, "slope α (°)").set_value_accesskit(15.0);
     h.run();
-    let slope = h.state().sim.model().params().slope_rad;
+    let slope = h.state().session.sim.model().params().slope_rad;
     assert!(
         (slope - 15_f64.to_radians()).abs() < 1e-9,
         "plant slope {slope}"
     );
     assert_eq!(
-        h.state().sim.controller(),
+        h.state().session.sim.controller(),
         &controller_before,
         "the controller is not told"
     );
-    assert!((h.state().sim.snapshot().theta[4] - 20.0 * 15_f64.to_radians().sin()).abs() < 1e-9);
+    assert!(
+        (h.state().session.sim.snapshot().theta[4] - 20.0 * 15_f64.to_radians().sin()).abs() < 1e-9
+    );
 }
 
 #[test]
 fn changing_k_changes_the_next_control_force() {
     let mut h = harness();
     for _ in 0..1500 {
-        h.state_mut().sim.step().expect("step");
+        h.state_mut().session.sim.step().expect("step");
     }
     h.run();
-    let before = h.state().sim.snapshot().command_n;
+    let before = h.state().session.sim.snapshot().command_n;
     slider(&h, "K_y").set_value_accesskit(200.0);
     h.run();
-    assert_eq!(h.state().sim.controller().gains.k.y, 200.0);
-    let after = h.state().sim.snapshot().command_n;
+    assert_eq!(h.state().session.sim.controller().gains.k.y, 200.0);
+    let after = h.state().session.sim.snapshot().command_n;
     assert!((after - before).norm() > 1e-3, "{before:?} → {after:?}");
 }
 
@@ -66,14 +71,14 @@ fn reset_returns_to_t0_and_theta0() {
     h.get_by_label("Step (Right)").click();
     h.run();
     for _ in 0..2000 {
-        h.state_mut().sim.step().expect("step");
+        h.state_mut().session.sim.step().expect("step");
     }
-    assert!(h.state().sim.time_s() > 1.0);
+    assert!(h.state().session.sim.time_s() > 1.0);
     h.get_by_label("Reset (R)").click();
     h.run();
-    let s = h.state().sim.snapshot();
+    let s = h.state().session.sim.snapshot();
     assert_eq!(s.t_s, 0.0);
-    assert_eq!(s.theta_hat, h.state().sim.controller().theta0);
+    assert_eq!(s.theta_hat, h.state().session.sim.controller().theta0);
 }
 
 #[test]
@@ -81,13 +86,14 @@ fn cog_slider_cannot_lift_a_wheel_and_restore_undoes_edits() {
     let mut h = harness();
     slider(&h, "CoG x_g (m)").set_value_accesskit(0.39);
     h.run();
-    let [x, y] = h.state().sim.model().params().cog_m;
+    let [x, y] = h.state().session.sim.model().params().cog_m;
     assert!(
         x.abs() / 0.4 + y.abs() / 0.6 < 1.0,
         "slider bounds keep every wheel loaded: {x}, {y}"
     );
     assert!(
         h.state()
+            .session
             .sim
             .model()
             .normal_forces_n()
@@ -96,7 +102,7 @@ fn cog_slider_cannot_lift_a_wheel_and_restore_undoes_edits() {
     );
     h.get_by_label("Restore scenario values").click();
     h.run();
-    assert_eq!(h.state().sim.model().params().cog_m, [0.1, 0.1]);
+    assert_eq!(h.state().session.sim.model().params().cog_m, [0.1, 0.1]);
 }
 
 #[test]
@@ -105,16 +111,16 @@ fn saved_settings_reproduce_the_edited_run() {
     slider(&h, "slope α (°)").set_value_accesskit(12.0);
     slider(&h, "K_x").set_value_accesskit(120.0);
     h.run();
-    let text = h.state().current_scenario_toml().expect("toml");
+    let text = h.state().session.current_toml().expect("toml");
     let reloaded = mecanum_mrac::scenario::Scenario::from_toml("saved", "saved.toml", &text, &[])
         .expect("loads");
     assert_eq!(
         reloaded.config.plant,
-        h.state().sim.model().params().clone()
+        h.state().session.sim.model().params().clone()
     );
     assert_eq!(
         reloaded.config.controller.gains,
-        h.state().sim.controller().gains
+        h.state().session.sim.controller().gains
     );
 }
 
@@ -154,7 +160,7 @@ fn past_the_scenario_duration_the_plane_and_path_stay_with_the_robot() {
     for t_s in [duration_s + 20.0, duration_s + 90.0] {
         state.run_to(t_s).expect("runs");
         let scene = state.frame_scene();
-        let pose = state.sim.snapshot().pose;
+        let pose = state.session.sim.snapshot().pose;
         let (lo, hi) = drawn_plane(&scene);
         for (k, p) in [pose.x as f32, pose.y as f32].into_iter().enumerate() {
             assert!(
@@ -184,7 +190,7 @@ fn past_the_scenario_duration_the_plane_and_path_stay_with_the_robot() {
     }
     // Reset brings back the scenario's own plane.
     let first = drawn_plane(&state.frame_scene());
-    state.reset();
+    state.apply(mecanum_mrac::viewer::action::Action::Reset);
     let reset = drawn_plane(&state.frame_scene());
     assert_ne!(first, reset);
     let mut fresh = ViewerState::new(common::scenario("paper-slope", &[]), false).expect("state");

@@ -1,5 +1,7 @@
-//! Cameras: an orbit around a target that follows the robot smoothly, with presets and explicit angles.
+//! Cameras: one rig for `render` and the viewer, orbiting a target that follows the robot smoothly (or stays
+//! where the user panned it), with presets, explicit angles and the user's orbit, zoom and pan.
 
+use crate::sim::ParamError;
 use glam::{Mat4, Vec3};
 
 /// Where the camera looks from, relative to its target.
@@ -15,7 +17,12 @@ pub enum CameraMode {
         distance_m: f32,
     },
     /// Behind the robot, turning with its heading.
-    Chase,
+    Chase {
+        /// Elevation above the horizontal, rad.
+        elevation_rad: f32,
+        /// Distance from the target, m.
+        distance_m: f32,
+    },
 }
 
 /// A named or explicit camera choice, as on the command line.
@@ -44,8 +51,8 @@ impl CameraPreset {
     /// Parses `default`, `chase`, `top`, `side` or `AZ,EL,DIST` (degrees, degrees, metres).
     ///
     /// # Errors
-    /// A message naming `--camera`, the value and what is allowed.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    /// A [`ParamError`] naming `--camera`, the value and what is allowed.
+    pub fn parse(text: &str) -> Result<Self, ParamError> {
         let allowed = "expected default, chase, top, side or azimuth_deg,elevation_deg,distance_m with \
                        -90 < elevation < 90 and distance > 0 (for example -135,30,6)";
         match text.trim() {
@@ -70,7 +77,7 @@ impl CameraPreset {
                             distance_m: d,
                         })
                     }
-                    _ => Err(format!("--camera {other}: {allowed}")),
+                    _ => Err(ParamError::new("--camera", other, allowed)),
                 }
             }
         }
@@ -85,7 +92,10 @@ impl CameraPreset {
         };
         match *self {
             Self::Default => follow(-105.0, 35.0, 5.5),
-            Self::Chase => CameraMode::Chase,
+            Self::Chase => CameraMode::Chase {
+                elevation_rad: 20_f32.to_radians(),
+                distance_m: 3.6,
+            },
             Self::Top => follow(-90.0, 89.0, 9.0),
             Self::Side => follow(0.0, 8.0, 7.0),
             Self::Explicit {
@@ -139,30 +149,158 @@ impl Camera {
     }
 }
 
-/// The camera's state across frames: a smoothed target so the view follows without jitter.
+/// What the camera looks at.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Anchor {
+    /// The robot (and the path ahead), smoothed, shifted by a user offset (world m).
+    Follow {
+        /// Offset from the follow point, world m.
+        offset_m: Vec3,
+    },
+    /// A fixed point the user panned to, world m.
+    Free {
+        /// The target, world m.
+        target_m: Vec3,
+    },
+}
+
+/// The camera's state across frames: how it is placed around its target, what the target is, and a smoothed
+/// target and heading so the view follows without jitter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CameraRig {
-    /// The preset in use.
-    pub preset: CameraPreset,
+    /// Angles and distance, or chasing.
+    pub mode: CameraMode,
+    /// Following the robot or fixed.
+    pub anchor: Anchor,
+    default_distance_m: f32,
     smoothed_target: Option<Vec3>,
     smoothed_heading: Option<f32>,
 }
 
 /// Time constant of the follow smoothing, s.
 const FOLLOW_TAU_S: f32 = 0.6;
+/// Closest and farthest the user may zoom, m.
+const DISTANCE_RANGE_M: (f32, f32) = (0.8, 80.0);
+/// Lowest and highest elevation the user may orbit to, rad (just above the plane to just short of overhead).
+const ELEVATION_RANGE_RAD: (f32, f32) = (0.02, 1.55);
 
 impl CameraRig {
     /// A rig with no history (the first frame snaps to its target).
     pub fn new(preset: CameraPreset) -> Self {
+        let mode = preset.mode();
         Self {
-            preset,
+            mode,
+            anchor: Anchor::Follow {
+                offset_m: Vec3::ZERO,
+            },
+            default_distance_m: distance(mode),
             smoothed_target: None,
             smoothed_heading: None,
         }
     }
 
+    /// Switches to `preset`, following the robot again; the smoothing carries on from the current view.
+    pub fn set_preset(&mut self, preset: CameraPreset) {
+        let fresh = Self::new(preset);
+        self.mode = fresh.mode;
+        self.anchor = fresh.anchor;
+        self.default_distance_m = fresh.default_distance_m;
+    }
+
+    /// The azimuth the camera looks from now, rad (a chase camera's follows the heading).
+    pub fn azimuth_rad(&self) -> f32 {
+        match self.mode {
+            CameraMode::Follow { azimuth_rad, .. } => azimuth_rad,
+            CameraMode::Chase { .. } => self.smoothed_heading.unwrap_or(0.0) + std::f32::consts::PI,
+        }
+    }
+
+    /// Turns the view by `d_azimuth_rad` and `d_elevation_rad`; a chase camera becomes an orbit at its
+    /// current angles.
+    pub fn orbit(&mut self, d_azimuth_rad: f32, d_elevation_rad: f32) {
+        let azimuth = self.azimuth_rad();
+        let (elevation, distance) = match self.mode {
+            CameraMode::Follow {
+                elevation_rad,
+                distance_m,
+                ..
+            }
+            | CameraMode::Chase {
+                elevation_rad,
+                distance_m,
+            } => (elevation_rad, distance_m),
+        };
+        self.mode = CameraMode::Follow {
+            azimuth_rad: azimuth + d_azimuth_rad,
+            elevation_rad: (elevation + d_elevation_rad)
+                .clamp(ELEVATION_RANGE_RAD.0, ELEVATION_RANGE_RAD.1),
+            distance_m: distance,
+        };
+    }
+
+    /// Moves closer (`factor` < 1) or farther, within 0.8–80 m.
+    pub fn zoom(&mut self, factor: f32) {
+        let clamp = |d: f32| (d * factor).clamp(DISTANCE_RANGE_M.0, DISTANCE_RANGE_M.1);
+        match &mut self.mode {
+            CameraMode::Follow { distance_m, .. } | CameraMode::Chase { distance_m, .. } => {
+                *distance_m = clamp(*distance_m);
+            }
+        }
+    }
+
+    /// The current distance from the target, m.
+    pub fn distance_m(&self) -> f32 {
+        distance(self.mode)
+    }
+
+    /// Moves the target by `delta_m` (world m) and stops following: the view stays where the user put it.
+    pub fn pan(&mut self, delta_m: Vec3) {
+        let current = match self.anchor {
+            Anchor::Free { target_m } => target_m,
+            Anchor::Follow { offset_m } => self.smoothed_target.unwrap_or(Vec3::ZERO) + offset_m,
+        };
+        self.anchor = Anchor::Free {
+            target_m: current + delta_m,
+        };
+    }
+
+    /// Whether the target follows the robot.
+    pub fn following(&self) -> bool {
+        matches!(self.anchor, Anchor::Follow { .. })
+    }
+
+    /// Follows the robot again (no offset), or stays at the current target.
+    pub fn set_following(&mut self, follow: bool) {
+        if follow == self.following() {
+            return;
+        }
+        self.anchor = if follow {
+            Anchor::Follow {
+                offset_m: Vec3::ZERO,
+            }
+        } else {
+            Anchor::Free {
+                target_m: self.smoothed_target.unwrap_or(Vec3::ZERO),
+            }
+        };
+    }
+
+    /// Follows the robot at the preset's distance, keeping the current angles.
+    pub fn reframe(&mut self) {
+        self.set_following(true);
+        self.anchor = Anchor::Follow {
+            offset_m: Vec3::ZERO,
+        };
+        let d = self.default_distance_m;
+        match &mut self.mode {
+            CameraMode::Follow { distance_m, .. } | CameraMode::Chase { distance_m, .. } => {
+                *distance_m = d;
+            }
+        }
+    }
+
     /// Advances by `dt_s` of simulated time towards `target` (robot and path ahead, world m) with the robot's
-    /// world heading `heading_rad` (direction of body +y), and returns the camera.
+    /// world heading `heading_rad` (direction of body +y), and returns the camera. `dt_s = ∞` snaps.
     pub fn update(&mut self, target: Vec3, heading_rad: f32, dt_s: f32) -> Camera {
         let alpha = 1.0 - (-dt_s.max(0.0) / FOLLOW_TAU_S).exp();
         let smoothed = match self.smoothed_target {
@@ -175,14 +313,21 @@ impl CameraRig {
             Some(prev) => prev + wrap_angle(heading_rad - prev) * alpha,
         };
         self.smoothed_heading = Some(heading);
-        let (azimuth, elevation, distance) = match self.preset.mode() {
+        let look_at = match self.anchor {
+            Anchor::Follow { offset_m } => smoothed + offset_m,
+            Anchor::Free { target_m } => target_m,
+        };
+        let (azimuth, elevation, distance) = match self.mode {
             CameraMode::Follow {
                 azimuth_rad,
                 elevation_rad,
                 distance_m,
             } => (azimuth_rad, elevation_rad, distance_m),
             // Behind the robot: opposite its forward direction.
-            CameraMode::Chase => (heading + std::f32::consts::PI, 20_f32.to_radians(), 3.6),
+            CameraMode::Chase {
+                elevation_rad,
+                distance_m,
+            } => (heading + std::f32::consts::PI, elevation_rad, distance_m),
         };
         let offset = Vec3::new(
             elevation.cos() * azimuth.cos(),
@@ -190,10 +335,16 @@ impl CameraRig {
             elevation.sin(),
         ) * distance;
         Camera {
-            eye: smoothed + offset,
-            target: smoothed,
+            eye: look_at + offset,
+            target: look_at,
             fov_y_rad: 45_f32.to_radians(),
         }
+    }
+}
+
+fn distance(mode: CameraMode) -> f32 {
+    match mode {
+        CameraMode::Follow { distance_m, .. } | CameraMode::Chase { distance_m, .. } => distance_m,
     }
 }
 
@@ -214,7 +365,7 @@ mod tests {
         ));
         for bad in ["", "front", "1,2", "0,95,3", "0,10,0", "a,b,c", "0,10,nan"] {
             let err = CameraPreset::parse(bad).expect_err(bad);
-            assert!(err.starts_with("--camera"), "{err}");
+            assert!(err.to_string().starts_with("--camera"), "{err}");
         }
     }
 
@@ -245,5 +396,35 @@ mod tests {
             last = rig.update(Vec3::new(1.0, 0.0, 0.0), 0.0, 1.0 / 30.0).target;
         }
         assert!((last.x - 1.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn orbit_zoom_pan_and_reframe() {
+        let mut rig = CameraRig::new(CameraPreset::Chase);
+        let robot = Vec3::new(2.0, 1.0, 0.0);
+        let chase = rig.update(robot, 0.5, f32::INFINITY);
+        rig.orbit(0.1, 0.0);
+        let orbited = rig.update(robot, 0.5, f32::INFINITY);
+        assert!(
+            matches!(rig.mode, CameraMode::Follow { .. }),
+            "orbiting leaves chase"
+        );
+        assert!((chase.eye.distance(robot) - orbited.eye.distance(robot)).abs() < 1e-4);
+        assert!(chase.eye.distance(orbited.eye) > 0.1, "the view turned");
+        rig.zoom(1e6);
+        assert_eq!(rig.distance_m(), 80.0, "zoom is bounded");
+        rig.pan(Vec3::new(1.0, 0.0, 0.0));
+        assert!(!rig.following());
+        let panned = rig.update(robot + Vec3::new(5.0, 0.0, 0.0), 0.5, f32::INFINITY);
+        assert!(
+            (panned.target - (robot + Vec3::X)).length() < 1e-4,
+            "a free target stays where it was panned: {}",
+            panned.target
+        );
+        rig.reframe();
+        assert!(rig.following());
+        assert_eq!(rig.distance_m(), 3.6, "the preset's distance");
+        let back = rig.update(robot, 0.5, f32::INFINITY);
+        assert!((back.target - robot).length() < 1e-4);
     }
 }

@@ -18,13 +18,17 @@ impl BackendChoice {
     /// Parses `auto`, `vulkan` or `gl`.
     ///
     /// # Errors
-    /// A message naming `--backend`, the value and the valid ones.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    /// A [`ParamError`] naming `--backend`, the value and the valid ones.
+    pub fn parse(text: &str) -> Result<Self, crate::sim::ParamError> {
         match text {
             "auto" => Ok(Self::Auto),
             "vulkan" => Ok(Self::Vulkan),
             "gl" => Ok(Self::Gl),
-            other => Err(format!("--backend {other}: expected auto, vulkan or gl")),
+            other => Err(crate::sim::ParamError::new(
+                "--backend",
+                other,
+                "expected auto, vulkan or gl",
+            )),
         }
     }
 
@@ -74,6 +78,10 @@ pub enum ContextError {
     },
 }
 
+/// The first error wgpu reported outside an error scope (a validation error, a lost device), kept for the
+/// caller to turn into a clear message instead of wgpu's default panic.
+type ErrorSlot = std::sync::Arc<std::sync::Mutex<Option<wgpu::Error>>>;
+
 /// Device, queue and a description of the adapter.
 #[derive(Debug, Clone)]
 pub struct GpuContext {
@@ -85,6 +93,7 @@ pub struct GpuContext {
     pub device: wgpu::Device,
     /// Its queue.
     pub queue: wgpu::Queue,
+    errors: ErrorSlot,
 }
 
 impl GpuContext {
@@ -92,6 +101,15 @@ impl GpuContext {
     pub fn adapter_description(&self) -> String {
         let info = self.adapter.get_info();
         format!("{} ({:?})", info.name, info.backend)
+    }
+
+    /// The first error the device reported since the last call (wgpu reports validation errors and device
+    /// loss asynchronously, outside any call's result).
+    pub fn take_error(&self) -> Option<wgpu::Error> {
+        self.errors
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner)
+            .take()
     }
 
     /// The backend in use, lower case (`vulkan`, `gl`).
@@ -144,11 +162,21 @@ impl GpuContext {
                         source,
                     }
                 })?;
+            let errors = ErrorSlot::default();
+            let slot = errors.clone();
+            device.on_uncaptured_error(std::sync::Arc::new(move |error: wgpu::Error| {
+                log::error!("graphics device: {error}");
+                let mut first = slot
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                first.get_or_insert(error);
+            }));
             return Ok(Self {
                 instance,
                 adapter,
                 device,
                 queue,
+                errors,
             });
         }
         Err(ContextError::NoAdapter {

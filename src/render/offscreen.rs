@@ -15,9 +15,18 @@ pub enum OffscreenError {
         /// The adapter's maximum 2D texture dimension.
         max: u32,
     },
-    /// Mapping the readback buffer failed.
-    #[error("reading the frame back from the GPU failed: {0}")]
-    Map(String),
+    /// Waiting for the GPU failed.
+    #[error("waiting for the GPU to finish the frame failed")]
+    Poll(#[source] wgpu::PollError),
+    /// The readback buffer could not be mapped.
+    #[error("reading the frame back from the GPU failed")]
+    Map(#[source] wgpu::BufferAsyncError),
+    /// The mapped range could not be read.
+    #[error("reading the frame back from the GPU failed")]
+    Range(#[source] wgpu::MapRangeError),
+    /// The device was lost before the readback finished.
+    #[error("the GPU device was lost before the frame was read back")]
+    Lost,
 }
 
 /// The sRGB format every offscreen frame is drawn in.
@@ -139,7 +148,7 @@ impl OffscreenTarget {
     /// Waits for the submitted copy and returns the frame as RGB8, `width*3` bytes per row, top row first.
     ///
     /// # Errors
-    /// [`OffscreenError::Map`] if the buffer could not be mapped.
+    /// [`OffscreenError`] if the GPU could not finish or the buffer could not be mapped.
     pub fn read_rgb(&self, device: &wgpu::Device) -> Result<Vec<u8>, OffscreenError> {
         let slice = self.readback.slice(..);
         let (sender, receiver) = std::sync::mpsc::channel();
@@ -149,17 +158,15 @@ impl OffscreenTarget {
         });
         device
             .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| OffscreenError::Map(e.to_string()))?;
+            .map_err(OffscreenError::Poll)?;
         receiver
             .recv()
-            .map_err(|e| OffscreenError::Map(e.to_string()))?
-            .map_err(|e| OffscreenError::Map(e.to_string()))?;
+            .map_err(|_| OffscreenError::Lost)?
+            .map_err(OffscreenError::Map)?;
         let (w, h) = (self.size.0 as usize, self.size.1 as usize);
         let mut rgb = Vec::with_capacity(w * h * 3);
         {
-            let data = slice
-                .get_mapped_range()
-                .map_err(|e| OffscreenError::Map(e.to_string()))?;
+            let data = slice.get_mapped_range().map_err(OffscreenError::Range)?;
             for row in data.chunks_exact(self.padded_row_bytes as usize).take(h) {
                 for px in row[..w * 4].chunks_exact(4) {
                     if self.bgra {

@@ -3,11 +3,9 @@
 //! The window loop and the offscreen harness call the same [`Renderer::render`].
 
 use super::mesh::Vertex;
-use super::scene::FrameScene;
+use super::scene::{FrameScene, SHADOW_MAP_SIZE};
 use glam::{Mat4, Vec3};
 
-/// Size of the square shadow map, texels.
-pub const SHADOW_MAP_SIZE: u32 = 1024;
 /// The depth buffer format of the scene pass.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 /// Fraction of a surface's colour lit by ambient light alone (in shadow, or facing away from the light).

@@ -10,6 +10,9 @@ use crate::sim::{PlantParams, Snapshot};
 use glam::{Mat4, Vec2, Vec3};
 use std::collections::VecDeque;
 
+/// Size of the square shadow map, texels: the scene's shadow region is drawn at this resolution.
+pub const SHADOW_MAP_SIZE: u32 = 1024;
+
 /// Wheel force directions in the body frame: wheel i pushes along (b_i, 1)/√2 (ERRATA.md).
 pub const WHEEL_FORCE_SIGNS: [f32; 4] = [-1.0, 1.0, -1.0, 1.0];
 
@@ -194,18 +197,6 @@ pub fn cog_marker_height_m(plant: &PlantParams) -> f32 {
     deck_top_m(plant) + 0.14
 }
 
-/// Estimated CoG (θ̂3/θ̂1, θ̂4/θ̂1), hidden while θ̂1 < 1 kg or when it falls far outside the chassis.
-pub fn estimated_cog(snapshot: &Snapshot, plant: &PlantParams) -> Option<[f64; 2]> {
-    let m_hat = snapshot.theta_hat[0];
-    if m_hat.is_nan() || m_hat < 1.0 {
-        return None;
-    }
-    let cog = [snapshot.theta_hat[2] / m_hat, snapshot.theta_hat[3] / m_hat];
-    let inside =
-        cog[0].abs() <= 2.0 * plant.half_width_m && cog[1].abs() <= 2.0 * plant.half_length_m;
-    inside.then_some(cog)
-}
-
 /// Arrow colour for a utilisation |u_s|/(μN): green at 0, amber near 0.6, red at saturation.
 pub fn utilisation_color(utilisation: f64) -> [f32; 4] {
     let u = utilisation.clamp(0.0, 1.0) as f32;
@@ -271,7 +262,7 @@ impl FrameScene {
                 t_s: s.t_s,
                 slope_rad: alpha,
                 cog_m: plant.cog_m,
-                estimated_cog_m: estimated_cog(s, plant),
+                estimated_cog_m: s.estimated_cog_m(plant.half_width_m, plant.half_length_m),
                 errors: [s.pose_error.x, s.pose_error.y, s.pose_error.z],
                 force_scale_n_per_m: input.options.force_scale_n_per_m,
                 utilisation: [0, 1, 2, 3].map(|i| (s.applied_n[i].abs() / s.limits_n[i]).min(1.0)),
@@ -317,8 +308,7 @@ impl FrameScene {
             }
         }
         // A margin for the shadow map's texels, its 2×2 filter and depth bias.
-        let margin =
-            4.0 * (2.0 * self.shadow_half_extent_m) / super::renderer::SHADOW_MAP_SIZE as f32;
+        let margin = 4.0 * (2.0 * self.shadow_half_extent_m) / SHADOW_MAP_SIZE as f32;
         let lo = (lo - Vec2::splat(margin)).max(e.min);
         let hi = (hi + Vec2::splat(margin)).min(e.max);
         let quad = |mesh: &mut MeshBuilder, a: Vec2, b: Vec2| {
@@ -416,7 +406,10 @@ impl FrameScene {
             rgb((20, 20, 20)),
             Material::Lit,
         );
-        if let Some([ex, ey]) = estimated_cog(input.snapshot, plant) {
+        if let Some([ex, ey]) = input
+            .snapshot
+            .estimated_cog_m(plant.half_width_m, plant.half_length_m)
+        {
             let c = Vec3::new(ex as f32, ey as f32, h);
             for axis in [Vec3::Z, Vec3::X, Vec3::Y] {
                 self.robot

@@ -4,6 +4,7 @@
 //! and what is allowed.
 
 pub mod builtin;
+pub mod edited;
 pub mod schema;
 
 use crate::sim::params::{clip, clip_message, format_list, number};

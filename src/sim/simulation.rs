@@ -100,10 +100,26 @@ pub struct Snapshot {
     pub lyapunov: f64,
 }
 
+/// Below this estimated mass θ̂1 (kg) the ratios θ̂3/θ̂1 and θ̂4/θ̂1 mean nothing yet: no estimated CoG.
+pub const MIN_MASS_ESTIMATE_KG: f64 = 1.0;
+
 impl Snapshot {
     /// Whether wheel `i` (0-based) is saturated: |u_i| exceeds its friction limit.
     pub fn is_saturated(&self, i: usize) -> bool {
         self.command_n[i].abs() > self.limits_n[i]
+    }
+
+    /// The CoG the controller's estimate implies, (θ̂3/θ̂1, θ̂4/θ̂1) = (m·x_g/m, m·y_g/m) in the body frame, m.
+    /// `None` while θ̂1 is below [`MIN_MASS_ESTIMATE_KG`], or when the point lies farther from c than twice
+    /// the chassis' half-width `half_width_m` or half-length `half_length_m` (an estimate still far off).
+    pub fn estimated_cog_m(&self, half_width_m: f64, half_length_m: f64) -> Option<[f64; 2]> {
+        let m_hat = self.theta_hat[0];
+        if m_hat.is_nan() || m_hat < MIN_MASS_ESTIMATE_KG {
+            return None;
+        }
+        let cog = [self.theta_hat[2] / m_hat, self.theta_hat[3] / m_hat];
+        let inside = cog[0].abs() <= 2.0 * half_width_m && cog[1].abs() <= 2.0 * half_length_m;
+        inside.then_some(cog)
     }
 }
 

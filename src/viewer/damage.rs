@@ -1,9 +1,9 @@
 //! Damage tracking: which pixels of the window can differ between two frames of egui shapes.
 //!
-//! egui redraws its whole output every frame, and on the software rasterisers this viewer runs on in CI the UI
-//! pass costs about 1 ms per 3,000 triangles. Between two frames usually only the time label changes (and the
-//! plots, when a sample arrives). A pixel whose covering shapes are the same, in the same order, as last frame
-//! keeps its colour, so only the pixels under changed shapes need painting again.
+//! egui redraws its whole output every frame, and on a software rasteriser a frame pays for every triangle
+//! and every shaded pixel. Between two frames usually only the time label changes (and the plots, when a
+//! sample arrives). A pixel whose covering shapes are the same, in the same order, as last frame keeps its
+//! colour, so only the pixels under changed shapes need painting again (docs/PERFORMANCE.md has the numbers).
 
 use egui::epaint::ClippedShape;
 use egui::{Rect, pos2};

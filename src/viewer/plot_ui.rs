@@ -2,18 +2,46 @@
 //! Hovering a plot shows the values under the cursor.
 
 use super::plots::{PlotBuffers, PlotSample, decimate, simplify_on_screen};
-use super::state::PlotPanels;
+use crate::palette::{AXES, LYAPUNOV, PARAMETERS, WHEELS};
 use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints};
 
-const COLORS: [egui::Color32; 7] = [
-    egui::Color32::from_rgb(31, 119, 180),
-    egui::Color32::from_rgb(214, 39, 40),
-    egui::Color32::from_rgb(44, 160, 44),
-    egui::Color32::from_rgb(255, 127, 14),
-    egui::Color32::from_rgb(148, 103, 189),
-    egui::Color32::from_rgb(140, 86, 75),
-    egui::Color32::from_rgb(227, 119, 194),
-];
+fn color([r, g, b]: crate::palette::Srgb8) -> egui::Color32 {
+    egui::Color32::from_rgb(r, g, b)
+}
+
+/// Which plot panels are shown.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PlotPanels {
+    /// x, y, φ with references.
+    pub tracking: bool,
+    /// Tracking errors.
+    pub errors: bool,
+    /// Wheel forces with limits.
+    pub forces: bool,
+    /// θ̂ against θ.
+    pub estimates: bool,
+    /// V(t).
+    pub lyapunov: bool,
+}
+
+impl Default for PlotPanels {
+    fn default() -> Self {
+        Self {
+            tracking: true,
+            errors: true,
+            forces: true,
+            estimates: true,
+            lyapunov: true,
+        }
+    }
+}
+
+impl PlotPanels {
+    /// Whether any panel is shown.
+    pub fn any(&self) -> bool {
+        self.tracking || self.errors || self.forces || self.estimates || self.lyapunov
+    }
+}
 
 /// Physical pixels per decimation bucket: a line keeps at most four points (usually two) per bucket.
 const BUCKET_PX: f64 = 3.0;
@@ -111,14 +139,14 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
                 for (i, name) in ["x", "y", "φ"].iter().enumerate() {
                     p.line(
                         Line::new(name.to_string(), series(buffers, resolution, |s| s.pose[i]))
-                            .color(COLORS[i]),
+                            .color(color(AXES[i])),
                     );
                     p.line(
                         Line::new(
                             format!("{name}_d"),
                             series(buffers, resolution, |s| s.desired[i]),
                         )
-                        .color(COLORS[i])
+                        .color(color(AXES[i]))
                         .style(LineStyle::dashed_loose()),
                     );
                 }
@@ -133,7 +161,7 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
                             name.to_string(),
                             series(buffers, resolution, |s| s.error[i]),
                         )
-                        .color(COLORS[i]),
+                        .color(color(AXES[i])),
                     );
                 }
             });
@@ -147,7 +175,7 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
                             format!("u_s{}", i + 1),
                             series(buffers, resolution, |s| s.applied_n[i]),
                         )
-                        .color(COLORS[i]),
+                        .color(color(WHEELS[i])),
                     );
                     for sign in [1.0, -1.0] {
                         p.line(
@@ -155,7 +183,7 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
                                 format!("±μN{}", i + 1),
                                 series(buffers, resolution, |s| sign * s.limits_n[i]),
                             )
-                            .color(COLORS[i].gamma_multiply(0.5))
+                            .color(color(WHEELS[i]).gamma_multiply(0.5))
                             .style(LineStyle::dashed_dense()),
                         );
                     }
@@ -171,14 +199,14 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
                             format!("θ{} est.", i + 1),
                             series(buffers, resolution, |s| s.theta_hat[i]),
                         )
-                        .color(COLORS[i]),
+                        .color(color(PARAMETERS[i])),
                     );
                     p.line(
                         Line::new(
                             format!("θ{} true", i + 1),
                             series(buffers, resolution, |s| s.theta[i]),
                         )
-                        .color(COLORS[i])
+                        .color(color(PARAMETERS[i]))
                         .style(LineStyle::dashed_loose()),
                     );
                 }
@@ -188,7 +216,8 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
             plot("lyapunov").y_axis_label("V").show(ui, |p| {
                 let resolution = Resolution::of(p, buffers, size_px);
                 p.line(
-                    Line::new("V", series(buffers, resolution, |s| s.lyapunov)).color(COLORS[4]),
+                    Line::new("V", series(buffers, resolution, |s| s.lyapunov))
+                        .color(color(LYAPUNOV)),
                 );
             });
         }

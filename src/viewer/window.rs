@@ -1,6 +1,7 @@
 //! The window: winit event loop, wgpu surface, the frame composed by [`Compositor`] and copied (or drawn) into
 //! the surface, screenshots.
 
+use super::action::Action;
 use super::compositor::{Compositor, UiFrame, scene_pixels};
 use super::state::ViewerState;
 use crate::output::atomic;
@@ -33,18 +34,39 @@ pub struct ViewerOptions {
 pub enum ViewerError {
     /// No display or window system.
     #[error(
-        "cannot open a window: {0}. Is there a display (DISPLAY or WAYLAND_DISPLAY)? Without one, use \
+        "cannot open a window. Is there a display (DISPLAY or WAYLAND_DISPLAY)? Without one, use \
          `mecanum-mrac render` for headless frames"
     )]
-    NoDisplay(String),
+    NoDisplay(#[source] winit::error::EventLoopError),
+    /// The window system refused a window.
+    #[error("cannot open a window; without one, use `mecanum-mrac render` for headless frames")]
+    Window(#[source] winit::error::OsError),
     /// No adapter that can present to the window.
+    #[error("no graphics adapter for this window; without one, use `mecanum-mrac render`")]
+    NoAdapter(#[source] crate::render::context::ContextError),
+    /// The adapter cannot present to this window.
     #[error(
-        "no graphics adapter can present to this window: {0}. Without one, use `mecanum-mrac render`"
+        "no graphics adapter can present to this window; without one, use `mecanum-mrac render`"
     )]
-    NoPresent(String),
-    /// A screenshot could not be read back or encoded.
-    #[error("screenshot failed: {0}")]
-    Screenshot(String),
+    NoSurface(#[source] wgpu::CreateSurfaceError),
+    /// The surface offers no format at all.
+    #[error("the {adapter} adapter offers no format to present this window in")]
+    NoFormat {
+        /// The adapter.
+        adapter: String,
+    },
+    /// The window image could not be made at the window's size.
+    #[error(transparent)]
+    Frame(#[from] crate::render::offscreen::OffscreenError),
+    /// The graphics device reported an error while drawing.
+    #[error("the graphics device refused a frame")]
+    Device(#[source] wgpu::Error),
+    /// A screenshot was asked for before any frame was drawn.
+    #[error("no frame has been drawn yet to screenshot")]
+    NothingDrawn,
+    /// The screenshot could not be encoded.
+    #[error(transparent)]
+    Png(#[from] crate::output::png::PngError),
     /// The screenshot file could not be written.
     #[error(transparent)]
     Output(#[from] crate::output::OutputError),
@@ -145,21 +167,34 @@ struct App {
     )>,
     /// When egui asked to be run again (an animation, a tooltip's delay); `None`: only on input.
     repaint_at: Option<Instant>,
+    /// The UI asked for a screenshot of the next frame drawn.
+    screenshot_requested: bool,
     /// egui took an input event since the last [`App::prepare`] (the pending frame has not seen it).
     input_since_prepare: bool,
     egui_ctx: egui::Context,
     display: OwnedDisplayHandle,
 }
 
+/// How a viewer run went.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ViewerSummary {
+    /// Frames presented.
+    pub frames: u64,
+    /// The median interval between successive presents (with two frames or more).
+    pub median_frame: Option<Duration>,
+    /// Its 90th percentile.
+    pub p90_frame: Option<Duration>,
+}
+
 /// Runs the viewer until the window closes (or `exit_after_frames`).
 ///
 /// # Errors
 /// [`ViewerError`] when there is no display or no adapter that can present, or a screenshot fails.
-pub fn run(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError> {
-    let event_loop = EventLoop::new().map_err(|e| ViewerError::NoDisplay(e.to_string()))?;
+pub fn run(state: ViewerState, options: ViewerOptions) -> Result<ViewerSummary, ViewerError> {
+    let event_loop = EventLoop::new().map_err(ViewerError::NoDisplay)?;
     let display = event_loop.owned_display_handle();
     let egui_ctx = egui::Context::default();
-    super::state::apply_style(&egui_ctx);
+    super::style::apply_style(&egui_ctx);
     let mut app = App {
         state,
         options,
@@ -173,30 +208,27 @@ pub fn run(state: ViewerState, options: ViewerOptions) -> Result<(), ViewerError
         pending: None,
         last_scene: None,
         repaint_at: None,
+        screenshot_requested: false,
         input_since_prepare: false,
         egui_ctx,
         display,
     };
     event_loop
         .run_app(&mut app)
-        .map_err(|e| ViewerError::NoDisplay(e.to_string()))?;
+        .map_err(ViewerError::NoDisplay)?;
     if let Some(e) = app.error {
         return Err(e);
     }
-    if !app.frame_times.is_empty() {
-        let mut sorted = app.frame_times.clone();
-        sorted.sort();
-        let median = sorted[sorted.len() / 2];
-        let p90 = sorted[(sorted.len() * 9 / 10).min(sorted.len() - 1)];
-        println!(
-            "{} frames, median frame time {:.2} ms, 90th percentile {:.2} ms (scene, UI and plots; the interval \
-             between successive presents)",
-            app.frames,
-            median.as_secs_f64() * 1e3,
-            p90.as_secs_f64() * 1e3
-        );
-    }
-    Ok(())
+    let mut sorted = app.frame_times.clone();
+    sorted.sort();
+    let at = |q: f64| {
+        sorted.get(((sorted.len() as f64 * q) as usize).min(sorted.len().saturating_sub(1)))
+    };
+    Ok(ViewerSummary {
+        frames: app.frames,
+        median_frame: at(0.5).copied(),
+        p90_frame: at(0.9).copied(),
+    })
 }
 
 /// How often a sleeping viewer wakes to look for a Ctrl-C.
@@ -205,8 +237,7 @@ const IDLE_POLL: Duration = Duration::from_millis(250);
 impl App {
     /// Frames follow one another: the simulation runs, or a timed run counts frames.
     fn continuous(&self) -> bool {
-        self.options.exit_after_frames.is_some()
-            || (self.state.playing && self.state.sim.divergence().is_none())
+        self.options.exit_after_frames.is_some() || self.state.running()
     }
 
     fn init(&mut self, event_loop: &ActiveEventLoop) -> Result<Running, ViewerError> {
@@ -217,18 +248,18 @@ impl App {
         let window = Arc::new(
             event_loop
                 .create_window(attributes)
-                .map_err(|e| ViewerError::NoDisplay(e.to_string()))?,
+                .map_err(ViewerError::Window)?,
         );
         let display = self.display.clone();
         let ctx = GpuContext::new(self.options.backend, |backends| wgpu::InstanceDescriptor {
             backends,
             ..wgpu::InstanceDescriptor::new_with_display_handle(Box::new(display.clone()))
         })
-        .map_err(|e| ViewerError::NoPresent(e.to_string()))?;
+        .map_err(ViewerError::NoAdapter)?;
         let surface = ctx
             .instance
             .create_surface(window.clone())
-            .map_err(|e| ViewerError::NoPresent(e.to_string()))?;
+            .map_err(ViewerError::NoSurface)?;
         let size = window.inner_size();
         let caps = surface.get_capabilities(&ctx.adapter);
         // A plain 8-bit format where offered: egui blends in gamma space, as its colours are designed for, and
@@ -239,11 +270,8 @@ impl App {
             .copied()
             .find(|f| !f.is_srgb())
             .or_else(|| caps.formats.first().copied())
-            .ok_or_else(|| {
-                ViewerError::NoPresent(format!(
-                    "the {} adapter cannot present here",
-                    ctx.adapter_description()
-                ))
+            .ok_or_else(|| ViewerError::NoFormat {
+                adapter: ctx.adapter_description(),
             })?;
         // The window image and the surface share a format for the copy; only 8-bit formats' copies are certain.
         let copy = caps.usages.contains(wgpu::TextureUsages::COPY_DST)
@@ -328,7 +356,14 @@ impl App {
         self.state.advance(wall_dt, Duration::from_millis(8));
         let input = running.egui_state.take_egui_input(&running.window);
         let state = &mut self.state;
-        let mut output = self.egui_ctx.run_ui(input, |ui| state.ui(ui));
+        let mut actions = Vec::new();
+        let mut output = self.egui_ctx.run_ui(input, |ui| actions = state.ui(ui));
+        for action in actions {
+            match action {
+                Action::Screenshot => self.screenshot_requested = true,
+                other => self.state.apply(other),
+            }
+        }
         running
             .egui_state
             .handle_platform_output(&running.window, std::mem::take(&mut output.platform_output));
@@ -341,7 +376,7 @@ impl App {
         Some(PreparedFrame {
             output,
             scene,
-            scene_rect: self.state.scene_rect,
+            scene_rect: self.state.scene_view.rect,
             cpu: started.elapsed(),
         })
     }
@@ -431,7 +466,7 @@ impl App {
         ) {
             Ok(stats) => stats,
             Err(e) => {
-                self.error = Some(ViewerError::NoPresent(e.to_string()));
+                self.error = Some(e.into());
                 event_loop.exit();
                 return;
             }
@@ -478,13 +513,18 @@ impl App {
         };
         let gpu = &mut running.gpu;
         gpu.ctx.queue.present(frame);
+        if let Some(error) = gpu.ctx.take_error() {
+            self.error = Some(ViewerError::Device(error));
+            event_loop.exit();
+            return;
+        }
         let presented = Instant::now();
         if let Some(previous) = self.last_present.replace(presented) {
             self.frame_times.push(presented - previous);
         }
         if timing {
             let ms = |d: Duration| d.as_secs_f64() * 1e3;
-            eprintln!(
+            log::info!(
                 "frame timing (ms): sim+ui+scene build {:.2} acquire+record {:.2} | GPU scene+ui {:.2} | to surface \
                  {:.2} | present {:.2} | total {:.2} | repainted {:.0}% in {} regions, {} ui triangles{}",
                 ms(cpu),
@@ -501,22 +541,22 @@ impl App {
         }
         let shot_path = if last {
             self.options.screenshot.clone()
-        } else if std::mem::take(&mut self.state.screenshot_requested) {
+        } else if std::mem::take(&mut self.screenshot_requested) {
             let unix = std::time::SystemTime::now()
                 .duration_since(std::time::UNIX_EPOCH)
                 .map_or(0, |d| d.as_secs());
             Some(PathBuf::from(format!(
                 "mecanum-mrac-{unix}-t{:.3}s.png",
-                self.state.sim.time_s()
+                self.state.session.sim.time_s()
             )))
         } else {
             None
         };
         if let Some(path) = shot_path {
             match screenshot(gpu, &path) {
-                Ok(()) => self.state.status = format!("saved {}", path.display()),
+                Ok(()) => self.state.session.status = format!("saved {}", path.display()),
                 Err(e) if last => self.error = Some(e),
-                Err(e) => self.state.status = e.to_string(),
+                Err(e) => self.state.session.status = e.to_string(),
             }
         }
         if last {
@@ -528,9 +568,7 @@ impl App {
 /// Reads the window image back (the pixels the window showed) and writes it as a PNG.
 fn screenshot(gpu: &mut Gpu, path: &std::path::Path) -> Result<(), ViewerError> {
     let Some(window) = gpu.compositor.window_image() else {
-        return Err(ViewerError::Screenshot(
-            "no frame has been drawn yet".into(),
-        ));
+        return Err(ViewerError::NothingDrawn);
     };
     let (w, h) = window.size();
     let mut encoder = gpu
@@ -541,13 +579,8 @@ fn screenshot(gpu: &mut Gpu, path: &std::path::Path) -> Result<(), ViewerError> 
         });
     window.record_copy(&mut encoder);
     gpu.ctx.queue.submit([encoder.finish()]);
-    let rgb = window
-        .read_rgb(&gpu.ctx.device)
-        .map_err(|e| ViewerError::Screenshot(e.to_string()))?;
-    let mut png = Vec::new();
-    let encoder = image::codecs::png::PngEncoder::new(&mut png);
-    image::ImageEncoder::write_image(encoder, &rgb, w, h, image::ExtendedColorType::Rgb8)
-        .map_err(|e| ViewerError::Screenshot(e.to_string()))?;
+    let rgb = window.read_rgb(&gpu.ctx.device)?;
+    let png = crate::output::png::encode_rgb(&rgb, w, h)?;
     Ok(atomic::write_bytes("--screenshot", path, &png)?)
 }
 

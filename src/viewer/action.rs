@@ -1,0 +1,32 @@
+//! What the UI asks for beyond editing a parameter: the viewer state carries out most actions itself, the
+//! window the ones that need it (a screenshot reads the window image back).
+
+use crate::render::camera::CameraPreset;
+use std::path::PathBuf;
+
+/// A request from the UI.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Action {
+    /// Play or pause.
+    TogglePlay,
+    /// Pause and take one step of dt.
+    Step,
+    /// Back to t = 0 and θ̂ = θ̂(0), keeping the edits.
+    Reset,
+    /// Undo every edit and reset.
+    Restore,
+    /// θ̂ back to θ̂(0), time running on.
+    ResetThetaHat,
+    /// Open a scenario (built-in name or path).
+    Load(String),
+    /// Save the current settings as a scenario file.
+    Save(PathBuf),
+    /// A camera preset (following the robot again).
+    Camera(CameraPreset),
+    /// Follow the robot at the preset's distance, keeping the angles.
+    Reframe,
+    /// Show or hide the shortcuts.
+    ToggleHelp,
+    /// Write the window (scene and UI) as a PNG: carried out by the window.
+    Screenshot,
+}

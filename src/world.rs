@@ -1,0 +1,160 @@
+//! The world around the robot, as both `render` and the viewer draw it: the reference path, the part of the
+//! plane that is drawn, the trail and wheel spin, and where the camera looks. It turns snapshots into
+//! [`FrameScene`]s; it knows nothing of windows or files.
+
+use crate::render::camera::Camera;
+use crate::render::scene::{
+    FrameInput, FrameScene, PlaneExtent, SceneHistory, SceneOptions, world_from_plane,
+};
+use crate::scenario::Scenario;
+use crate::sim::{PlantParams, Reference, Snapshot};
+use glam::{Vec2, Vec3};
+
+/// How far the drawn reference path reaches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Horizon {
+    /// The scenario's whole run, fixed (headless frames never go past the duration).
+    Scenario,
+    /// Past the duration too: the path is drawn 5–30 s ahead of the robot and the plane follows it (the
+    /// viewer keeps running).
+    Rolling,
+}
+
+/// Margin around the path and start drawn as plane, m.
+const PLANE_MARGIN_M: f32 = 2.5;
+/// Reference path samples per simulated second.
+const PATH_SAMPLES_PER_S: f64 = 20.0;
+
+/// The world of one scenario.
+#[derive(Debug, Clone)]
+pub struct World {
+    reference: Reference,
+    duration_s: f64,
+    start: Vec2,
+    horizon: Horizon,
+    history: SceneHistory,
+    path: Vec<Vec2>,
+    /// Simulated time (s) up to which `path` is drawn.
+    path_end_s: f64,
+    extent: PlaneExtent,
+    /// Drawing options.
+    pub options: SceneOptions,
+}
+
+impl World {
+    /// The world of `scenario` at t = 0.
+    pub fn new(scenario: &Scenario, options: SceneOptions, horizon: Horizon) -> Self {
+        let pose = scenario.config.initial_pose;
+        let mut world = Self {
+            reference: scenario.config.reference.clone(),
+            duration_s: scenario.duration_s,
+            start: Vec2::new(pose.x as f32, pose.y as f32),
+            horizon,
+            history: SceneHistory::default(),
+            path: Vec::new(),
+            path_end_s: 0.0,
+            extent: PlaneExtent::covering([], 0.0),
+            options,
+        };
+        world.reset();
+        world
+    }
+
+    /// Back to t = 0: no trail, the scenario's own path and plane.
+    pub fn reset(&mut self) {
+        self.history = SceneHistory::default();
+        self.path = self.path_between(0.0, self.duration_s);
+        self.path_end_s = self.duration_s;
+        self.extent = PlaneExtent::covering(
+            self.path.iter().copied().chain([self.start]),
+            PLANE_MARGIN_M,
+        );
+    }
+
+    /// Records one simulation state (call it at every step): trail and wheel spin.
+    pub fn record(&mut self, snapshot: &Snapshot, wheel_radius_m: f64) {
+        self.history
+            .record(snapshot, wheel_radius_m, self.options.trail_max_points);
+    }
+
+    /// The reference path drawn, plane coordinates.
+    pub fn reference_path(&self) -> &[Vec2] {
+        &self.path
+    }
+
+    /// The drawn part of the plane.
+    pub fn extent(&self) -> PlaneExtent {
+        self.extent
+    }
+
+    /// The reference path from `start_s` to `end_s` (sampled at 20 Hz), plane coordinates.
+    fn path_between(&self, start_s: f64, end_s: f64) -> Vec<Vec2> {
+        let span_s = (end_s - start_s).max(0.0);
+        let n = (span_s * PATH_SAMPLES_PER_S).ceil().max(2.0) as usize;
+        (0..=n)
+            .map(|k| {
+                let t = start_s + span_s * k as f64 / n as f64;
+                let p = self.reference.sample(t).pose;
+                Vec2::new(p.x as f32, p.y as f32)
+            })
+            .collect()
+    }
+
+    /// With a rolling horizon: keeps the path 5 s or more ahead of the simulated time and the robot on the
+    /// drawn plane. Past the duration the path drawn is the last 60 s and the next 30 s, so its cost stays
+    /// bounded, and the plane follows it.
+    fn keep_ahead(&mut self, snapshot: &Snapshot) {
+        if self.horizon == Horizon::Scenario {
+            return;
+        }
+        let robot = Vec2::new(snapshot.pose.x as f32, snapshot.pose.y as f32);
+        let margin_m = 1.0;
+        let on_plane = robot.cmpge(self.extent.min + margin_m).all()
+            && robot.cmple(self.extent.max - margin_m).all();
+        if snapshot.t_s + 5.0 > self.path_end_s {
+            let start_s = (snapshot.t_s - 60.0).max(0.0);
+            self.path_end_s = snapshot.t_s + 30.0;
+            self.path = self.path_between(start_s, self.path_end_s);
+        } else if on_plane {
+            return;
+        }
+        self.extent =
+            PlaneExtent::covering(self.path.iter().copied().chain([robot]), PLANE_MARGIN_M);
+    }
+
+    /// The camera's follow target on a plane tilted by `slope_rad`: the robot, pulled a little towards where
+    /// the reference will be 2 s ahead; and the robot's world heading (direction of body +y), rad.
+    pub fn camera_target(&self, snapshot: &Snapshot, slope_rad: f64) -> (Vec3, f32) {
+        let ahead_s = snapshot.t_s + 2.0;
+        let ahead_s = match self.horizon {
+            Horizon::Scenario => ahead_s.min(self.duration_s),
+            Horizon::Rolling => ahead_s,
+        };
+        let ahead = self.reference.sample(ahead_s).pose;
+        let robot = Vec2::new(snapshot.pose.x as f32, snapshot.pose.y as f32);
+        let offset =
+            (Vec2::new(ahead.x as f32, ahead.y as f32) - robot).clamp_length_max(2.5) * 0.35;
+        let target = world_from_plane(slope_rad).transform_point3((robot + offset).extend(0.2));
+        let heading = snapshot.pose.z as f32 + std::f32::consts::FRAC_PI_2;
+        (target, heading)
+    }
+
+    /// The scene of `snapshot` of the plant `plant`, seen by `camera`.
+    pub fn frame(
+        &mut self,
+        snapshot: &Snapshot,
+        plant: &PlantParams,
+        camera: Camera,
+    ) -> FrameScene {
+        self.keep_ahead(snapshot);
+        FrameScene::build(&FrameInput {
+            snapshot,
+            plant,
+            history: &self.history,
+            reference_path: &self.path,
+            extent: self.extent,
+            options: self.options,
+            camera,
+        })
+    }
+}
