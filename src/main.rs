@@ -251,7 +251,11 @@ fn broken_pipe(error: &anyhow::Error) -> bool {
 fn init_logging() {
     env_logger::Builder::from_env(
         env_logger::Env::default()
-            .default_filter_or("warn,mecanum_mrac=info,wgpu_core=error,wgpu_hal=off,naga=error"),
+            // wgpu-hal logs every backend it probes and fails as an error; egui-wgpu warns that the HUD's
+            // frames are sRGB, which they are by design.
+            .default_filter_or(
+                "warn,mecanum_mrac=info,wgpu_core=error,wgpu_hal=off,naga=error,egui_wgpu=error",
+            ),
     )
     .format(|out, record| {
         let level = match record.level() {

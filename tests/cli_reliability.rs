@@ -916,3 +916,23 @@ fn durations_must_be_whole_steps_whatever_the_step() {
     let o = run(cmd, "ten steps of 30 ps");
     assert!(o.status.success(), "{}", stderr(&o));
 }
+
+#[test]
+fn ci_runs_the_readmes_test_command_verbatim() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).expect("README");
+    let ci = std::fs::read_to_string(root.join(".ci/run")).expect(".ci/run");
+    let block = readme
+        .split("```sh")
+        .find(|b| b.contains("cargo test"))
+        .and_then(|b| b.split("```").next())
+        .expect("a test block in the README");
+    let lines: Vec<&str> = block.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert!(lines.len() >= 2, "set-up and test lines: {lines:?}");
+    let ci_lines: Vec<&str> = ci.lines().collect();
+    let found = ci_lines.windows(lines.len()).any(|w| w == lines.as_slice());
+    assert!(
+        found,
+        ".ci/run lacks the README's test command verbatim:\n{block}"
+    );
+}
