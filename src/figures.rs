@@ -88,8 +88,8 @@ pub struct FigureInput<'a> {
     pub title: &'a str,
     /// The MRAC run.
     pub mrac: &'a Series,
-    /// The non-adaptive baseline, overlaid when present.
-    pub baseline: Option<&'a Series>,
+    /// The second robot (by default adaptation off), overlaid when present, with its label.
+    pub baseline: Option<(&'a Series, &'a str)>,
 }
 
 const fn rgb([r, g, b]: palette::Srgb8) -> RGBColor {
@@ -176,7 +176,7 @@ fn draw<DB: DrawingBackend>(
     let title_h = 70;
     let (title_area, body) = root.split_vertically(title_h);
     let title = match input.baseline {
-        Some(_) => format!("{}  —  MRAC (colour) vs adaptation off (grey)", input.title),
+        Some((_, label)) => format!("{}  —  MRAC (colour) vs {label} (grey)", input.title),
         None => input.title.to_string(),
     };
     title_area.draw(&Text::new(
@@ -186,7 +186,8 @@ fn draw<DB: DrawingBackend>(
     ))?;
     let panels = body.split_evenly((3, 2));
     let m = input.mrac;
-    let b = input.baseline;
+    let b = input.baseline.map(|(series, _)| series);
+    let b_label = input.baseline.map_or("", |(_, label)| label);
     // (a), (b), (c): pose and reference.
     let labels = [
         ("(a) x(t)", "x (m)"),
@@ -231,7 +232,9 @@ fn draw<DB: DrawingBackend>(
         )?;
     }
     // (d) errors.
-    let mut curves = b.map_or_else(Vec::new, |b| baseline_curves(&b.t, &b.error, &AXIS_COLORS));
+    let mut curves = b.map_or_else(Vec::new, |b| {
+        baseline_curves(&b.t, &b.error, &AXIS_COLORS, b_label)
+    });
     for i in 0..3 {
         let label = ["x − x_d (m)", "y − y_d (m)", "φ − φ_d (rad)"][i].to_string();
         curves.push(Curve::solid(&m.t, &m.error[i], AXIS_COLORS[i], label));
@@ -246,7 +249,7 @@ fn draw<DB: DrawingBackend>(
     )?;
     // (e) applied wheel forces with limits.
     let mut curves = b.map_or_else(Vec::new, |b| {
-        baseline_curves(&b.t, &b.applied, &WHEEL_COLORS)
+        baseline_curves(&b.t, &b.applied, &WHEEL_COLORS, b_label)
     });
     for i in 0..4 {
         curves.push(Curve::solid(
@@ -315,11 +318,12 @@ fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The adaptation-off baseline of a panel: one dashed, paler curve per series, labelled once.
+/// The second robot's curves of a panel: one dashed, paler curve per series, labelled once.
 fn baseline_curves<'a>(
     t: &'a [f64],
     series: &'a [Vec<f64>],
     colors: &[RGBColor],
+    label: &str,
 ) -> Vec<Curve<'a>> {
     series
         .iter()
@@ -327,7 +331,7 @@ fn baseline_curves<'a>(
         .enumerate()
         .map(|(i, (v, c))| {
             let label = if i == 0 {
-                "adapt off".to_string()
+                label.to_string()
             } else {
                 String::new()
             };

@@ -10,6 +10,7 @@ use mecanum_mrac::output::dir::{Contents, OutputDir};
 use mecanum_mrac::output::target::{self, Target};
 use mecanum_mrac::output::{OutputError, csv};
 use mecanum_mrac::run::{self, RunSummary, Sampling};
+use mecanum_mrac::scenario::compare::Comparison;
 use mecanum_mrac::scenario::{Scenario, ScenarioError, builtin};
 use mecanum_mrac::sim::ParamError;
 use mecanum_mrac::viewer::window::ViewerError;
@@ -144,10 +145,39 @@ struct ScenarioArgs {
     overrides: Vec<String>,
 }
 
+#[derive(Args, Debug, Clone, Default)]
+struct CompareArgs {
+    /// Also run a second robot: the scenario's `[compare]`, or adaptation off when it has none.
+    #[arg(long)]
+    compare: bool,
+    /// Override a field of the second robot (KEY=VALUE, like --set); repeatable; implies --compare.
+    #[arg(
+        long = "compare-set",
+        value_name = "KEY=VALUE",
+        allow_hyphen_values = true
+    )]
+    compare_set: Vec<String>,
+}
+
+impl CompareArgs {
+    /// The second robot asked for, if any.
+    fn resolve(&self, scenario: &Scenario) -> Result<Option<Comparison>, ScenarioError> {
+        if !self.compare && self.compare_set.is_empty() {
+            return Ok(None);
+        }
+        scenario.comparison(&self.compare_set).map(Some)
+    }
+}
+
 #[derive(Args, Debug)]
 struct SimulateArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
+    #[command(flatten)]
+    compare: CompareArgs,
+    /// The second robot's CSV (same columns); required with --compare.
+    #[arg(long)]
+    compare_out: Option<PathBuf>,
     /// Output CSV path (missing directories are created), or `-` for standard output.
     #[arg(long, short = 'o')]
     out: PathBuf,
@@ -166,9 +196,8 @@ struct FiguresArgs {
     /// Directory to write `<scenario>.png` and `<scenario>.svg` into (created with its parents if missing).
     #[arg(long, short = 'o')]
     out: PathBuf,
-    /// Overlay the non-adaptive baseline (adaptation off, θ̂ frozen at θ̂(0)).
-    #[arg(long)]
-    compare: bool,
+    #[command(flatten)]
+    compare: CompareArgs,
     /// Samples per simulated second in the plots; must divide 1/sim.dt evenly.
     #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
     sample_hz: f64,
@@ -341,8 +370,8 @@ fn diverged(summary: &RunSummary, what: &str) -> Result<(), Failure> {
     }
 }
 
-fn metrics_json(scenario: &Scenario, summary: &RunSummary) -> Result<Vec<u8>> {
-    let value = serde_json::json!({
+fn run_json(scenario: &Scenario, summary: &RunSummary) -> serde_json::Value {
+    serde_json::json!({
         "scenario": scenario.slug,
         "name": scenario.file.name,
         "duration_s": scenario.duration_s,
@@ -352,7 +381,22 @@ fn metrics_json(scenario: &Scenario, summary: &RunSummary) -> Result<Vec<u8>> {
             "t_s": d.t_s, "quantity": d.quantity, "value": d.value.to_string(), "limit": d.limit,
         })),
         "metrics": summary.metrics,
-    });
+    })
+}
+
+fn metrics_json(
+    scenario: &Scenario,
+    summary: &RunSummary,
+    compare: Option<(&Comparison, &RunSummary)>,
+) -> Result<Vec<u8>> {
+    let mut value = run_json(scenario, summary);
+    if let (Some((comparison, compare_summary)), Some(object)) = (compare, value.as_object_mut()) {
+        let mut second = run_json(&comparison.scenario, compare_summary);
+        if let Some(o) = second.as_object_mut() {
+            o.insert("label".into(), comparison.label.clone().into());
+        }
+        object.insert("compare".into(), second);
+    }
     let mut bytes = serde_json::to_vec_pretty(&value).context("serializing metrics")?;
     bytes.push(b'\n');
     Ok(bytes)
@@ -366,41 +410,88 @@ fn clean_beside(target: &Target) -> Result<(), OutputError> {
     Ok(())
 }
 
+/// Runs `scenario` writing its CSV into `file`.
+fn simulate_into(
+    scenario: &Scenario,
+    sampling: Sampling,
+    file: &mut AtomicFile,
+) -> Result<RunSummary, Failure> {
+    csv::write_header(file.writer()).map_err(|e| file.io_error(e))?;
+    let summary = run::run(scenario, sampling, |s| -> Result<(), anyhow::Error> {
+        interrupt::check()?;
+        csv::write_row(file.writer(), s).map_err(|e| file.io_error(e))?;
+        Ok(())
+    })?;
+    Ok(summary)
+}
+
 fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
     let scenario = load(&args.scenario)?;
     let sampling = Sampling::from_hz(args.sample_hz, scenario.config.dt_s)?;
-    let csv_target = atomic::check_target("--out", &args.out)?;
-    if let Some(path) = &args.metrics {
-        let metrics_target = atomic::check_target("--metrics", path)?;
-        if target::same_file(&csv_target, &metrics_target) {
+    let comparison = args.compare.resolve(&scenario)?;
+    let compare_out = match (&comparison, &args.compare_out) {
+        (Some(_), Some(path)) => Some(path),
+        (Some(_), None) => {
+            return Err(invalid(
+                "--compare: also give --compare-out FILE for the second robot's CSV".to_string(),
+            ));
+        }
+        (None, Some(path)) => {
+            return Err(invalid(format!(
+                "--compare-out {}: only with --compare or --compare-set",
+                path.display()
+            )));
+        }
+        (None, None) => None,
+    };
+    // Every output is checked, and no two may be the same file, before anything runs.
+    let mut outputs = vec![("--out", args.out.clone())];
+    outputs.extend(args.metrics.iter().map(|p| ("--metrics", p.clone())));
+    outputs.extend(compare_out.map(|p| ("--compare-out", p.clone())));
+    let mut targets: Vec<(&str, Target)> = Vec::new();
+    for (label, path) in &outputs {
+        let resolved = atomic::check_target(label, path)?;
+        if let Some((first, _)) = targets
+            .iter()
+            .find(|(_, t)| target::same_file(t, &resolved))
+        {
             return Err(OutputError::SameFile {
-                first: "--out".into(),
-                second: "--metrics".into(),
+                first: (*first).into(),
+                second: (*label).into(),
                 path: path.clone(),
             }
             .into());
         }
-        clean_beside(&metrics_target)?;
+        clean_beside(&resolved)?;
+        targets.push((label, resolved));
     }
-    clean_beside(&csv_target)?;
-    // Both outputs exist as temporary files before the run, and are renamed into place together after it.
+    // All outputs exist as temporary files before the run, and are renamed into place together after it.
     let mut csv_file = AtomicFile::create("--out", &args.out)?;
     let mut metrics_file = args
         .metrics
         .as_deref()
         .map(|path| AtomicFile::create("--metrics", path))
         .transpose()?;
-    csv::write_header(csv_file.writer()).map_err(|e| csv_file.io_error(e))?;
-    let summary = run::run(&scenario, sampling, |s| -> Result<(), anyhow::Error> {
-        interrupt::check()?;
-        csv::write_row(csv_file.writer(), s).map_err(|e| csv_file.io_error(e))?;
-        Ok(())
-    })?;
+    let mut compare_file = compare_out
+        .map(|path| AtomicFile::create("--compare-out", path))
+        .transpose()?;
+    let summary = simulate_into(&scenario, sampling, &mut csv_file)?;
+    let compared = match (&comparison, compare_file.as_mut()) {
+        (Some(c), Some(file)) => Some((c, simulate_into(&c.scenario, sampling, file)?)),
+        _ => None,
+    };
+    if let Some((c, s)) = &compared
+        && let Some(d) = &s.divergence
+    {
+        log::warn!("the second robot ({}) {d}", c.label);
+    }
     let mut files = vec![csv_file];
     if let Some(mut file) = metrics_file.take() {
-        file.write_all(&metrics_json(&scenario, &summary)?)?;
+        let compare = compared.as_ref().map(|(c, s)| (*c, s));
+        file.write_all(&metrics_json(&scenario, &summary, compare)?)?;
         files.push(file);
     }
+    files.extend(compare_file);
     interrupt::check()?;
     atomic::commit_all(files)?;
     diverged(&summary, "samples and metrics")
@@ -419,15 +510,12 @@ fn collect(scenario: &Scenario, sampling: Sampling) -> Result<(Series, RunSummar
 fn figures_command(args: &FiguresArgs) -> Result<(), Failure> {
     let scenario = load(&args.scenario)?;
     let sampling = Sampling::from_hz(args.sample_hz, scenario.config.dt_s)?;
+    let comparison = args.compare.resolve(&scenario)?;
     let dir = OutputDir::claim("--out", &args.out, Contents::Any)?;
     let (mrac, summary) = collect(&scenario, sampling)?;
-    let baseline = if args.compare {
-        let mut fixed = scenario.clone();
-        fixed.config.controller.adapt = false;
-        fixed.file.controller.adapt = false;
-        Some(collect(&fixed, sampling)?.0)
-    } else {
-        None
+    let baseline = match &comparison {
+        Some(c) => Some((collect(&c.scenario, sampling)?.0, c.label.as_str())),
+        None => None,
     };
     let png = dir.join(&format!("{}.png", scenario.slug));
     let svg = dir.join(&format!("{}.svg", scenario.slug));
@@ -436,7 +524,7 @@ fn figures_command(args: &FiguresArgs) -> Result<(), Failure> {
         &FigureInput {
             title: &scenario.file.name,
             mrac: &mrac,
-            baseline: baseline.as_ref(),
+            baseline: baseline.as_ref().map(|(series, label)| (series, *label)),
         },
         &png,
         &svg,

@@ -1,8 +1,8 @@
 //! Summary numbers of a run, accumulated at every integration step: settling times, peak and saturated wheel
 //! forces, final errors and estimates, and the Lyapunov function's behaviour.
 
-use crate::sim::Snapshot;
 use crate::sim::params::WHEEL_NAMES;
+use crate::sim::{Event, Snapshot};
 use serde::Serialize;
 
 /// Error thresholds for the settling times: 5 cm and 1 cm for x and y, 0.01 rad for φ.
@@ -75,6 +75,22 @@ pub struct LyapunovMetrics {
     pub max_step_increase_unsaturated: f64,
 }
 
+/// How the run recovered from one of its events.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EventMetrics {
+    /// When it happened, s.
+    #[serde(rename = "at")]
+    pub at_s: f64,
+    /// Its label (may be empty).
+    pub label: String,
+    /// Time from the event until the position error √(x̃² + ỹ²) stays below 5 cm to the end, s; 0 when it
+    /// never reached 5 cm after the event, `None` when it is still above at the end.
+    pub recovery_s: Option<f64>,
+}
+
+/// Position error below which a run counts as recovered from an event, m.
+pub const RECOVERY_THRESHOLD_M: f64 = 0.05;
+
 /// All metrics of a run.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Metrics {
@@ -98,6 +114,8 @@ pub struct Metrics {
     pub theta_true: [f64; 7],
     /// The Lyapunov function.
     pub lyapunov: LyapunovMetrics,
+    /// Recovery from each scheduled event.
+    pub events: Vec<EventMetrics>,
 }
 
 /// Accumulates [`Metrics`] one snapshot at a time, in constant memory.
@@ -116,11 +134,13 @@ pub struct MetricsAccumulator {
     lyapunov_initial: f64,
     max_increase: (f64, f64),
     max_increase_unsaturated: f64,
+    /// Per event: its time, label, and the time of the last state since then at or above the threshold.
+    events: Vec<(f64, String, Option<f64>)>,
 }
 
 impl MetricsAccumulator {
-    /// An empty accumulator for steps of `dt_s`.
-    pub fn new(dt_s: f64) -> Self {
+    /// An empty accumulator for steps of `dt_s` and a run with `events`.
+    pub fn new(dt_s: f64, events: &[Event]) -> Self {
         Self {
             dt_s,
             states: 0,
@@ -134,6 +154,10 @@ impl MetricsAccumulator {
             lyapunov_initial: f64::NAN,
             max_increase: (f64::NEG_INFINITY, 0.0),
             max_increase_unsaturated: f64::NEG_INFINITY,
+            events: events
+                .iter()
+                .map(|e| (e.step as f64 * dt_s, e.label.clone(), None))
+                .collect(),
         }
     }
 
@@ -144,6 +168,12 @@ impl MetricsAccumulator {
         {
             if s.pose_error[axis].abs() >= threshold {
                 *slot = Some(t);
+            }
+        }
+        let position_error = s.pose_error.x.hypot(s.pose_error.y);
+        for (at, _, last) in &mut self.events {
+            if t >= *at && position_error >= RECOVERY_THRESHOLD_M {
+                *last = Some(t);
             }
         }
         let phi_error = s.pose_error.z.abs();
@@ -227,6 +257,20 @@ impl MetricsAccumulator {
                 max_step_increase_time_s: self.max_increase.1,
                 max_step_increase_unsaturated: self.max_increase_unsaturated,
             },
+            events: self
+                .events
+                .iter()
+                .filter(|(at, _, _)| *at <= end_time_s)
+                .map(|(at, label, last)| EventMetrics {
+                    at_s: *at,
+                    label: label.clone(),
+                    recovery_s: match last {
+                        None => Some(0.0),
+                        Some(t) if *t >= end_time_s => None,
+                        Some(t) => Some(t + self.dt_s - at),
+                    },
+                })
+                .collect(),
         }
     }
 }

@@ -61,7 +61,7 @@ pub fn run<E: From<ParamError>>(
     mut on_sample: impl FnMut(&Snapshot) -> Result<(), E>,
 ) -> Result<RunSummary, E> {
     let mut sim = Simulation::new(scenario.config.clone())?;
-    let mut metrics = MetricsAccumulator::new(sim.dt_s());
+    let mut metrics = MetricsAccumulator::new(sim.dt_s(), sim.events());
     let mut divergence = sim.divergence().cloned();
     let first = sim.snapshot();
     metrics.add(&first);

@@ -134,3 +134,77 @@ fn time_does_not_drift() {
     steps(&mut sim, 40_000);
     assert_eq!(sim.time_s(), 40.0);
 }
+
+fn with_events(events: Vec<mecanum_mrac::sim::Event>) -> Simulation {
+    let mut config = common::scenario("paper-slope", &[]).config;
+    config.events = events;
+    Simulation::new(config).expect("sim")
+}
+
+#[test]
+fn an_impulse_adds_to_the_momentum_at_its_step() {
+    use mecanum_mrac::sim::Event;
+    let impulse = nalgebra::Vector3::new(20.0, -5.0, 3.0);
+    let mut sim = with_events(vec![Event {
+        step: 1000,
+        impulse_body: Some(impulse),
+        ..Event::default()
+    }]);
+    let mut plain = paper_slope();
+    steps(&mut sim, 999);
+    steps(&mut plain, 1000);
+    sim.step().expect("step");
+    let pushed = sim.snapshot().velocity_b;
+    let unpushed = plain.snapshot().velocity_b;
+    let h = sim.model().inertia();
+    let delta = h * (pushed - unpushed);
+    assert!(
+        (delta - impulse).norm() < 1e-9,
+        "H·Δv = {delta:?}, impulse {impulse:?}"
+    );
+    assert_eq!(sim.snapshot().last_event, Some(0));
+}
+
+#[test]
+fn a_plant_event_is_not_told_to_the_controller_and_reset_undoes_it() {
+    use mecanum_mrac::sim::{Event, PlantChange};
+    let mut sim = with_events(vec![Event {
+        step: 500,
+        label: "heavier".into(),
+        plant: PlantChange {
+            mass_kg: Some(30.0),
+            ..PlantChange::default()
+        },
+        ..Event::default()
+    }]);
+    let controller = sim.controller().clone();
+    steps(&mut sim, 499);
+    assert_eq!(sim.model().params().mass_kg, 20.0);
+    steps(&mut sim, 1);
+    assert_eq!(sim.model().params().mass_kg, 30.0);
+    assert_eq!(sim.controller(), &controller, "the controller is not told");
+    sim.reset();
+    assert_eq!(
+        sim.model().params().mass_kg,
+        20.0,
+        "reset returns to before the event"
+    );
+    steps(&mut sim, 500);
+    assert_eq!(sim.model().params().mass_kg, 30.0, "and it fires again");
+}
+
+#[test]
+fn restoring_a_checkpoint_continues_bit_for_bit() {
+    let mut sim = paper_slope();
+    steps(&mut sim, 1500);
+    let checkpoint = sim.checkpoint();
+    let (plant, controller) = (sim.model().params().clone(), sim.controller().clone());
+    steps(&mut sim, 1500);
+    let expected = sim.snapshot();
+    steps(&mut sim, 700);
+    sim.restore(&checkpoint, plant, controller)
+        .expect("restore");
+    assert_eq!(sim.time_s(), 1.5);
+    steps(&mut sim, 1500);
+    assert_eq!(sim.snapshot(), expected, "the same states, bit for bit");
+}

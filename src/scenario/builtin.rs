@@ -35,6 +35,14 @@ pub const BUILTIN: &[BuiltinScenario] = &[
         key: "paper-typos",
         toml: include_str!("../../assets/scenarios/paper-typos.toml"),
     },
+    BuiltinScenario {
+        key: "payload-shift",
+        toml: include_str!("../../assets/scenarios/payload-shift.toml"),
+    },
+    BuiltinScenario {
+        key: "push-recovery",
+        toml: include_str!("../../assets/scenarios/push-recovery.toml"),
+    },
 ];
 
 /// The built-in scenario called `key`, if any.

@@ -4,7 +4,9 @@
 //! and what is allowed.
 
 pub mod builtin;
+pub mod compare;
 pub mod edited;
+mod events;
 pub mod schema;
 
 use crate::sim::params::{clip, clip_message, format_list, number};
@@ -68,6 +70,24 @@ pub enum ScenarioError {
     /// A value out of range.
     #[error(transparent)]
     Param(#[from] ParamError),
+    /// One of the scenario's `[[events]]` is invalid.
+    #[error("events[{index}] ({name}): {source}")]
+    Event {
+        /// Index in the file's list, from 0.
+        index: usize,
+        /// Its label, quoted, or its time.
+        name: String,
+        /// What is wrong.
+        source: Box<ScenarioError>,
+    },
+    /// The scenario's `[compare]` (or `--compare-set`) makes an invalid second robot.
+    #[error("{origin}: {source}")]
+    Compare {
+        /// `compare.set` or `--compare-set`.
+        origin: String,
+        /// What is wrong.
+        source: Box<ScenarioError>,
+    },
 }
 
 fn suggestion(nearest: &Option<String>, valid: &str) -> String {
@@ -98,6 +118,8 @@ pub struct Scenario {
     pub duration_s: f64,
     /// Number of integration steps (duration / dt, exactly).
     pub steps: u64,
+    /// The file's `[compare]` robot, if it has one (see [`Scenario::comparison`]).
+    pub compare: Option<compare::Comparison>,
 }
 
 /// Largest number of steps a scenario may ask for (about a day at 1 ms).
@@ -197,17 +219,24 @@ impl Scenario {
     /// # Errors
     /// Out-of-range values.
     pub fn from_file(slug: &str, file: ScenarioFile) -> Result<Self, ScenarioError> {
-        let config = to_config(&file)?;
+        let mut config = to_config(&file)?;
         // Validates plant, gains and initial state the same way a live change would be.
         crate::sim::Simulation::new(config.clone())?;
         let (duration_s, steps) = check_timing(file.sim.duration, file.sim.dt)?;
-        Ok(Self {
+        config.events = events::resolve(&file, duration_s)?;
+        let mut scenario = Self {
             slug: slug.to_string(),
             file,
             config,
             duration_s,
             steps,
-        })
+            compare: None,
+        };
+        // The file's own second robot is checked at load, like everything else.
+        if scenario.file.compare.is_some() {
+            scenario.compare = Some(scenario.comparison(&[])?);
+        }
+        Ok(scenario)
     }
 
     /// The scenario as TOML text that loads back to the same scenario.
@@ -319,7 +348,16 @@ fn parse_override_value(text: &str) -> Value {
 
 /// Applies one `--set KEY=VALUE`; returns the key.
 fn apply_override(merged: &mut Table, argument: &str) -> Result<String, ScenarioError> {
-    let origin = format!("`--set {}`", clip(argument));
+    apply_override_as(merged, "--set", argument)
+}
+
+/// As [`apply_override`], for an argument of option `flag`.
+fn apply_override_as(
+    merged: &mut Table,
+    flag: &str,
+    argument: &str,
+) -> Result<String, ScenarioError> {
+    let origin = format!("`{flag} {}`", clip(argument));
     let Some((key, value_text)) = argument.split_once('=') else {
         return Err(ScenarioError::SetSyntax {
             argument: clip(argument),
@@ -332,6 +370,18 @@ fn apply_override(merged: &mut Table, argument: &str) -> Result<String, Scenario
         });
     }
     let value = parse_override_value(value_text.trim());
+    set_path(merged, &origin, key, value)
+}
+
+/// Sets the field at dotted path `key` of `merged` to `value`, checking the path against the schema; returns
+/// the path. `origin` names where the setting came from, for messages.
+fn set_path(
+    merged: &mut Table,
+    origin: &str,
+    key: &str,
+    value: Value,
+) -> Result<String, ScenarioError> {
+    let origin = origin.to_string();
     let mut table = merged;
     let mut prefix = String::new();
     let segments: Vec<&str> = key.split('.').collect();
@@ -552,6 +602,7 @@ fn to_config(file: &ScenarioFile) -> Result<SimulationConfig, ParamError> {
         initial_pose: Vector3::from(file.initial.pose),
         initial_velocity_b: Vector3::from(file.initial.velocity),
         dt_s: file.sim.dt,
+        events: Vec::new(),
     })
 }
 

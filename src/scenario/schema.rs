@@ -27,7 +27,57 @@ pub struct ScenarioFile {
     pub reference: ReferenceSection,
     /// Integration settings.
     pub sim: SimSection,
+    /// A second robot to compare against (`--compare` turns it on).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compare: Option<CompareSection>,
+    /// What happens during the run, in order of time.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub events: Vec<EventSection>,
 }
+
+/// `[compare]`: the second robot is this scenario with `set` applied, exactly like `--set`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CompareSection {
+    /// What to call it (plots, HUD, the floating label).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub label: Option<String>,
+    /// Dotted field paths and their values, e.g. `{ "controller.adapt" = false }`.
+    #[serde(default)]
+    pub set: toml::Table,
+}
+
+/// One `[[events]]` entry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EventSection {
+    /// When, s from the start (a whole number of steps).
+    pub at: f64,
+    /// What to call it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub label: Option<String>,
+    /// New values: dotted paths among [`EVENT_FIELDS`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub set: Option<toml::Table>,
+    /// A push: (p_x, p_y) N·s along body x and y and L_z N·m·s about the vertical, added to the momentum.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub impulse: Option<[f64; 3]>,
+}
+
+/// The fields an event may set: the plant's changeable parameters and the controller's gains and switches.
+pub const EVENT_FIELDS: &[&str] = &[
+    "robot.mass",
+    "robot.inertia",
+    "robot.cog",
+    "terrain.slope",
+    "terrain.friction",
+    "terrain.gravity",
+    "controller.lambda",
+    "controller.k",
+    "controller.gamma",
+    "controller.adapt",
+    "controller.regressor",
+];
 
 /// `[robot]`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -197,6 +247,10 @@ pub const FIELDS: &[(&str, FieldKind)] = &[
     ("sim", FieldKind::Table),
     ("sim.duration", FieldKind::Value),
     ("sim.dt", FieldKind::Value),
+    ("compare", FieldKind::Table),
+    ("compare.label", FieldKind::Value),
+    ("compare.set", FieldKind::Value),
+    ("events", FieldKind::Value),
 ];
 
 /// The kind of a dotted field path, or `None` if the schema has no such field.

@@ -170,13 +170,22 @@ phi = { poly = [0.0], sin = [[1.0, 1.0, 0.0]] }
 [sim]
 duration = 1.0
 dt = 0.001
+[compare]
+label = "c"
+set = {}
+[[events]]
+at = 0.5
+impulse = [1.0, 0.0, 0.0]
 "#;
     let table: Table = full.parse().expect("toml");
     fn leaves(prefix: &str, t: &Table, out: &mut Vec<String>) {
         for (k, v) in t {
             let path = join(prefix, k);
             out.push(path.clone());
-            if let Value::Table(inner) = v {
+            // `compare.set` is a free table of dotted paths, not part of the schema.
+            if let Value::Table(inner) = v
+                && path != "compare.set"
+            {
                 leaves(&path, inner, out);
             }
         }

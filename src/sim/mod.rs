@@ -3,6 +3,7 @@
 //! Pure numerics on nalgebra: no I/O, no graphics, no allocation per step.
 
 pub mod controller;
+pub mod events;
 pub mod integrator;
 pub mod model;
 pub mod params;
@@ -10,8 +11,9 @@ pub mod reference;
 pub mod regressor;
 pub mod simulation;
 
+pub use events::{ControllerChange, Event, PlantChange};
 pub use params::{
     ControllerConfig, CoriolisModel, Gains, ParamError, PlantParams, RegressorVariant,
 };
 pub use reference::{AxisReference, Reference, SineTerm};
-pub use simulation::{Divergence, Simulation, SimulationConfig, Snapshot};
+pub use simulation::{Checkpoint, Divergence, Simulation, SimulationConfig, Snapshot};

@@ -5,6 +5,7 @@
 //! forces and limits "now"), so stepping costs four evaluations.
 
 use super::controller::{ControlOutput, KnownPlant, Measured, control};
+use super::events::Event;
 use super::integrator::{StageTime, rk4_step};
 use super::model::{Model, Theta};
 use super::params::{
@@ -31,6 +32,8 @@ pub struct SimulationConfig {
     pub initial_velocity_b: Vector3<f64>,
     /// Integration step dt, s (default 1 ms).
     pub dt_s: f64,
+    /// What happens during the run, in order of step.
+    pub events: Vec<Event>,
 }
 
 /// The run stopped because the state became non-finite or left the plausible range.
@@ -98,6 +101,8 @@ pub struct Snapshot {
     pub theta: Theta,
     /// Lyapunov function V = ½·sᵀHs + ½·θ̃ᵀΓ⁻¹θ̃.
     pub lyapunov: f64,
+    /// The last scheduled event that has fired, by index into the simulation's events.
+    pub last_event: Option<usize>,
 }
 
 /// Below this estimated mass θ̂1 (kg) the ratios θ̂3/θ̂1 and θ̂4/θ̂1 mean nothing yet: no estimated CoG.
@@ -144,6 +149,25 @@ pub struct Simulation {
     state: State,
     current: Evaluation,
     divergence: Option<Divergence>,
+    events: Vec<Event>,
+    /// The first event not yet fired.
+    next_event: usize,
+    /// The last event fired, by index.
+    last_event: Option<usize>,
+    /// Events whose plant or controller change was refused (a live edit made it invalid), by index.
+    refused_events: Vec<usize>,
+    /// Plant and controller before the first event of the run fired: what a reset returns to.
+    before_events: Option<(PlantParams, ControllerConfig)>,
+}
+
+/// The exact state of a simulation at one step: restoring it (with the plant and controller it had then)
+/// continues the run bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Checkpoint {
+    /// Steps since the start.
+    pub step: u64,
+    /// The closed-loop state [q, v_b, θ̂].
+    pub state: State,
 }
 
 fn check_vector3(field: &str, v: &Vector3<f64>) -> Result<(), ParamError> {
@@ -186,6 +210,8 @@ impl Simulation {
             &config.reference.sample(0.0),
             &state,
         );
+        let mut events = config.events;
+        events.sort_by_key(|e| e.step);
         let mut sim = Self {
             model,
             controller: config.controller,
@@ -197,7 +223,14 @@ impl Simulation {
             state,
             current,
             divergence: None,
+            events,
+            next_event: 0,
+            last_event: None,
+            refused_events: Vec::new(),
+            before_events: None,
         };
+        sim.fire_due_events();
+        sim.refresh();
         sim.divergence = sim.check_state();
         Ok(sim)
     }
@@ -281,12 +314,119 @@ impl Simulation {
         );
         self.state = next;
         self.step_count += 1;
+        self.fire_due_events();
         self.current = closed_loop(&self.model, &self.controller, &end, &self.state);
         self.divergence = self.check_state();
         match &self.divergence {
             Some(d) => Err(d.clone()),
             None => Ok(()),
         }
+    }
+
+    /// Fires the scheduled events whose step has come.
+    fn fire_due_events(&mut self) {
+        while let Some(event) = self.events.get(self.next_event) {
+            if event.step > self.step_count {
+                break;
+            }
+            let event = event.clone();
+            let index = self.next_event;
+            self.next_event += 1;
+            if self.before_events.is_none() {
+                self.before_events = Some((self.model.params().clone(), self.controller.clone()));
+            }
+            if self.change(&event).is_err() {
+                self.refused_events.push(index);
+            }
+            self.last_event = Some(index);
+        }
+    }
+
+    /// Applies `event`'s changes now (without the refresh): plant, controller, then the impulse.
+    fn change(&mut self, event: &Event) -> Result<(), ParamError> {
+        let mut result = Ok(());
+        if !event.plant.is_empty() {
+            match Model::new(event.plant.apply(self.model.params())) {
+                Ok(model) => self.model = model,
+                Err(e) => result = Err(e),
+            }
+        }
+        if !event.controller.is_empty() {
+            let controller = event.controller.apply(&self.controller);
+            match controller.validate() {
+                Ok(()) => self.controller = controller,
+                Err(e) => result = result.and(Err(e)),
+            }
+        }
+        if let Some(impulse) = event.impulse_body {
+            // Δ(H·v_b) = J, so Δv_b = H⁻¹·J (H is positive definite for a valid plant).
+            if let Some(inverse) = self.model.inertia().try_inverse() {
+                let dv = inverse * impulse;
+                let v: Vector3<f64> = self.state.fixed_rows::<3>(3).into();
+                self.state.fixed_rows_mut::<3>(3).copy_from(&(v + dv));
+            }
+        }
+        result
+    }
+
+    /// Applies `event` now (the viewer's "push", "ice", "shift payload" buttons), not as a scheduled one.
+    ///
+    /// # Errors
+    /// A plant or controller change that would be invalid; the rest of the event is still applied.
+    pub fn apply_event(&mut self, event: &Event) -> Result<(), ParamError> {
+        let result = self.change(event);
+        self.refresh();
+        result
+    }
+
+    /// The scheduled events, in order.
+    pub fn events(&self) -> &[Event] {
+        &self.events
+    }
+
+    /// The last scheduled event that fired, by index.
+    pub fn last_event(&self) -> Option<usize> {
+        self.last_event
+    }
+
+    /// Scheduled events whose change was refused when they fired (a live edit made it invalid), by index.
+    pub fn refused_events(&self) -> &[usize] {
+        &self.refused_events
+    }
+
+    /// The exact state now (see [`Checkpoint`]).
+    pub fn checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            step: self.step_count,
+            state: self.state,
+        }
+    }
+
+    /// Goes to `checkpoint` (recorded from this simulation) with `plant` and `controller` as they were then;
+    /// the events after it will fire again when their step comes.
+    ///
+    /// # Errors
+    /// An invalid plant or controller; the simulation is then unchanged.
+    pub fn restore(
+        &mut self,
+        checkpoint: &Checkpoint,
+        plant: PlantParams,
+        controller: ControllerConfig,
+    ) -> Result<(), ParamError> {
+        let model = Model::new(plant)?;
+        controller.validate()?;
+        self.model = model;
+        self.controller = controller;
+        self.step_count = checkpoint.step;
+        self.state = checkpoint.state;
+        self.next_event = self.events.partition_point(|e| e.step <= checkpoint.step);
+        self.last_event = self.next_event.checked_sub(1);
+        self.refused_events.retain(|&i| i < self.next_event);
+        if self.next_event == 0 {
+            self.before_events = None;
+        }
+        self.refresh();
+        Ok(())
     }
 
     fn refresh(&mut self) {
@@ -339,6 +479,7 @@ impl Simulation {
             theta_hat,
             theta,
             lyapunov,
+            last_event: self.last_event,
         }
     }
 
@@ -393,14 +534,25 @@ impl Simulation {
         self.refresh();
     }
 
-    /// Back to t = 0 at the initial pose and velocity with θ̂ = θ̂(0), keeping the current parameters and gains.
+    /// Back to t = 0 at the initial pose and velocity with θ̂ = θ̂(0), keeping the current parameters and gains
+    /// (those from before the run's first event, if one fired: the events will fire again).
     pub fn reset(&mut self) {
+        if let Some((plant, controller)) = self.before_events.take()
+            && let Ok(model) = Model::new(plant)
+        {
+            self.model = model;
+            self.controller = controller;
+        }
         self.state = Self::initial_state(
             &self.initial_pose,
             &self.initial_velocity_b,
             &self.controller,
         );
         self.step_count = 0;
+        self.next_event = 0;
+        self.last_event = None;
+        self.refused_events.clear();
+        self.fire_due_events();
         self.refresh();
     }
 }

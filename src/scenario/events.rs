@@ -1,0 +1,161 @@
+//! A scenario's `[[events]]`, checked at load and turned into the simulation's events: each is applied to the
+//! scenario as it stands after the events before it, and the result must be a valid scenario, so a payload
+//! that would lift a wheel or an inertia below m·|cog|² is refused naming the event.
+
+use super::schema::{EVENT_FIELDS, ScenarioFile};
+use super::{ScenarioError, WHOLE_STEP_TOLERANCE, set_path, to_config};
+use crate::sim::params::{clip, clip_message, format_list, number};
+use crate::sim::{ControllerChange, Event, ParamError, PlantChange};
+use nalgebra::{SVector, Vector3};
+use toml::{Table, Value};
+
+/// The file's events, in order, as the simulation takes them.
+///
+/// # Errors
+/// [`ScenarioError::Event`] naming the event by index and label: a time outside the run, not a whole number
+/// of steps or before the previous event's; a field an event may not set; an invalid value or resulting
+/// scenario; a non-finite impulse; an event that does nothing.
+pub(super) fn resolve(file: &ScenarioFile, duration_s: f64) -> Result<Vec<Event>, ScenarioError> {
+    if file.events.is_empty() {
+        return Ok(Vec::new());
+    }
+    let mut table = match Value::try_from(file) {
+        Ok(Value::Table(table)) => table,
+        _ => Table::new(),
+    };
+    table.remove("events");
+    table.remove("compare");
+    let dt = file.sim.dt;
+    let mut previous_s = 0.0;
+    let mut events = Vec::new();
+    for (index, section) in file.events.iter().enumerate() {
+        let name = match &section.label {
+            Some(label) => format!("\"{}\"", clip(label)),
+            None => format!("at {} s", number(section.at)),
+        };
+        let wrap = |source: ScenarioError| ScenarioError::Event {
+            index,
+            name: name.clone(),
+            source: Box::new(source),
+        };
+        let step =
+            check_time(section.at, previous_s, duration_s, dt).map_err(|e| wrap(e.into()))?;
+        previous_s = section.at;
+        let set = section.set.clone().unwrap_or_default();
+        if set.is_empty() && section.impulse.is_none() {
+            return Err(wrap(
+                ParamError::new(
+                    "set",
+                    "{}",
+                    "an event must change something: give `set`, `impulse` or both",
+                )
+                .into(),
+            ));
+        }
+        for (key, value) in &set {
+            if !EVENT_FIELDS.contains(&key.as_str()) {
+                return Err(wrap(
+                    ParamError::new(
+                        clip(key),
+                        super::value_text(value),
+                        format!(
+                            "an event cannot change this field; it may set {}",
+                            EVENT_FIELDS.join(", ")
+                        ),
+                    )
+                    .into(),
+                ));
+            }
+            set_path(&mut table, "the event's `set`", key, value.clone()).map_err(&wrap)?;
+        }
+        super::check_choices(&table).map_err(|e| wrap(e.into()))?;
+        let after: ScenarioFile = serde_path_to_error::deserialize(Value::Table(table.clone()))
+            .map_err(|e| {
+                wrap(ScenarioError::Type {
+                    origin: "the event's `set`".to_string(),
+                    field: e.path().to_string(),
+                    message: clip_message(e.inner().to_string().lines().next().unwrap_or_default()),
+                })
+            })?;
+        // A check that fails on a field the event did not set blames the one it did (inertia ← mass).
+        let keys: Vec<&str> = set.keys().map(String::as_str).collect();
+        let blamed = |e: ParamError| wrap(super::blame(e, &table, &keys, &[]).into());
+        let config = to_config(&after).map_err(blamed)?;
+        crate::sim::model::Model::new(config.plant.clone()).map_err(blamed)?;
+        config.controller.validate().map_err(blamed)?;
+        let impulse = match section.impulse {
+            Some(j) if j.iter().all(|x| x.is_finite()) => Some(Vector3::from(j)),
+            Some(j) => {
+                return Err(wrap(
+                    ParamError::new(
+                        "impulse",
+                        format_list(&j),
+                        "must be three finite numbers (N·s, N·s, N·m·s)",
+                    )
+                    .into(),
+                ));
+            }
+            None => None,
+        };
+        let has = |key: &str| set.contains_key(key);
+        let (p, c) = (&config.plant, &config.controller);
+        events.push(Event {
+            step,
+            label: section.label.clone().unwrap_or_default(),
+            plant: PlantChange {
+                mass_kg: has("robot.mass").then_some(p.mass_kg),
+                inertia_kg_m2: has("robot.inertia").then_some(p.inertia_kg_m2),
+                cog_m: has("robot.cog").then_some(p.cog_m),
+                slope_rad: has("terrain.slope").then_some(p.slope_rad),
+                friction: has("terrain.friction").then_some(p.friction),
+                gravity_m_s2: has("terrain.gravity").then_some(p.gravity_m_s2),
+            },
+            controller: ControllerChange {
+                lambda: has("controller.lambda").then_some(c.gains.lambda),
+                k: has("controller.k").then_some(c.gains.k),
+                gamma: has("controller.gamma").then_some(SVector::from(c.gains.gamma)),
+                adapt: has("controller.adapt").then_some(c.adapt),
+                regressor: has("controller.regressor").then_some(c.regressor),
+            },
+            impulse_body: impulse,
+        });
+    }
+    Ok(events)
+}
+
+/// The step of an event at `at_s`: within the run, not before `previous_s`, on a whole step.
+fn check_time(at_s: f64, previous_s: f64, duration_s: f64, dt_s: f64) -> Result<u64, ParamError> {
+    if !(at_s.is_finite() && (0.0..=duration_s).contains(&at_s)) {
+        return Err(ParamError::new(
+            "at",
+            at_s,
+            format!(
+                "must lie between 0 and the scenario's duration {} s",
+                number(duration_s)
+            ),
+        ));
+    }
+    if at_s < previous_s {
+        return Err(ParamError::new(
+            "at",
+            at_s,
+            format!(
+                "must not come before the previous event's {} s (events are listed in order of time)",
+                number(previous_s)
+            ),
+        ));
+    }
+    let exact = at_s / dt_s;
+    let steps = exact.round();
+    if (exact - steps).abs() > WHOLE_STEP_TOLERANCE {
+        return Err(ParamError::new(
+            "at",
+            at_s,
+            format!(
+                "must be a whole number of steps of sim.dt = {} s",
+                number(dt_s)
+            ),
+        ));
+    }
+    Ok(steps as u64)
+}
