@@ -32,7 +32,9 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let dir = tempfile::tempdir().expect("temp dir");
                 let options = RenderOptions {
-                    out_dir: dir.path().join("frames"),
+                    out_dir: Some(dir.path().join("frames")),
+                    video: None,
+                    compare: None,
                     size: (1280, 720),
                     fps: 30.0,
                     start_s: 5.0,

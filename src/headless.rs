@@ -14,6 +14,7 @@ use crate::render::offscreen::{OFFSCREEN_FORMAT, OffscreenError, OffscreenTarget
 use crate::render::renderer::{DEPTH_FORMAT, Renderer};
 use crate::render::scene::{FrameScene, SceneOptions};
 use crate::scenario::Scenario;
+use crate::scenario::compare::Comparison;
 use crate::sim::{Divergence, ParamError, Simulation, Snapshot};
 use crate::world::{Horizon, World};
 use std::path::PathBuf;
@@ -23,8 +24,10 @@ use std::sync::{Arc, Mutex, mpsc};
 /// Everything `render` is asked to do.
 #[derive(Debug, Clone)]
 pub struct RenderOptions {
-    /// Output directory.
-    pub out_dir: PathBuf,
+    /// Directory for the PNG frames and the manifest (none: no frames, only the video).
+    pub out_dir: Option<PathBuf>,
+    /// A video of the frames (MP4, WebM or GIF by extension).
+    pub video: Option<PathBuf>,
     /// Frame size in pixels.
     pub size: (u32, u32),
     /// Frames per simulated second.
@@ -45,6 +48,8 @@ pub struct RenderOptions {
     pub overwrite: bool,
     /// Scene drawing options.
     pub scene: SceneOptions,
+    /// A second robot drawn beside the first.
+    pub compare: Option<Comparison>,
 }
 
 /// Why rendering failed.
@@ -69,6 +74,9 @@ pub enum RenderError {
     /// A signal ended the run.
     #[error(transparent)]
     Interrupted(#[from] Interrupted),
+    /// The video could not be written.
+    #[error(transparent)]
+    Video(#[from] crate::output::video::VideoError),
     /// Writing a frame or the manifest failed.
     #[error(transparent)]
     Output(#[from] OutputError),
@@ -96,6 +104,7 @@ impl RenderError {
         match self {
             Self::Param(_) => 2,
             Self::Output(e) if e.is_usage() => 2,
+            Self::Video(e) if e.is_usage() => 2,
             Self::Diverged(_) => 3,
             Self::Interrupted(i) => i.exit_code(),
             _ => 1,
@@ -230,12 +239,7 @@ impl FrameRenderer {
         self.renderer
             .render(&mut encoder, self.target.view(), self.target.size(), scene);
         if let Some(hud) = self.hud.as_mut() {
-            hud.render(
-                &mut encoder,
-                self.target.view(),
-                self.target.size(),
-                &scene.hud,
-            );
+            hud.render(&mut encoder, self.target.view(), self.target.size(), scene);
         }
         self.target.record_copy(&mut encoder);
         self.gpu.queue.submit([encoder.finish()]);
@@ -250,6 +254,8 @@ impl FrameRenderer {
 /// Runs the simulation forward to frame times and builds each frame's scene (trail, wheel spin, camera).
 pub struct SceneRunner {
     sim: Simulation,
+    /// The second robot's simulation and name.
+    second: Option<(Simulation, String)>,
     world: World,
     rig: CameraRig,
     last_frame_t: Option<f64>,
@@ -264,12 +270,22 @@ impl SceneRunner {
         scenario: &Scenario,
         camera: CameraPreset,
         options: SceneOptions,
+        compare: Option<&Comparison>,
     ) -> Result<Self, ParamError> {
         let sim = Simulation::new(scenario.config.clone())?;
         let mut world = World::new(scenario, options, Horizon::Scenario);
         world.record(&sim.snapshot(), scenario.config.plant.wheel_radius_m);
+        let second = match compare {
+            Some(c) => {
+                let second = Simulation::new(c.scenario.config.clone())?;
+                world.record_second(&second.snapshot(), c.scenario.config.plant.wheel_radius_m);
+                Some((second, c.label.clone()))
+            }
+            None => None,
+        };
         Ok(Self {
             sim,
+            second,
             world,
             rig: CameraRig::new(camera),
             last_frame_t: None,
@@ -287,6 +303,13 @@ impl SceneRunner {
             self.sim.step()?;
             self.world.record(&self.sim.snapshot(), radius);
         }
+        if let Some((second, _)) = &mut self.second {
+            let radius = second.model().params().wheel_radius_m;
+            // The second robot stops where it diverges; the first goes on.
+            while second.step_count() < step && second.step().is_ok() {
+                self.world.record_second(&second.snapshot(), radius);
+            }
+        }
         Ok(self.sim.snapshot())
     }
 
@@ -299,8 +322,21 @@ impl SceneRunner {
             .map_or(0.0, |last| (snapshot.t_s - last) as f32);
         self.last_frame_t = Some(snapshot.t_s);
         let rig_camera = self.rig.update(target_point, heading, frame_dt);
-        self.world
-            .frame(snapshot, &plant, camera.unwrap_or(rig_camera))
+        let second = self
+            .second
+            .as_ref()
+            .map(|(sim, label)| (sim.snapshot(), sim.model().params().clone(), label.as_str()));
+        let last_event = snapshot.last_event.map(|i| {
+            let event = &self.sim.events()[i];
+            (event.name(i), event.step as f64 * self.sim.dt_s())
+        });
+        self.world.frame(
+            snapshot,
+            &plant,
+            camera.unwrap_or(rig_camera),
+            second.as_ref().map(|(s, p, l)| (s, p, *l)),
+            last_event.as_ref().map(|(name, t)| (name.as_str(), *t)),
+        )
     }
 }
 
@@ -399,17 +435,54 @@ pub fn render(
         )
         .into());
     }
+    if let Some(video) = &options.video {
+        crate::output::video::VideoFormat::of("--video", video)?;
+        crate::output::video::check_ffmpeg("--video")?;
+        atomic::check_target("--video", video)?;
+    }
     let mut frame_renderer =
         FrameRenderer::new(options.backend, options.size, options.msaa, options.hud)?;
-    let dir = OutputDir::claim(
-        "--out",
-        &options.out_dir,
-        Contents::EmptyUnless {
-            overwrite: options.overwrite,
-        },
+    let dir = match &options.out_dir {
+        Some(out_dir) => {
+            let dir = OutputDir::claim(
+                "--out",
+                out_dir,
+                Contents::EmptyUnless {
+                    overwrite: options.overwrite,
+                },
+            )?;
+            remove_previous_render(&dir, frames)?;
+            Some(dir)
+        }
+        None => None,
+    };
+    let mut video = match &options.video {
+        Some(path) => {
+            let writer = crate::output::video::VideoWriter::start(
+                "--video",
+                path,
+                options.size,
+                options.fps,
+            )?;
+            if writer.video_size != options.size {
+                log::info!(
+                    "--video: {}x{} padded to {}x{} (H.264 and VP9 need even sides)",
+                    options.size.0,
+                    options.size.1,
+                    writer.video_size.0,
+                    writer.video_size.1
+                );
+            }
+            Some(writer)
+        }
+        None => None,
+    };
+    let mut runner = SceneRunner::new(
+        scenario,
+        options.camera,
+        options.scene,
+        options.compare.as_ref(),
     )?;
-    remove_previous_render(&dir, frames)?;
-    let mut runner = SceneRunner::new(scenario, options.camera, options.scene)?;
 
     let stop = Arc::new(AtomicBool::new(false));
     let (sender, receiver) = mpsc::sync_channel::<EncodeJob>(3);
@@ -448,14 +521,22 @@ pub fn render(
                 break;
             }
         };
-        let job = EncodeJob {
-            path: dir.join(&format!("frame_{k:06}.png")),
-            rgb,
-            size: frame_renderer.size(),
-        };
-        if sender.send(job).is_err() {
-            // Both workers stopped on an error; collect it below.
+        if let Some(writer) = video.as_mut()
+            && let Err(e) = writer.push(&rgb)
+        {
+            failure = video.take().map(|w| RenderError::Video(w.explain(e)));
             break;
+        }
+        if let Some(dir) = &dir {
+            let job = EncodeJob {
+                path: dir.join(&format!("frame_{k:06}.png")),
+                rgb,
+                size: frame_renderer.size(),
+            };
+            if sender.send(job).is_err() {
+                // Both workers stopped on an error; collect it below.
+                break;
+            }
         }
         progress(k + 1, frames);
     }
@@ -476,6 +557,16 @@ pub fn render(
         return Err(e);
     }
     interrupt::check()?;
+    if let Some(writer) = video.take() {
+        writer.finish()?;
+    }
+    let Some(dir) = dir else {
+        return Ok(RenderSummary {
+            frames,
+            adapter: frame_renderer.gpu().adapter_description(),
+            wall_s: started.elapsed().as_secs_f64(),
+        });
+    };
     let manifest = serde_json::json!({
         "scenario": scenario.slug,
         "name": scenario.file.name,
@@ -489,6 +580,10 @@ pub fn render(
         "camera": format!("{:?}", options.camera),
         "msaa": options.msaa,
         "hud": options.hud,
+        "compare": options.compare.as_ref().map(|c| serde_json::json!({
+            "label": c.label,
+            "parameters": c.scenario.file,
+        })),
         "adapter": frame_renderer.gpu().adapter.get_info().name,
         "backend": frame_renderer.gpu().backend_name(),
         "crate_version": env!("CARGO_PKG_VERSION"),

@@ -95,10 +95,15 @@ struct ViewArgs {
 struct RenderArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
+    #[command(flatten)]
+    compare: CompareArgs,
     /// Directory for frame_000000.png, … and manifest.json (created with its parents if missing; must be empty
-    /// unless --overwrite; locked while the render runs).
-    #[arg(long, short = 'o')]
-    out: PathBuf,
+    /// unless --overwrite; locked while the render runs). Optional with --video.
+    #[arg(long, short = 'o', required_unless_present = "video")]
+    out: Option<PathBuf>,
+    /// Also (or only) write the frames as a video: .mp4 (H.264), .webm (VP9) or .gif, through ffmpeg.
+    #[arg(long)]
+    video: Option<PathBuf>,
     /// Frame size WIDTHxHEIGHT in pixels.
     #[arg(long, default_value = "1280x720", allow_hyphen_values = true)]
     size: String,
@@ -126,8 +131,8 @@ struct RenderArgs {
     /// Write into a non-empty output directory (frames of an earlier render beyond this one's are removed).
     #[arg(long)]
     overwrite: bool,
-    /// Force arrow scale, newtons per metre of arrow.
-    #[arg(long, default_value_t = 30.0, allow_negative_numbers = true)]
+    /// Force arrow scale, newtons per metre of arrow (27: paper-slope's largest steady force is 0.5 m).
+    #[arg(long, default_value_t = mecanum_mrac::render::scene::DEFAULT_FORCE_SCALE_N_PER_M, allow_negative_numbers = true)]
     force_scale: f32,
     /// Also draw the downhill gravity component m·g·sin α at the CoG.
     #[arg(long)]
@@ -557,6 +562,7 @@ fn render_command(args: &RenderArgs) -> Result<(), Failure> {
     use mecanum_mrac::render::context::BackendChoice;
     use mecanum_mrac::render::scene::SceneOptions;
     let scenario = load(&args.scenario)?;
+    let compare = args.compare.resolve(&scenario)?;
     let size = parse_size(&args.size)?;
     let camera = CameraPreset::parse(&args.camera)?;
     let backend = BackendChoice::parse(&args.backend)?;
@@ -573,6 +579,7 @@ fn render_command(args: &RenderArgs) -> Result<(), Failure> {
     }
     let options = RenderOptions {
         out_dir: args.out.clone(),
+        video: args.video.clone(),
         size,
         fps: args.fps,
         start_s: args.start,
@@ -587,6 +594,7 @@ fn render_command(args: &RenderArgs) -> Result<(), Failure> {
             show_gravity: args.gravity_arrow,
             ..SceneOptions::default()
         },
+        compare,
     };
     let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let bar = terminal.then(|| {
@@ -610,10 +618,16 @@ fn render_command(args: &RenderArgs) -> Result<(), Failure> {
     }
     match result {
         Ok(summary) => {
+            let wrote: Vec<String> = args
+                .out
+                .iter()
+                .chain(&args.video)
+                .map(|p| display(p))
+                .collect();
             eprintln!(
                 "wrote {} frames to {} in {:.2} s ({:.1} frames/s) on {}",
                 summary.frames,
-                display(&args.out),
+                wrote.join(" and "),
                 summary.wall_s,
                 summary.frames as f64 / summary.wall_s.max(1e-9),
                 summary.adapter

@@ -4,7 +4,7 @@
 
 use crate::render::camera::Camera;
 use crate::render::scene::{
-    FrameInput, FrameScene, PlaneExtent, SceneHistory, SceneOptions, world_from_plane,
+    FrameInput, FrameScene, PlaneExtent, SceneHistory, SceneOptions, SecondRobot, world_from_plane,
 };
 use crate::scenario::Scenario;
 use crate::sim::{PlantParams, Reference, Snapshot};
@@ -33,6 +33,8 @@ pub struct World {
     start: Vec2,
     horizon: Horizon,
     history: SceneHistory,
+    /// The second robot's trail and wheel spin, when there is one.
+    second_history: SceneHistory,
     path: Vec<Vec2>,
     /// Simulated time (s) up to which `path` is drawn.
     path_end_s: f64,
@@ -51,6 +53,7 @@ impl World {
             start: Vec2::new(pose.x as f32, pose.y as f32),
             horizon,
             history: SceneHistory::default(),
+            second_history: SceneHistory::default(),
             path: Vec::new(),
             path_end_s: 0.0,
             extent: PlaneExtent::covering([], 0.0),
@@ -63,6 +66,7 @@ impl World {
     /// Back to t = 0: no trail, the scenario's own path and plane.
     pub fn reset(&mut self) {
         self.history = SceneHistory::default();
+        self.second_history = SceneHistory::default();
         self.path = self.path_between(0.0, self.duration_s);
         self.path_end_s = self.duration_s;
         self.extent = PlaneExtent::covering(
@@ -74,6 +78,12 @@ impl World {
     /// Records one simulation state (call it at every step): trail and wheel spin.
     pub fn record(&mut self, snapshot: &Snapshot, wheel_radius_m: f64) {
         self.history
+            .record(snapshot, wheel_radius_m, self.options.trail_max_points);
+    }
+
+    /// Records the second robot's state (call it at every step of its simulation).
+    pub fn record_second(&mut self, snapshot: &Snapshot, wheel_radius_m: f64) {
+        self.second_history
             .record(snapshot, wheel_radius_m, self.options.trail_max_points);
     }
 
@@ -139,12 +149,15 @@ impl World {
         (target, heading)
     }
 
-    /// The scene of `snapshot` of the plant `plant`, seen by `camera`.
+    /// The scene of `snapshot` of the plant `plant`, seen by `camera`, with the second robot (its snapshot,
+    /// plant and name) and the last event fired (its name and time, s) when there are.
     pub fn frame(
         &mut self,
         snapshot: &Snapshot,
         plant: &PlantParams,
         camera: Camera,
+        second: Option<(&Snapshot, &PlantParams, &str)>,
+        last_event: Option<(&str, f64)>,
     ) -> FrameScene {
         self.keep_ahead(snapshot);
         FrameScene::build(&FrameInput {
@@ -155,6 +168,13 @@ impl World {
             extent: self.extent,
             options: self.options,
             camera,
+            second: second.map(|(snapshot, plant, label)| SecondRobot {
+                snapshot,
+                plant,
+                history: &self.second_history,
+                label,
+            }),
+            last_event,
         })
     }
 }

@@ -83,9 +83,13 @@ fn true_cog_marker_is_drawn_where_the_camera_projects_the_cog() {
     for backend in common::backends() {
         let size = (480, 360);
         let mut fr = frame_renderer(backend, size, false);
-        let mut runner =
-            SceneRunner::new(&scenario, CameraPreset::Default, SceneOptions::default())
-                .expect("runner");
+        let mut runner = SceneRunner::new(
+            &scenario,
+            CameraPreset::Default,
+            SceneOptions::default(),
+            None,
+        )
+        .expect("runner");
         let snap = runner.advance_to(1.0).expect("finite");
         let body = world_from_body(
             scenario.config.plant.slope_rad,
@@ -144,8 +148,9 @@ fn saturated_wheel_arrow_is_red_and_light_loads_are_green() {
         let size = (480, 360);
         let mut fr = frame_renderer(backend, size, false);
         // paper-slope at t = 0: wheel 2 is saturated (|u2| = 45.25 N > μN2 = 44.28 N).
-        let mut runner = SceneRunner::new(&slope, CameraPreset::Default, SceneOptions::default())
-            .expect("runner");
+        let mut runner =
+            SceneRunner::new(&slope, CameraPreset::Default, SceneOptions::default(), None)
+                .expect("runner");
         let snap = runner.advance_to(0.0).expect("finite");
         assert!(snap.is_saturated(1));
         let tip = arrow_point(
@@ -171,7 +176,8 @@ fn saturated_wheel_arrow_is_red_and_light_loads_are_green() {
             force_scale_n_per_m: 2.0,
             ..SceneOptions::default()
         };
-        let mut runner = SceneRunner::new(&flat, CameraPreset::Default, options).expect("runner");
+        let mut runner =
+            SceneRunner::new(&flat, CameraPreset::Default, options, None).expect("runner");
         let snap = runner.advance_to(20.0).expect("finite");
         for i in [1, 3] {
             assert!(snap.applied_n[i].abs() < 0.3 * snap.limits_n[i]);
@@ -212,7 +218,8 @@ fn a_steeper_slope_visibly_tilts_the_plane() {
         for slope in ["0.0", "0.35"] {
             let s = common::scenario("paper-flat", &[&format!("terrain.slope={slope}")]);
             let mut runner =
-                SceneRunner::new(&s, CameraPreset::Side, SceneOptions::default()).expect("runner");
+                SceneRunner::new(&s, CameraPreset::Side, SceneOptions::default(), None)
+                    .expect("runner");
             let snap = runner.advance_to(0.0).expect("finite");
             // Far off on +X, level with the middle of the plane (y from -3 to 21 m), looking along -X.
             let camera = Camera {
@@ -247,8 +254,8 @@ fn the_ghost_follows_the_desired_pose() {
     for backend in common::backends() {
         let size = (480, 360);
         let mut fr = frame_renderer(backend, size, false);
-        let mut runner =
-            SceneRunner::new(&s, CameraPreset::Default, SceneOptions::default()).expect("runner");
+        let mut runner = SceneRunner::new(&s, CameraPreset::Default, SceneOptions::default(), None)
+            .expect("runner");
         let camera = look_down_at(Vec3::new(2.7, 2.7, 0.0), 7.0);
         let deck_centre = |snap: &mecanum_mrac::sim::Snapshot| {
             let d = snap.desired.pose;
@@ -301,7 +308,9 @@ fn render_to(
 ) {
     let scenario = common::scenario("paper-slope", &[]);
     let options = RenderOptions {
-        out_dir: dir.to_path_buf(),
+        out_dir: Some(dir.to_path_buf()),
+        video: None,
+        compare: None,
         size,
         fps: 10.0,
         start_s: t,

@@ -140,6 +140,23 @@ impl AtomicFile {
         &self.path
     }
 
+    /// The temporary file being written, when the output is a regular file (another process, such as
+    /// `ffmpeg`, may write it; [`AtomicFile::commit`] then puts it in place).
+    pub fn temporary_path(&self) -> Option<&Path> {
+        match &self.sink {
+            Some(Sink::Temporary { temp_path, .. }) => Some(temp_path),
+            _ => None,
+        }
+    }
+
+    /// The device or FIFO written in place, when the output is one.
+    pub fn in_place_path(&self) -> Option<PathBuf> {
+        match &self.sink {
+            Some(Sink::InPlace(_)) => Some(self.path.clone()),
+            _ => None,
+        }
+    }
+
     /// Wraps an I/O error with this file's path.
     pub fn io_error(&self, source: std::io::Error) -> OutputError {
         OutputError::io(&self.path, source)

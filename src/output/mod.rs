@@ -1,4 +1,4 @@
-//! Writing results: what an output path names, atomic files, output directories, the CSV and PNG formats.
+//! Writing results: what an output path names, atomic files, output directories, CSV, PNG and video.
 
 pub mod atomic;
 pub mod csv;
@@ -6,5 +6,6 @@ pub mod dir;
 pub mod error;
 pub mod png;
 pub mod target;
+pub mod video;
 
 pub use error::OutputError;

@@ -28,7 +28,7 @@ pub enum CameraMode {
 /// A named or explicit camera choice, as on the command line.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum CameraPreset {
-    /// The default: three-quarter view from below-left of the slope, following.
+    /// The default: a little side-on, low, following.
     Default,
     /// Behind the robot.
     Chase,
@@ -91,7 +91,8 @@ impl CameraPreset {
             distance_m: d,
         };
         match *self {
-            Self::Default => follow(-105.0, 35.0, 5.5),
+            // A little side-on and low, so that the ramp rises across the view against the floor and the sky.
+            Self::Default => follow(-15.0, 15.0, 6.5),
             Self::Chase => CameraMode::Chase {
                 elevation_rad: 20_f32.to_radians(),
                 distance_m: 3.6,

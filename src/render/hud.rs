@@ -1,8 +1,10 @@
 //! The HUD: an egui overlay drawn by [`EguiPass`] into the same frame (no window needed): time, slope, true and
-//! estimated CoG, tracking errors, the arrow colour legend and the force scale.
+//! estimated CoG, tracking errors (of both robots when comparing), the last event, the arrow colour legend and
+//! the force scale; and the scene's labels (α, uphill, the second robot's name) where the camera sees them.
 
+use super::camera::Camera;
 use super::egui_pass::{EguiPass, ScreenSize};
-use super::scene::{HudInfo, utilisation_color};
+use super::scene::{COMPARE_COLOR, FrameScene, HudInfo, SceneLabel, utilisation_color};
 
 /// egui context and renderer for the overlay.
 pub struct Hud {
@@ -28,13 +30,13 @@ impl Hud {
         (height as f32 / 720.0).clamp(1.0, 3.0)
     }
 
-    /// Draws the overlay on top of what `view` already holds.
+    /// Draws the overlay for `scene` on top of what `view` already holds.
     pub fn render(
         &mut self,
         encoder: &mut wgpu::CommandEncoder,
         view: &wgpu::TextureView,
         size: (u32, u32),
-        info: &HudInfo,
+        scene: &FrameScene,
     ) {
         let ppp = Self::pixels_per_point(size.1);
         let mut input = egui::RawInput {
@@ -47,8 +49,18 @@ impl Hud {
         if let Some(viewport) = input.viewports.get_mut(&egui::ViewportId::ROOT) {
             viewport.native_pixels_per_point = Some(ppp);
         }
-        let info = *info;
-        let mut output = self.ctx.run_ui(input, |ui| hud_contents(ui, &info));
+        let mut output = self.ctx.run_ui(input, |ui| {
+            hud_contents(ui, &scene.hud);
+            paint_labels(
+                ui.painter(),
+                &scene.labels,
+                &scene.camera,
+                egui::Rect::from_min_size(
+                    egui::Pos2::ZERO,
+                    egui::vec2(size.0 as f32 / ppp, size.1 as f32 / ppp),
+                ),
+            );
+        });
         let primitives = self
             .ctx
             .tessellate(std::mem::take(&mut output.shapes), output.pixels_per_point);
@@ -88,10 +100,7 @@ fn hud_contents(ui: &mut egui::Ui, info: &HudInfo) {
             ui,
             format!("CoG true  ({:+.3}, {:+.3}) m", info.cog_m[0], info.cog_m[1]),
         );
-        match info.estimated_cog_m {
-            Some([x, y]) => strong(ui, format!("CoG est.  ({x:+.3}, {y:+.3}) m")),
-            None => strong(ui, "CoG est.  hidden (θ̂1 < 1 kg)".to_string()),
-        }
+        strong(ui, info.estimated_cog.describe(info.mass_estimate_kg));
         strong(
             ui,
             format!(
@@ -101,6 +110,21 @@ fn hud_contents(ui: &mut egui::Ui, info: &HudInfo) {
                 info.errors[2] * 1000.0
             ),
         );
+        if let Some((label, e)) = &info.compare {
+            let [r, g, b] = [COMPARE_COLOR.0, COMPARE_COLOR.1, COMPARE_COLOR.2];
+            ui.label(
+                egui::RichText::new(format!(
+                    "{label}: error x {:+7.2} cm  y {:+7.2} cm  φ {:+7.2} mrad",
+                    e[0] * 100.0,
+                    e[1] * 100.0,
+                    e[2] * 1000.0
+                ))
+                .color(egui::Color32::from_rgb(r, g, b)),
+            );
+        }
+        if let Some((name, t)) = &info.last_event {
+            strong(ui, format!("event: {name} at {t:.2} s"));
+        }
         ui.add_space(4.0);
         ui.horizontal(|ui| {
             ui.label("arrows |u_s|/μN:");
@@ -121,4 +145,39 @@ fn hud_contents(ui: &mut egui::Ui, info: &HudInfo) {
             ));
         });
     });
+}
+
+/// Paints `labels` where `camera` projects them into `rect` (egui points), each on a light plate.
+pub fn paint_labels(
+    painter: &egui::Painter,
+    labels: &[SceneLabel],
+    camera: &Camera,
+    rect: egui::Rect,
+) {
+    let (w, h) = (rect.width().max(1.0), rect.height().max(1.0));
+    for label in labels {
+        // Projected in points: the aspect ratio is what matters.
+        let Some((x, y)) =
+            camera.project_to_pixel(label.world_m, w.round() as u32, h.round() as u32)
+        else {
+            continue;
+        };
+        let at = rect.min + egui::vec2(x, y);
+        if !rect.contains(at) {
+            continue;
+        }
+        let [r, g, b] = label.color;
+        let galley = painter.layout_no_wrap(
+            label.text.clone(),
+            egui::FontId::proportional(15.0),
+            egui::Color32::from_rgb(r, g, b),
+        );
+        let text_rect = egui::Align2::CENTER_CENTER.anchor_size(at, galley.size());
+        painter.rect_filled(
+            text_rect.expand(3.0),
+            3.0,
+            egui::Color32::from_rgba_unmultiplied(255, 255, 255, 200),
+        );
+        painter.galley(text_rect.min, galley, egui::Color32::from_rgb(r, g, b));
+    }
 }

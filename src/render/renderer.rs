@@ -3,13 +3,11 @@
 //! The window loop and the offscreen harness call the same [`Renderer::render`].
 
 use super::mesh::Vertex;
-use super::scene::{FrameScene, SHADOW_MAP_SIZE};
+use super::scene::{AMBIENT, FrameScene, SHADOW_MAP_SIZE};
 use glam::{Mat4, Vec3};
 
 /// The depth buffer format of the scene pass.
 pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-/// Fraction of a surface's colour lit by ambient light alone (in shadow, or facing away from the light).
-const AMBIENT: f32 = 0.38;
 
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]

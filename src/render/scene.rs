@@ -6,7 +6,7 @@
 use super::camera::Camera;
 use super::mesh::{Material, MeshBuilder, srgb};
 use crate::sim::params::WHEEL_POSITION_SIGNS;
-use crate::sim::{PlantParams, Snapshot};
+use crate::sim::{CogEstimate, PlantParams, Snapshot};
 use glam::{Mat4, Vec2, Vec3};
 use std::collections::VecDeque;
 
@@ -19,23 +19,33 @@ pub const WHEEL_FORCE_SIGNS: [f32; 4] = [-1.0, 1.0, -1.0, 1.0];
 /// Drawing options.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SceneOptions {
-    /// Force arrow scale, N per metre of arrow (shared by all four wheels). Typical 40–100.
+    /// Force arrow scale, N per metre of arrow (shared by all four wheels). The default, 27 N/m, draws the
+    /// largest steady-state wheel force of `paper-slope` (13.5 N) half a metre long.
     pub force_scale_n_per_m: f32,
     /// Draw the downhill gravity component m·g·sin α as an arrow at the CoG.
     pub show_gravity: bool,
+    /// Draw the second robot's force arrows too.
+    pub compare_arrows: bool,
     /// Most trail points kept (one per 2 cm travelled).
     pub trail_max_points: usize,
 }
 
+/// The default force arrow scale, N per metre.
+pub const DEFAULT_FORCE_SCALE_N_PER_M: f32 = 27.0;
+
 impl Default for SceneOptions {
     fn default() -> Self {
         Self {
-            force_scale_n_per_m: 30.0,
+            force_scale_n_per_m: DEFAULT_FORCE_SCALE_N_PER_M,
             show_gravity: false,
+            compare_arrows: true,
             trail_max_points: 4000,
         }
     }
 }
+
+/// Fraction of a surface's colour lit by ambient light alone (in shadow, or facing away from the light).
+pub const AMBIENT: f32 = 0.38;
 
 /// What the scene remembers between frames: the travelled trail and the wheels' spin angles.
 #[derive(Debug, Clone, Default)]
@@ -110,7 +120,7 @@ impl PlaneExtent {
 }
 
 /// Information for the HUD overlay.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct HudInfo {
     /// Simulated time, s.
     pub t_s: f64,
@@ -118,14 +128,31 @@ pub struct HudInfo {
     pub slope_rad: f64,
     /// True CoG (x_g, y_g), m.
     pub cog_m: [f64; 2],
-    /// Estimated CoG from θ̂, when θ̂1 is large enough to mean anything.
-    pub estimated_cog_m: Option<[f64; 2]>,
+    /// What θ̂ says of the CoG.
+    pub estimated_cog: CogEstimate,
+    /// θ̂1, the controller's estimate of the mass, kg.
+    pub mass_estimate_kg: f64,
     /// Tracking errors (x, y, φ) in m, m, rad.
     pub errors: [f64; 3],
     /// Arrow scale, N per metre.
     pub force_scale_n_per_m: f32,
     /// Wheel utilisation |u_s,i|/(μN_i).
     pub utilisation: [f64; 4],
+    /// The second robot: its label and tracking errors.
+    pub compare: Option<(String, [f64; 3])>,
+    /// The last event that fired: its name and time, s.
+    pub last_event: Option<(String, f64)>,
+}
+
+/// Text drawn over the scene at a point of the world (by the HUD, or the viewer).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneLabel {
+    /// Where, world m.
+    pub world_m: Vec3,
+    /// What it says.
+    pub text: String,
+    /// Its colour, sRGB bytes.
+    pub color: [u8; 3],
 }
 
 /// Everything one frame draws.
@@ -154,6 +181,8 @@ pub struct FrameScene {
     pub clear_color: [f64; 4],
     /// Text for the HUD.
     pub hud: HudInfo,
+    /// Text at points of the world: α, uphill, the second robot's name.
+    pub labels: Vec<SceneLabel>,
 }
 
 /// The inputs of one frame.
@@ -173,6 +202,23 @@ pub struct FrameInput<'a> {
     pub options: SceneOptions,
     /// The camera for this frame.
     pub camera: Camera,
+    /// A second robot drawn beside the first, translucent.
+    pub second: Option<SecondRobot<'a>>,
+    /// The last event that fired: its name and time, s.
+    pub last_event: Option<(&'a str, f64)>,
+}
+
+/// The second robot of a comparison.
+#[derive(Debug, Clone, Copy)]
+pub struct SecondRobot<'a> {
+    /// Its state.
+    pub snapshot: &'a Snapshot,
+    /// Its plant.
+    pub plant: &'a PlantParams,
+    /// Its trail and wheel angles.
+    pub history: &'a SceneHistory,
+    /// Its name.
+    pub label: &'a str,
 }
 
 /// world ← plane: the slope plane tilted by α about world X (+Y climbs, plane normal (0, −sin α, cos α)).
@@ -224,6 +270,15 @@ const UPHILL_COLOR: (u8, u8, u8) = (40, 120, 60);
 const GHOST_COLOR: (u8, u8, u8) = (80, 175, 235);
 const GRAVITY_COLOR: (u8, u8, u8) = (145, 60, 200);
 const COG_YELLOW: (u8, u8, u8) = (250, 200, 0);
+/// The second robot of a comparison: a colour no other part of the scene uses.
+pub const COMPARE_COLOR: (u8, u8, u8) = (200, 70, 170);
+const FLOOR_COLOR: (u8, u8, u8) = (176, 186, 170);
+const RAMP_SIDE_COLOR: (u8, u8, u8) = (168, 150, 128);
+const MARK_COLOR: (u8, u8, u8) = (40, 40, 48);
+/// How thick the ramp is at its low edge, m.
+const RAMP_THICKNESS_M: f32 = 0.12;
+/// How far the floor reaches beyond the ramp, m.
+const FLOOR_MARGIN_M: f32 = 12.0;
 
 fn rgb(c: (u8, u8, u8)) -> [f32; 4] {
     srgb(c.0, c.1, c.2, 1.0)
@@ -262,18 +317,28 @@ impl FrameScene {
                 t_s: s.t_s,
                 slope_rad: alpha,
                 cog_m: plant.cog_m,
-                estimated_cog_m: s.estimated_cog_m(plant.half_width_m, plant.half_length_m),
+                estimated_cog: s.cog_estimate(plant.half_width_m, plant.half_length_m),
+                mass_estimate_kg: s.theta_hat[0],
                 errors: [s.pose_error.x, s.pose_error.y, s.pose_error.z],
                 force_scale_n_per_m: input.options.force_scale_n_per_m,
                 utilisation: [0, 1, 2, 3].map(|i| (s.applied_n[i].abs() / s.limits_n[i]).min(1.0)),
+                compare: input.second.map(|r| {
+                    let e = r.snapshot.pose_error;
+                    (r.label.to_string(), [e.x, e.y, e.z])
+                }),
+                last_event: input.last_event.map(|(name, t)| (name.to_string(), t)),
             },
+            labels: Vec::new(),
         };
         scene.build_plane_marks(input, &plane_m, up);
         let body_m = world_from_body(alpha, [s.pose.x, s.pose.y, s.pose.z]);
         let spin = input.history.wheel_angles_rad();
-        robot_geometry(&mut scene.robot, &body_m, plant, Some(spin), false);
+        robot_geometry(&mut scene.robot, &body_m, plant, Some(spin), Look::Solid);
         scene.build_markers(input, &body_m);
-        scene.build_arrows(input, &body_m);
+        scene.build_arrows(s, plant, input.options, &body_m, Layer::Robot);
+        if let Some(second) = input.second {
+            scene.build_second(input, &second);
+        }
         // The ghost floats 1 cm higher and 2 % larger, so that when tracking is tight it tints the robot
         // instead of z-fighting with it.
         let ghost_m = world_from_body(
@@ -281,9 +346,157 @@ impl FrameScene {
             [s.desired.pose.x, s.desired.pose.y, s.desired.pose.z],
         ) * Mat4::from_translation(Vec3::new(0.0, 0.0, 0.01))
             * Mat4::from_scale(Vec3::splat(1.02));
-        robot_geometry(&mut scene.ghost, &ghost_m, plant, None, true);
+        robot_geometry(
+            &mut scene.ghost,
+            &ghost_m,
+            plant,
+            None,
+            Look::Translucent(GHOST_COLOR, 0.28),
+        );
         scene.build_plane_quads(input.extent, &plane_m, up);
+        scene.build_terrain(input.extent, alpha);
+        scene.build_slope_angle(Vec2::new(s.pose.x as f32, s.pose.y as f32), alpha);
         scene
+    }
+
+    /// The second robot: translucent in its own colour, with its trail, its arrows (optional) and its name.
+    fn build_second(&mut self, input: &FrameInput<'_>, second: &SecondRobot<'_>) {
+        let s = second.snapshot;
+        let alpha = second.plant.slope_rad;
+        let plane_m = world_from_plane(alpha);
+        let up = plane_m.transform_vector3(Vec3::Z);
+        // 5 mm higher and 1 % larger than the first, so that where the two coincide it tints, not flickers.
+        let body_m = world_from_body(alpha, [s.pose.x, s.pose.y, s.pose.z])
+            * Mat4::from_translation(Vec3::new(0.0, 0.0, 0.005))
+            * Mat4::from_scale(Vec3::splat(1.01));
+        robot_geometry(
+            &mut self.ghost,
+            &body_m,
+            second.plant,
+            Some(second.history.wheel_angles_rad()),
+            Look::Translucent(COMPARE_COLOR, 0.5),
+        );
+        let trail: Vec<Vec3> = second
+            .history
+            .trail()
+            .map(|p| plane_m.transform_point3(p.extend(0.007)))
+            .collect();
+        self.overlay.ribbon(&trail, up, 0.03, rgb(COMPARE_COLOR));
+        if input.options.compare_arrows {
+            self.build_arrows(s, second.plant, input.options, &body_m, Layer::Ghost);
+        }
+        let above = body_m.transform_point3(Vec3::new(0.0, 0.0, deck_top_m(second.plant) + 0.45));
+        self.labels.push(SceneLabel {
+            world_m: above,
+            text: second.label.to_string(),
+            color: [COMPARE_COLOR.0, COMPARE_COLOR.1, COMPARE_COLOR.2],
+        });
+    }
+
+    /// The angle α beside the robot, as a textbook draws it: from a point of the ramp a little uphill of the
+    /// robot and towards +X, a horizontal line and the ramp's own line downhill, with an arc between them.
+    fn build_slope_angle(&mut self, robot: Vec2, slope_rad: f64) {
+        if slope_rad == 0.0 {
+            return;
+        }
+        let plane_m = world_from_plane(slope_rad);
+        let apex_plane = robot + Vec2::new(1.3, 1.0 * slope_rad.signum() as f32);
+        let apex = plane_m.transform_point3(apex_plane.extend(0.01));
+        let downhill = -(slope_rad.signum() as f32);
+        let length = 1.6_f32;
+        let along_ramp = plane_m.transform_vector3(Vec3::new(0.0, downhill, 0.0));
+        let level = Vec3::new(0.0, downhill, 0.0);
+        let color = rgb(MARK_COLOR);
+        self.overlay
+            .ribbon(&[apex, apex + level * length], Vec3::X, 0.02, color);
+        self.overlay
+            .ribbon(&[apex, apex + along_ramp * length], Vec3::X, 0.02, color);
+        let radius = 1.1_f32;
+        let arc: Vec<Vec3> = (0..=16)
+            .map(|i| {
+                let t = i as f32 / 16.0;
+                (level * (1.0 - t) + along_ramp * t).normalize() * radius + apex
+            })
+            .collect();
+        self.overlay.ribbon(&arc, Vec3::X, 0.02, color);
+        let mid = (level + along_ramp).normalize();
+        self.labels.push(SceneLabel {
+            world_m: apex + mid * (radius + 0.3),
+            text: format!("α = {:.1}°", slope_rad.to_degrees()),
+            color: [MARK_COLOR.0, MARK_COLOR.1, MARK_COLOR.2],
+        });
+    }
+
+    /// What makes the tilt read as a tilt: a horizontal floor with its own grid around the ramp, and the
+    /// ramp's side walls down to the floor.
+    fn build_terrain(&mut self, e: PlaneExtent, slope_rad: f64) {
+        let plane_m = world_from_plane(slope_rad);
+        let corners = [
+            Vec2::new(e.min.x, e.min.y),
+            Vec2::new(e.max.x, e.min.y),
+            Vec2::new(e.max.x, e.max.y),
+            Vec2::new(e.min.x, e.max.y),
+        ]
+        .map(|c| plane_m.transform_point3(c.extend(0.0)));
+        let floor_z = corners.iter().map(|c| c.z).fold(f32::INFINITY, f32::min) - RAMP_THICKNESS_M;
+        let eye = self.camera.eye;
+        let light = self.light_direction;
+        // Flat faces have one light factor each: lit on the CPU, drawn unlit (no shadow lookup per pixel).
+        let lit = |normal: Vec3, centre: Vec3, color: (u8, u8, u8)| {
+            let n = if normal.dot(eye - centre) < 0.0 {
+                -normal
+            } else {
+                normal
+            };
+            let f = AMBIENT + (1.0 - AMBIENT) * n.dot(-light).max(0.0);
+            let c = rgb(color);
+            [c[0] * f, c[1] * f, c[2] * f, 1.0]
+        };
+        // The walls: each edge of the ramp's top down to the floor.
+        for k in 0..4 {
+            let (a, b) = (corners[k], corners[(k + 1) % 4]);
+            let (a0, b0) = (Vec3::new(a.x, a.y, floor_z), Vec3::new(b.x, b.y, floor_z));
+            let normal = (b - a).cross(Vec3::Z).normalize_or_zero();
+            let color = lit(normal, (a + b) * 0.5, RAMP_SIDE_COLOR);
+            self.overlay
+                .quad(&Mat4::IDENTITY, [a0, b0, b, a], color, Material::Unlit);
+        }
+        // The floor: horizontal, its own 1 m grid offset by half a metre so that it never lines up with the
+        // ramp's. The unshadowed-plane shader multiplies by the ramp's light factor, so the floor's colour is
+        // given divided by it and times its own.
+        let m = FLOOR_MARGIN_M;
+        let (lo, hi) = (
+            corners
+                .iter()
+                .fold(Vec2::splat(f32::INFINITY), |l, c| l.min(c.truncate()))
+                - m,
+            corners
+                .iter()
+                .fold(Vec2::splat(f32::NEG_INFINITY), |h, c| h.max(c.truncate()))
+                + m,
+        );
+        let plane_up = plane_m.transform_vector3(Vec3::Z);
+        let ramp_light = {
+            let n = if plane_up.dot(eye) < 0.0 {
+                -plane_up
+            } else {
+                plane_up
+            };
+            AMBIENT + (1.0 - AMBIENT) * n.dot(-light).max(0.0)
+        };
+        let floor_light = AMBIENT + (1.0 - AMBIENT) * Vec3::Z.dot(-light).max(0.0);
+        let base = rgb(FLOOR_COLOR);
+        let k = floor_light / ramp_light.max(1e-3);
+        let floor_color = [base[0] * k, base[1] * k, base[2] * k, 1.0];
+        let quad = [
+            Vec3::new(lo.x, lo.y, floor_z),
+            Vec3::new(hi.x, lo.y, floor_z),
+            Vec3::new(hi.x, hi.y, floor_z),
+            Vec3::new(lo.x, hi.y, floor_z),
+        ];
+        let uv = quad.map(|p| p.truncate() + Vec2::splat(1000.5));
+        self.plane_unshadowed
+            .plane_quad(quad, uv, Vec3::Z, floor_color);
     }
 
     /// The plane in pieces: the rectangle (plane coordinates) that the robot's shadow can fall on, and the
@@ -372,21 +585,30 @@ impl FrameScene {
         }
         let trail: Vec<Vec3> = input.history.trail().map(|p| lift(p, 0.006)).collect();
         self.overlay.ribbon(&trail, up, 0.035, rgb(TRAIL_COLOR));
-        // Uphill marker: chevrons pointing +Y near the lower-left corner of the plane.
-        let base = Vec2::new(e.min.x + 1.0, e.min.y + 0.6);
-        for k in 0..3 {
-            let tip = base + Vec2::new(0.0, 0.45 + 0.3 * k as f32);
-            let left = tip + Vec2::new(-0.25, -0.25);
-            let right = tip + Vec2::new(0.25, -0.25);
-            self.overlay.ribbon(
-                &[lift(&left, 0.004), lift(&tip, 0.004), lift(&right, 0.004)],
-                up,
-                0.06,
-                rgb(UPHILL_COLOR),
-            );
+        // Uphill: a column of large chevrons pointing +Y along the plane's left edge, labelled.
+        if input.plant.slope_rad != 0.0 {
+            let x = e.min.x + 1.2;
+            let uphill = input.plant.slope_rad.signum() as f32;
+            let span = (e.max.y - e.min.y).max(1.0);
+            let count = ((span / 3.0) as usize).clamp(2, 12);
+            for k in 0..count {
+                let y = e.min.y + span * (k as f32 + 0.5) / count as f32;
+                let tip = Vec2::new(x, y + 0.35 * uphill);
+                let left = Vec2::new(x - 0.45, y - 0.1 * uphill);
+                let right = Vec2::new(x + 0.45, y - 0.1 * uphill);
+                self.overlay.ribbon(
+                    &[lift(&left, 0.004), lift(&tip, 0.004), lift(&right, 0.004)],
+                    up,
+                    0.11,
+                    rgb(UPHILL_COLOR),
+                );
+            }
+            self.labels.push(SceneLabel {
+                world_m: lift(&Vec2::new(x, e.min.y + span / (2.0 * count as f32)), 0.35),
+                text: "uphill".to_string(),
+                color: [UPHILL_COLOR.0, UPHILL_COLOR.1, UPHILL_COLOR.2],
+            });
         }
-        let shaft = [base, base + Vec2::new(0.0, 1.15)].map(|p| lift(&p, 0.004));
-        self.overlay.ribbon(&shaft, up, 0.06, rgb(UPHILL_COLOR));
     }
 
     fn build_markers(&mut self, input: &FrameInput<'_>, body_m: &Mat4) {
@@ -449,38 +671,65 @@ impl FrameScene {
         }
     }
 
-    fn build_arrows(&mut self, input: &FrameInput<'_>, body_m: &Mat4) {
-        let s = input.snapshot;
-        let plant = input.plant;
-        let scale = input.options.force_scale_n_per_m;
+    /// The wheel force arrows of `s` (coloured by friction use) with a dark strip under each on the plane, so
+    /// that they stand out against it, and a tick at each wheel's friction limit.
+    fn build_arrows(
+        &mut self,
+        s: &Snapshot,
+        plant: &PlantParams,
+        options: SceneOptions,
+        body_m: &Mat4,
+        layer: Layer,
+    ) {
+        let scale = options.force_scale_n_per_m;
+        let alpha = match layer {
+            Layer::Robot => 1.0,
+            Layer::Ghost => 0.6,
+        };
         for (i, (sx, sy)) in WHEEL_POSITION_SIGNS.iter().enumerate() {
             let contact = Vec3::new(
                 (*sx * plant.half_width_m) as f32,
                 (*sy * plant.half_length_m) as f32,
-                0.03,
+                0.035,
             );
             let e = Vec3::new(WHEEL_FORCE_SIGNS[i], 1.0, 0.0) / std::f32::consts::SQRT_2;
             let force = s.applied_n[i] as f32;
             let limit = s.limits_n[i] as f32;
             let utilisation = (f64::from(force.abs()) / f64::from(limit)).min(1.0);
-            let color = utilisation_color(utilisation);
-            if force.abs() / scale > 0.01 {
+            let mut color = utilisation_color(utilisation);
+            color[3] = alpha;
+            let length = force.abs() / scale;
+            if length > ARROW_MIN_SHOWN_M {
                 let dir = e * force.signum();
-                arrow(
-                    &mut self.robot,
-                    body_m,
-                    contact,
-                    dir,
-                    force.abs() / scale,
-                    0.018,
-                    color,
-                );
+                let mesh = match layer {
+                    Layer::Robot => &mut self.robot,
+                    Layer::Ghost => &mut self.ghost,
+                };
+                arrow(mesh, body_m, contact, dir, length, ARROW_RADIUS_M, color);
+                if layer == Layer::Robot {
+                    // The outline: a dark strip on the plane under the arrow, a little wider than it.
+                    let end = contact + dir * length.max(ARROW_HEAD_M);
+                    let side = Vec3::new(-dir.y, dir.x, 0.0) * (ARROW_RADIUS_M * 2.6);
+                    let (a, b) = (
+                        Vec3::new(contact.x, contact.y, 0.004),
+                        Vec3::new(end.x, end.y, 0.004),
+                    );
+                    self.overlay.quad(
+                        body_m,
+                        [a - side, b - side, b + side, a + side],
+                        srgb(35, 35, 42, 1.0),
+                        Material::Unlit,
+                    );
+                }
+            }
+            if layer == Layer::Ghost {
+                continue;
             }
             // A faint tick across the arrow's line at the friction limit μN_i, on the side the force acts.
             let side = Vec3::new(-e.y, e.x, 0.0);
             let sign = if force < 0.0 { -1.0 } else { 1.0 };
             let c = contact + e * (sign * limit / scale);
-            let (p0, p1, w) = (c - side * 0.06, c + side * 0.06, e * 0.008);
+            let (p0, p1, w) = (c - side * 0.07, c + side * 0.07, e * 0.01);
             let quad = [p0 - w, p1 - w, p1 + w, p0 + w].map(|p| Vec3::new(p.x, p.y, 0.008));
             self.overlay
                 .quad(body_m, quad, srgb(95, 95, 105, 1.0), Material::Unlit);
@@ -488,7 +737,21 @@ impl FrameScene {
     }
 }
 
-/// An arrow from `start` along unit `dir`, `length` m long, shaft radius `radius`.
+/// Which mesh a part goes into: the opaque robot, or the translucent layer (ghost, second robot).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Layer {
+    Robot,
+    Ghost,
+}
+
+/// Shaft radius of a force arrow, m: about 6 px wide at 1280×720 from the default camera.
+const ARROW_RADIUS_M: f32 = 0.024;
+/// Length of an arrow's head, m: a force too small for a shaft still shows its head.
+const ARROW_HEAD_M: f32 = 0.09;
+/// Forces drawn shorter than this are not drawn at all, m.
+const ARROW_MIN_SHOWN_M: f32 = 0.004;
+
+/// An arrow from `start` along unit `dir`, `length` m long (at least its head), shaft radius `radius`.
 fn arrow(
     mesh: &mut MeshBuilder,
     m: &Mat4,
@@ -498,9 +761,9 @@ fn arrow(
     radius: f32,
     color: [f32; 4],
 ) {
-    let head = (3.5 * radius * 2.0).min(length);
-    let shaft_end = start + dir * (length - head);
-    if length - head > 1e-3 {
+    let length = length.max(ARROW_HEAD_M);
+    let shaft_end = start + dir * (length - ARROW_HEAD_M);
+    if length - ARROW_HEAD_M > 1e-3 {
         mesh.cylinder(m, start, shaft_end, radius, 10, color, Material::Lit);
     }
     mesh.cone(
@@ -514,22 +777,31 @@ fn arrow(
     );
 }
 
+/// How a robot is drawn.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Look {
+    /// The real robot: wheels with rollers, numbers, the forward stripe.
+    Solid,
+    /// A translucent body in one colour and opacity (the ghost at q_d, the second robot).
+    Translucent((u8, u8, u8), f32),
+}
+
 /// The chassis: deck, four mecanum wheels with 45° rollers (handedness from B's columns), wheel numbers.
-/// `spin` gives each wheel's angle; `None` draws the plain translucent ghost.
+/// `spin` gives each wheel's angle; a translucent look draws plain wheels.
 fn robot_geometry(
     mesh: &mut MeshBuilder,
     body_m: &Mat4,
     plant: &PlantParams,
     spin: Option<[f64; 4]>,
-    ghost: bool,
+    look: Look,
 ) {
+    let ghost = matches!(look, Look::Translucent(..));
     let r = plant.wheel_radius_m as f32;
     let (lx, ly) = (plant.half_width_m as f32, plant.half_length_m as f32);
     let deck_top = deck_top_m(plant);
-    let deck_color = if ghost {
-        srgb(GHOST_COLOR.0, GHOST_COLOR.1, GHOST_COLOR.2, 0.28)
-    } else {
-        rgb(DECK_COLOR)
+    let deck_color = match look {
+        Look::Translucent((r, g, b), alpha) => srgb(r, g, b, alpha),
+        Look::Solid => rgb(DECK_COLOR),
     };
     mesh.cuboid(
         body_m,

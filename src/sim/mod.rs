@@ -16,4 +16,4 @@ pub use params::{
     ControllerConfig, CoriolisModel, Gains, ParamError, PlantParams, RegressorVariant,
 };
 pub use reference::{AxisReference, Reference, SineTerm};
-pub use simulation::{Checkpoint, Divergence, Simulation, SimulationConfig, Snapshot};
+pub use simulation::{Checkpoint, CogEstimate, Divergence, Simulation, SimulationConfig, Snapshot};

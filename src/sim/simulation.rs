@@ -105,26 +105,62 @@ pub struct Snapshot {
     pub last_event: Option<usize>,
 }
 
-/// Below this estimated mass θ̂1 (kg) the ratios θ̂3/θ̂1 and θ̂4/θ̂1 mean nothing yet: no estimated CoG.
-pub const MIN_MASS_ESTIMATE_KG: f64 = 1.0;
-
 impl Snapshot {
     /// Whether wheel `i` (0-based) is saturated: |u_i| exceeds its friction limit.
     pub fn is_saturated(&self, i: usize) -> bool {
         self.command_n[i].abs() > self.limits_n[i]
     }
 
-    /// The CoG the controller's estimate implies, (θ̂3/θ̂1, θ̂4/θ̂1) = (m·x_g/m, m·y_g/m) in the body frame, m.
-    /// `None` while θ̂1 is below [`MIN_MASS_ESTIMATE_KG`], or when the point lies farther from c than twice
-    /// the chassis' half-width `half_width_m` or half-length `half_length_m` (an estimate still far off).
-    pub fn estimated_cog_m(&self, half_width_m: f64, half_length_m: f64) -> Option<[f64; 2]> {
+    /// What θ̂ says of the CoG: (θ̂3/θ̂1, θ̂4/θ̂1) = (m·x_g/m, m·y_g/m) in the body frame, for a robot of
+    /// half-width `half_width_m` and half-length `half_length_m`.
+    pub fn cog_estimate(&self, half_width_m: f64, half_length_m: f64) -> CogEstimate {
         let m_hat = self.theta_hat[0];
-        if m_hat.is_nan() || m_hat < MIN_MASS_ESTIMATE_KG {
-            return None;
+        if !(m_hat.is_finite() && m_hat > MIN_MASS_ESTIMATE_KG) {
+            return CogEstimate::Undefined(m_hat);
         }
         let cog = [self.theta_hat[2] / m_hat, self.theta_hat[3] / m_hat];
-        let inside = cog[0].abs() <= 2.0 * half_width_m && cog[1].abs() <= 2.0 * half_length_m;
-        inside.then_some(cog)
+        if cog[0].abs() <= 2.0 * half_width_m && cog[1].abs() <= 2.0 * half_length_m {
+            CogEstimate::Shown(cog)
+        } else {
+            CogEstimate::OffChassis(cog)
+        }
+    }
+
+    /// The estimated CoG when it is defined and on or near the chassis (see [`Snapshot::cog_estimate`]), m.
+    pub fn estimated_cog_m(&self, half_width_m: f64, half_length_m: f64) -> Option<[f64; 2]> {
+        match self.cog_estimate(half_width_m, half_length_m) {
+            CogEstimate::Shown(cog) => Some(cog),
+            _ => None,
+        }
+    }
+}
+
+/// The smallest θ̂1 (kg) the CoG estimate divides by: below it the ratio is not defined.
+pub const MIN_MASS_ESTIMATE_KG: f64 = 1e-6;
+
+/// What the controller's estimate θ̂ says of the CoG, in words a student can follow.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum CogEstimate {
+    /// (θ̂3/θ̂1, θ̂4/θ̂1), m, within twice the chassis' half-sizes of c: drawn as rings.
+    Shown([f64; 2]),
+    /// The ratio is defined but far from the chassis (m): θ̂1 is still far from the mass.
+    OffChassis([f64; 2]),
+    /// θ̂1 (kg) is not positive: there is no mass to divide by yet.
+    Undefined(f64),
+}
+
+impl CogEstimate {
+    /// One HUD line, given θ̂1 (kg).
+    pub fn describe(&self, mass_estimate_kg: f64) -> String {
+        match self {
+            Self::Shown([x, y]) => format!("CoG est.  ({x:+.3}, {y:+.3}) m"),
+            Self::OffChassis([x, y]) => format!(
+                "CoG est.  ({x:+.1}, {y:+.1}) m, off the robot: θ̂1 = {mass_estimate_kg:.2} kg is still far from the mass"
+            ),
+            Self::Undefined(m) => format!(
+                "CoG est.  none: θ̂1 = {m:.2} kg is not a positive mass, so θ̂3/θ̂1 means nothing yet"
+            ),
+        }
     }
 }
 

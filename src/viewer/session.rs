@@ -172,6 +172,6 @@ impl Session {
         let plant = self.sim.model().params().clone();
         let (target, heading) = self.world.camera_target(&snapshot, plant.slope_rad);
         let view = camera.update(target, heading, dt_s);
-        self.world.frame(&snapshot, &plant, view)
+        self.world.frame(&snapshot, &plant, view, None, None)
     }
 }
