@@ -50,7 +50,7 @@ impl Hud {
             viewport.native_pixels_per_point = Some(ppp);
         }
         let mut output = self.ctx.run_ui(input, |ui| {
-            hud_contents(ui, &scene.hud);
+            // The labels first, so that the HUD's panel covers any that fall under it.
             paint_labels(
                 ui.painter(),
                 &scene.labels,
@@ -60,6 +60,7 @@ impl Hud {
                     egui::vec2(size.0 as f32 / ppp, size.1 as f32 / ppp),
                 ),
             );
+            hud_contents(ui, &scene.hud);
         });
         let primitives = self
             .ctx

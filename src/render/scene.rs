@@ -403,22 +403,22 @@ impl FrameScene {
         let apex_plane = robot + Vec2::new(1.3, 1.0 * slope_rad.signum() as f32);
         let apex = plane_m.transform_point3(apex_plane.extend(0.01));
         let downhill = -(slope_rad.signum() as f32);
-        let length = 1.6_f32;
+        let length = 2.2_f32;
         let along_ramp = plane_m.transform_vector3(Vec3::new(0.0, downhill, 0.0));
         let level = Vec3::new(0.0, downhill, 0.0);
         let color = rgb(MARK_COLOR);
         self.overlay
-            .ribbon(&[apex, apex + level * length], Vec3::X, 0.02, color);
+            .ribbon(&[apex, apex + level * length], Vec3::X, 0.03, color);
         self.overlay
-            .ribbon(&[apex, apex + along_ramp * length], Vec3::X, 0.02, color);
-        let radius = 1.1_f32;
+            .ribbon(&[apex, apex + along_ramp * length], Vec3::X, 0.03, color);
+        let radius = 1.6_f32;
         let arc: Vec<Vec3> = (0..=16)
             .map(|i| {
                 let t = i as f32 / 16.0;
                 (level * (1.0 - t) + along_ramp * t).normalize() * radius + apex
             })
             .collect();
-        self.overlay.ribbon(&arc, Vec3::X, 0.02, color);
+        self.overlay.ribbon(&arc, Vec3::X, 0.03, color);
         let mid = (level + along_ramp).normalize();
         self.labels.push(SceneLabel {
             world_m: apex + mid * (radius + 0.3),

@@ -155,11 +155,9 @@ impl CogEstimate {
         match self {
             Self::Shown([x, y]) => format!("CoG est.  ({x:+.3}, {y:+.3}) m"),
             Self::OffChassis([x, y]) => format!(
-                "CoG est.  ({x:+.1}, {y:+.1}) m, off the robot: θ̂1 = {mass_estimate_kg:.2} kg is still far from the mass"
+                "CoG est.  ({x:+.1}, {y:+.1}) m: off the robot, θ̂1 = {mass_estimate_kg:.2} kg is far from m"
             ),
-            Self::Undefined(m) => format!(
-                "CoG est.  none: θ̂1 = {m:.2} kg is not a positive mass, so θ̂3/θ̂1 means nothing yet"
-            ),
+            Self::Undefined(m) => format!("CoG est.  none yet: mass estimate θ̂1 = {m:.2} kg ≤ 0"),
         }
     }
 }
