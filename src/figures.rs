@@ -202,7 +202,7 @@ fn draw<DB: DrawingBackend>(
                 &b.t,
                 &b.pose[axis],
                 BASELINE_COLOR,
-                "adapt off".to_string(),
+                b_label.to_string(),
             ));
         }
         curves.push(Curve::solid(
@@ -217,19 +217,7 @@ fn draw<DB: DrawingBackend>(
             BLACK,
             format!("{}-desired", names[axis]),
         ));
-        let legend = if axis == 2 {
-            SeriesLabelPosition::LowerRight
-        } else {
-            SeriesLabelPosition::UpperLeft
-        };
-        panel(
-            &panels[axis],
-            labels[axis].0,
-            labels[axis].1,
-            &curves,
-            &[],
-            legend,
-        )?;
+        panel(&panels[axis], labels[axis].0, labels[axis].1, &curves, &[])?;
     }
     // (d) errors.
     let mut curves = b.map_or_else(Vec::new, |b| {
@@ -245,7 +233,6 @@ fn draw<DB: DrawingBackend>(
         "error (m, rad)",
         &curves,
         &[-0.05, 0.05],
-        SeriesLabelPosition::LowerRight,
     )?;
     // (e) applied wheel forces with limits.
     let mut curves = b.map_or_else(Vec::new, |b| {
@@ -287,7 +274,6 @@ fn draw<DB: DrawingBackend>(
         "force (N)",
         &curves,
         &[],
-        SeriesLabelPosition::MiddleRight,
     )?;
     // (f) estimates with true values dashed.
     let mut curves: Vec<Curve<'_>> = Vec::new();
@@ -313,8 +299,68 @@ fn draw<DB: DrawingBackend>(
         "θ (kg, kg·m², kg·m)",
         &curves,
         &[],
-        SeriesLabelPosition::MiddleRight,
     )?;
+    Ok(())
+}
+
+/// Height of one row of a panel's key, pixels.
+const KEY_ROW_PX: u32 = 30;
+/// Width of a key entry's line sample, pixels.
+const KEY_SAMPLE_PX: i32 = 30;
+
+/// One key entry placed in its row: x offset, colour, dash and label.
+type KeyEntry = (i32, RGBColor, Dash, String);
+
+/// Places the labelled curves left to right, wrapping to a new row where the panel's width ends.
+fn key_layout<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[&Curve<'_>],
+) -> Vec<Vec<KeyEntry>> {
+    let width = i32::try_from(area.dim_in_pixel().0).unwrap_or(i32::MAX);
+    let font: TextStyle<'_> = (FONT, 22).into_font().into();
+    let mut rows: Vec<Vec<KeyEntry>> = Vec::new();
+    let mut x = width;
+    for c in entries {
+        let text_w = area
+            .estimate_text_size(&c.label, &font)
+            .map_or(12 * c.label.chars().count() as i32, |(w, _)| w as i32);
+        let w = KEY_SAMPLE_PX + 8 + text_w + 24;
+        if x + w > width {
+            rows.push(Vec::new());
+            x = 100;
+        }
+        if let Some(row) = rows.last_mut() {
+            row.push((x, c.color, c.dash, c.label.clone()));
+        }
+        x += w;
+    }
+    rows
+}
+
+fn draw_key<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    rows: &[Vec<KeyEntry>],
+) -> DrawResult<DB> {
+    let font = (FONT, 22).into_font().color(&BLACK);
+    for (r, row) in rows.iter().enumerate() {
+        let y = KEY_ROW_PX as i32 * r as i32 + KEY_ROW_PX as i32 / 2 + 2;
+        for (x, color, dash, label) in row {
+            let style = color.stroke_width(3);
+            let segments: Vec<(i32, i32)> = match dash {
+                Dash::Solid => vec![(0, KEY_SAMPLE_PX)],
+                Dash::Dashed => vec![(0, 11), (19, KEY_SAMPLE_PX)],
+                Dash::Dotted => vec![(0, 4), (9, 13), (18, 22), (27, KEY_SAMPLE_PX)],
+            };
+            for (a, b) in segments {
+                area.draw(&PathElement::new(vec![(x + a, y), (x + b, y)], style))?;
+            }
+            area.draw(&Text::new(
+                label.clone(),
+                (x + KEY_SAMPLE_PX + 8, y - 11),
+                font.clone(),
+            ))?;
+        }
+    }
     Ok(())
 }
 
@@ -415,7 +461,6 @@ fn panel<DB: DrawingBackend>(
     y_label: &str,
     curves: &[Curve<'_>],
     guides: &[f64],
-    legend: SeriesLabelPosition,
 ) -> DrawResult<DB> {
     let t_max = curves
         .iter()
@@ -424,6 +469,12 @@ fn panel<DB: DrawingBackend>(
         .max(1e-3);
     let (lo, hi) = value_range(curves, &[]);
     let area = area.margin(8, 16, 8, 40);
+    // The key goes in a strip under the chart, never over the curves.
+    let entries: Vec<&Curve<'_>> = curves.iter().filter(|c| !c.label.is_empty()).collect();
+    let key_rows = key_layout(&area, &entries);
+    let key_h = KEY_ROW_PX * key_rows.len() as u32 + 4;
+    let (area, key_area) = area.split_vertically(area.dim_in_pixel().1.saturating_sub(key_h));
+    draw_key(&key_area, &key_rows)?;
     let mut chart = ChartBuilder::on(&area)
         .caption(caption, (FONT, 32))
         .x_label_area_size(62)
@@ -455,32 +506,14 @@ fn panel<DB: DrawingBackend>(
     for c in curves {
         let points = c.t.iter().copied().zip(c.v.iter().copied());
         let style = c.color.stroke_width(3);
-        let series_anno = match c.dash {
+        match c.dash {
             Dash::Solid => chart.draw_series(LineSeries::new(points, style))?,
             Dash::Dashed => chart.draw_series(DashedLineSeries::new(points, 14, 8, style))?,
             Dash::Dotted => {
                 chart.draw_series(DashedLineSeries::new(points, 4, 6, c.color.stroke_width(2)))?
             }
         };
-        if !c.label.is_empty() {
-            let color = c.color;
-            let dash = c.dash;
-            series_anno.label(c.label.clone()).legend(move |(x, y)| {
-                let style = color.stroke_width(3);
-                match dash {
-                    Dash::Solid => PathElement::new(vec![(x, y), (x + 28, y)], style),
-                    _ => PathElement::new(vec![(x, y), (x + 10, y)], style),
-                }
-            });
-        }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(190, 190, 190))
-        .label_font((FONT, 22))
-        .position(legend)
-        .draw()?;
     Ok(())
 }
 

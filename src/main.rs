@@ -67,6 +67,8 @@ enum Command {
 struct ViewArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
+    #[command(flatten)]
+    compare: CompareArgs,
     /// After --exit-after-frames frames, write what the window showed (scene and UI) to this PNG.
     #[arg(long)]
     screenshot: Option<PathBuf>,
@@ -329,6 +331,7 @@ fn main() -> ExitCode {
                 scenario: "paper-slope".to_string(),
                 overrides: Vec::new(),
             },
+            compare: CompareArgs::default(),
             screenshot: None,
             exit_after_frames: None,
             backend: "auto".to_string(),
@@ -679,7 +682,13 @@ fn view_command(args: &ViewArgs) -> Result<(), Failure> {
         }
         atomic::check_target("--screenshot", path)?;
     }
+    // The second robot is checked before the window opens.
+    let compare = args.compare.resolve(&scenario)?.is_some();
     let mut state = ViewerState::new(scenario, !args.paused)?;
+    if compare {
+        state.session.compare_overrides = args.compare.compare_set.clone();
+        state.session.set_compare(true);
+    }
     state.run_to(args.start_at).map_err(|e| Failure {
         code: EXIT_DIVERGED,
         error: anyhow::anyhow!("--start-at {}: {e}", args.start_at),

@@ -87,6 +87,17 @@ impl World {
             .record(snapshot, wheel_radius_m, self.options.trail_max_points);
     }
 
+    /// Forgets the trails after `t_s` (the timeline continues from an earlier moment).
+    pub fn truncate_after(&mut self, t_s: f64) {
+        self.history.truncate_after(t_s);
+        self.second_history.truncate_after(t_s);
+    }
+
+    /// Forgets the second robot's trail (it is switched off, or starts again).
+    pub fn clear_second(&mut self) {
+        self.second_history = SceneHistory::default();
+    }
+
     /// The reference path drawn, plane coordinates.
     pub fn reference_path(&self) -> &[Vec2] {
         &self.path

@@ -188,7 +188,10 @@ fn figures_writes_png_and_svg_deterministically() {
     }
     let (png_compare, svg_compare) = run(true);
     assert_ne!(png_compare, png);
-    assert!(svg_compare.contains("adapt off"));
+    assert!(
+        svg_compare.contains("adaptation off"),
+        "the second robot is named in the key"
+    );
     let leftovers: Vec<_> = std::fs::read_dir(d.path())
         .expect("dir")
         .filter_map(|e| e.ok())

@@ -2,7 +2,7 @@
 //! offscreen on the software adapters CI installs (each backend in `MECANUM_RENDER_BACKENDS`, default
 //! `vulkan,gl`; a missing adapter fails the test). While the simulation runs, plots fill, the help window opens
 //! and closes, the pointer hovers a plot and a plot panel is hidden, both must show the same pixels every frame;
-//! and a frame in which only the time label changed must paint far less than the whole window.
+//! and a frame in which only the time (label, timeline, scene) changed must paint far less than the whole window.
 
 mod common;
 
@@ -66,8 +66,11 @@ fn write_png(path: &PathBuf, rgb: &[u8], size_px: [u32; 2]) {
 /// One frame of the damage-tracked compositor.
 struct Tracked {
     stats: FrameStats,
-    /// Nothing but the simulated time changed: past the script, no plot sample arrived.
+    /// Nothing but the simulated time changed: past the script, no plot sample arrived, no new glyph was
+    /// rasterised (a font-atlas upload repaints the whole window by design).
     quiet: bool,
+    /// Pixels of the timeline strip along the bottom, whose slider and time follow the simulation.
+    timeline_px: u64,
     /// Pixels of the central (scene) area.
     scene_px: u64,
 }
@@ -111,6 +114,7 @@ fn compare(backend: BackendChoice, size_px: [u32; 2], pixels_per_point: f32) -> 
             .scene_view
             .rect
             .and_then(|rect| scene_pixels(rect, pixels_per_point, size_px));
+        let atlas_changed = !output.textures_delta.set.is_empty();
         let ui = UiFrame {
             shapes: std::mem::take(&mut output.shapes),
             textures_delta: std::mem::take(&mut output.textures_delta),
@@ -158,8 +162,11 @@ fn compare(backend: BackendChoice, size_px: [u32; 2], pixels_per_point: f32) -> 
         stats.push(Tracked {
             stats: *tracked_stats,
             quiet: frame > LAST_SCRIPTED
+                && !atlas_changed
                 && state.session.plots.samples().back().map(|s| s.t_s) == last_sample_s,
             scene_px: scene_px.map_or(0, |r| r.area()),
+            // One row of buttons and the slider, at most 32 points tall, across the window.
+            timeline_px: u64::from(size_px[0]) * (32.0 * pixels_per_point) as u64,
         });
     }
     stats
@@ -176,16 +183,16 @@ fn check_savings(backend: BackendChoice, frames: &[Tracked]) {
     );
     for f in quiet {
         let s = &f.stats;
-        // The scene area, plus the time label (well under 1% of the window).
+        // The scene area, the timeline strip, plus the time label (well under 1% of the window).
         assert!(
-            !s.full && s.repainted_px <= f.scene_px + s.window_px / 100,
+            !s.full && s.repainted_px <= f.scene_px + f.timeline_px + s.window_px / 100,
             "{backend}: a frame in which only the time changed repainted {} px (scene {} px, window {} px)",
             s.repainted_px,
             f.scene_px,
             s.window_px
         );
         assert!(
-            s.ui_triangles * 10 < whole_triangles,
+            s.ui_triangles * 5 < whole_triangles,
             "{backend}: a quiet frame painted {} of the whole frame's {whole_triangles} UI triangles",
             s.ui_triangles
         );

@@ -226,6 +226,11 @@ impl VideoWriter {
         })
     }
 
+    /// The size of the frames it takes, pixels.
+    pub fn frame_size(&self) -> (u32, u32) {
+        self.size
+    }
+
     /// Adds one frame: `size.0 × size.1` RGB8 pixels, top row first.
     ///
     /// # Errors

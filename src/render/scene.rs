@@ -50,7 +50,8 @@ pub const AMBIENT: f32 = 0.38;
 /// What the scene remembers between frames: the travelled trail and the wheels' spin angles.
 #[derive(Debug, Clone, Default)]
 pub struct SceneHistory {
-    trail: VecDeque<Vec2>,
+    /// Trail points with the time each was recorded, s.
+    trail: VecDeque<(f64, Vec2)>,
     wheel_angle_rad: [f64; 4],
     last_t_s: Option<f64>,
 }
@@ -71,8 +72,12 @@ impl SceneHistory {
         }
         self.last_t_s = Some(snapshot.t_s);
         let p = Vec2::new(snapshot.pose.x as f32, snapshot.pose.y as f32);
-        if self.trail.back().is_none_or(|last| last.distance(p) > 0.02) {
-            self.trail.push_back(p);
+        if self
+            .trail
+            .back()
+            .is_none_or(|(_, last)| last.distance(p) > 0.02)
+        {
+            self.trail.push_back((snapshot.t_s, p));
             while self.trail.len() > max_points.max(2) {
                 self.trail.pop_front();
             }
@@ -84,9 +89,21 @@ impl SceneHistory {
         self.wheel_angle_rad
     }
 
-    /// Trail points in plane coordinates, oldest first.
-    pub fn trail(&self) -> impl Iterator<Item = &Vec2> {
-        self.trail.iter()
+    /// Trail points in plane coordinates, oldest first, up to time `until_s` (a scrubbed timeline shows the
+    /// trail as it was then).
+    pub fn trail(&self, until_s: f64) -> impl Iterator<Item = &Vec2> {
+        self.trail
+            .iter()
+            .take_while(move |(t, _)| *t <= until_s)
+            .map(|(_, p)| p)
+    }
+
+    /// Forgets everything after `t_s` (the timeline continues from an earlier moment).
+    pub fn truncate_after(&mut self, t_s: f64) {
+        while self.trail.back().is_some_and(|(t, _)| *t > t_s) {
+            self.trail.pop_back();
+        }
+        self.last_t_s = self.last_t_s.map(|t| t.min(t_s));
     }
 }
 
@@ -378,7 +395,7 @@ impl FrameScene {
         );
         let trail: Vec<Vec3> = second
             .history
-            .trail()
+            .trail(s.t_s)
             .map(|p| plane_m.transform_point3(p.extend(0.007)))
             .collect();
         self.overlay.ribbon(&trail, up, 0.03, rgb(COMPARE_COLOR));
@@ -583,7 +600,11 @@ impl FrameScene {
         if dash.len() >= 2 {
             self.overlay.ribbon(&dash, up, 0.03, rgb(REFERENCE_COLOR));
         }
-        let trail: Vec<Vec3> = input.history.trail().map(|p| lift(p, 0.006)).collect();
+        let trail: Vec<Vec3> = input
+            .history
+            .trail(input.snapshot.t_s)
+            .map(|p| lift(p, 0.006))
+            .collect();
         self.overlay.ribbon(&trail, up, 0.035, rgb(TRAIL_COLOR));
         // Uphill: a column of large chevrons pointing +Y along the plane's left edge, labelled.
         if input.plant.slope_rad != 0.0 {

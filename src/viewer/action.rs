@@ -2,6 +2,7 @@
 //! window the ones that need it (a screenshot reads the window image back).
 
 use crate::render::camera::CameraPreset;
+use crate::sim::Event;
 use std::path::PathBuf;
 
 /// A request from the UI.
@@ -29,4 +30,18 @@ pub enum Action {
     ToggleHelp,
     /// Write the window (scene and UI) as a PNG: carried out by the window.
     Screenshot,
+    /// Start or stop recording the window as a video to this path: carried out by the window.
+    Record(Option<PathBuf>),
+    /// Add or remove the second robot.
+    Compare(bool),
+    /// Set the second robot's overrides (`KEY=VALUE` lines) and start it again from now.
+    CompareOverrides(Vec<String>),
+    /// Fire an event now, at both robots.
+    Fire(Box<Event>),
+    /// Show the recorded moment at this time, s (scrubbing); `None` returns to the present.
+    ScrubTo(Option<f64>),
+    /// One recorded moment back (−1) or forward (+1) while scrubbing.
+    ScrubStep(i32),
+    /// Continue the run from the moment shown (dropping what came after it).
+    ContinueHere,
 }

@@ -6,9 +6,35 @@ use super::action::Action;
 use super::playback::{Playback, SPEED_RANGE};
 use super::plot_ui::PlotPanels;
 use super::session::Session;
+use super::timeline::Timeline;
 use crate::render::camera::{CameraPreset, CameraRig};
 use crate::scenario::builtin;
-use crate::sim::RegressorVariant;
+use crate::sim::{Event, PlantChange, RegressorVariant};
+use nalgebra::Vector3;
+
+/// The settings of the live-event buttons.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventSettings {
+    /// How far "shift payload" moves the CoG, body frame (m).
+    pub shift_m: [f64; 2],
+    /// The size of "push", N·s.
+    pub push_n_s: f64,
+    /// Its direction in the body frame, degrees from +x (right) towards +y (forward).
+    pub push_direction_deg: f64,
+    /// The friction "ice" sets.
+    pub ice_friction: f64,
+}
+
+impl Default for EventSettings {
+    fn default() -> Self {
+        Self {
+            shift_m: [0.1, -0.15],
+            push_n_s: 20.0,
+            push_direction_deg: 0.0,
+            ice_friction: 0.3,
+        }
+    }
+}
 
 /// The text fields for opening and saving a scenario.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -31,6 +57,14 @@ pub struct Controls<'a> {
     pub panels: &'a mut PlotPanels,
     /// Open and save paths.
     pub files: &'a mut FileFields,
+    /// The second robot's overrides, one `KEY=VALUE` per line.
+    pub compare_text: &'a mut String,
+    /// The live-event settings.
+    pub events: &'a mut EventSettings,
+    /// Where a recording goes.
+    pub record_path: &'a mut String,
+    /// Whether the window is recording.
+    pub recording: bool,
 }
 
 /// A slider's description: symbol, meaning, unit.
@@ -90,13 +124,144 @@ impl Controls<'_> {
         ui.separator();
         self.controller(ui, &mut actions);
         ui.separator();
+        self.compare(ui, &mut actions);
+        ui.separator();
+        self.live_events(ui, &mut actions);
+        ui.separator();
         self.scenario(ui, &mut actions);
         ui.separator();
         self.camera_and_plots(ui, &mut actions);
-        if ui.button("Screenshot (F12)").clicked() {
-            actions.push(Action::Screenshot);
-        }
+        ui.horizontal(|ui| {
+            if ui.button("Screenshot (F12)").clicked() {
+                actions.push(Action::Screenshot);
+            }
+            let label = if self.recording {
+                "Stop recording"
+            } else {
+                "Record video"
+            };
+            if ui.button(label).clicked() {
+                actions.push(Action::Record(
+                    (!self.recording).then(|| self.record_path.trim().into()),
+                ));
+            }
+            let field = ui.label("to");
+            ui.add(egui::TextEdit::singleline(self.record_path).desired_width(110.0))
+                .labelled_by(field.id);
+        });
         actions
+    }
+
+    fn compare(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        let mut on = self.session.second.is_some();
+        let label = self
+            .session
+            .second
+            .as_ref()
+            .map_or("compare with a second robot".to_string(), |s| {
+                format!("compare with: {}", s.label)
+            });
+        if ui
+            .checkbox(&mut on, label)
+            .on_hover_text(
+                "a second robot from the same state on the same path: the scenario's [compare], or \
+                 adaptation off; the overrides below apply on top",
+            )
+            .changed()
+        {
+            actions.push(Action::Compare(on));
+        }
+        let hint = "controller.adapt=false\ncontroller.k=[20,20,20]";
+        let field = ui.label("second robot's overrides (KEY=VALUE per line)");
+        ui.add(
+            egui::TextEdit::multiline(self.compare_text)
+                .hint_text(hint)
+                .desired_rows(2)
+                .desired_width(260.0),
+        )
+        .labelled_by(field.id);
+        if ui.button("Apply overrides").clicked() {
+            let overrides = self
+                .compare_text
+                .lines()
+                .map(str::trim)
+                .filter(|l| !l.is_empty())
+                .map(str::to_string)
+                .collect();
+            actions.push(Action::CompareOverrides(overrides));
+        }
+    }
+
+    fn live_events(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        ui.label("Events now (both robots; the controller is not told)");
+        let settings = &mut *self.events;
+        let plant = self.session.sim.model().params();
+        ui.horizontal(|ui| {
+            if ui.button("shift payload").clicked() {
+                let [x, y] = plant.cog_m;
+                actions.push(Action::Fire(Box::new(Event {
+                    label: "payload shift".into(),
+                    plant: PlantChange {
+                        cog_m: Some([x + settings.shift_m[0], y + settings.shift_m[1]]),
+                        ..PlantChange::default()
+                    },
+                    ..Event::default()
+                })));
+            }
+            ui.add(
+                egui::DragValue::new(&mut settings.shift_m[0])
+                    .speed(0.01)
+                    .range(-0.5..=0.5)
+                    .prefix("Δx_g "),
+            );
+            ui.add(
+                egui::DragValue::new(&mut settings.shift_m[1])
+                    .speed(0.01)
+                    .range(-0.5..=0.5)
+                    .prefix("Δy_g "),
+            );
+        });
+        ui.horizontal(|ui| {
+            if ui.button("push").clicked() {
+                let a = settings.push_direction_deg.to_radians();
+                let j = settings.push_n_s;
+                actions.push(Action::Fire(Box::new(Event {
+                    label: "push".into(),
+                    impulse_body: Some(Vector3::new(j * a.cos(), j * a.sin(), 0.0)),
+                    ..Event::default()
+                })));
+            }
+            ui.add(
+                egui::DragValue::new(&mut settings.push_n_s)
+                    .speed(0.5)
+                    .range(0.0..=200.0)
+                    .suffix(" N·s"),
+            );
+            ui.add(
+                egui::DragValue::new(&mut settings.push_direction_deg)
+                    .speed(1.0)
+                    .range(-180.0..=180.0)
+                    .suffix("° from +x"),
+            );
+        });
+        ui.horizontal(|ui| {
+            if ui.button("ice").clicked() {
+                actions.push(Action::Fire(Box::new(Event {
+                    label: format!("ice (μ = {})", settings.ice_friction),
+                    plant: PlantChange {
+                        friction: Some(settings.ice_friction),
+                        ..PlantChange::default()
+                    },
+                    ..Event::default()
+                })));
+            }
+            ui.add(
+                egui::DragValue::new(&mut settings.ice_friction)
+                    .speed(0.01)
+                    .range(0.05..=1.5)
+                    .prefix("μ "),
+            );
+        });
     }
 
     fn world(&mut self, ui: &mut egui::Ui) {
@@ -294,22 +459,128 @@ impl Controls<'_> {
 }
 
 /// The keyboard shortcuts, as actions (none while a text field has focus).
-pub fn shortcuts(ctx: &egui::Context) -> Vec<Action> {
+pub fn shortcuts(ctx: &egui::Context, scrubbing: bool) -> Vec<Action> {
     if ctx.egui_wants_keyboard_input() {
         return Vec::new();
     }
-    [
+    let mut keys = vec![
         (egui::Key::Space, Action::TogglePlay),
         (egui::Key::ArrowRight, Action::Step),
         (egui::Key::R, Action::Reset),
         (egui::Key::F, Action::Reframe),
         (egui::Key::F1, Action::ToggleHelp),
         (egui::Key::F12, Action::Screenshot),
-    ]
-    .into_iter()
-    .filter(|(key, _)| ctx.input(|i| i.key_pressed(*key)))
-    .map(|(_, action)| action)
-    .collect()
+        (egui::Key::Home, Action::ScrubTo(Some(0.0))),
+        (egui::Key::OpenBracket, Action::ScrubStep(-1)),
+        (egui::Key::CloseBracket, Action::ScrubStep(1)),
+    ];
+    if scrubbing {
+        keys.push((egui::Key::End, Action::ScrubTo(None)));
+    }
+    keys.into_iter()
+        .filter(|(key, _)| ctx.input(|i| i.key_pressed(*key)))
+        .map(|(_, action)| action)
+        .collect()
+}
+
+/// The timeline bar: the recorded span as a slider (drag to scrub), the moment's time, the way back to the
+/// present, and "continue from here". Events are listed under it.
+pub fn timeline(
+    ui: &mut egui::Ui,
+    timeline: &Timeline,
+    scrubbed: Option<usize>,
+    events: &[(f64, String)],
+) -> Vec<Action> {
+    let mut actions = Vec::new();
+    let Some((first, last)) = timeline.span_s() else {
+        return actions;
+    };
+    ui.horizontal(|ui| {
+        if ui
+            .button("|< (Home)")
+            .on_hover_text("the first recorded moment")
+            .clicked()
+        {
+            actions.push(Action::ScrubTo(Some(first)));
+        }
+        if ui
+            .button("< ([)")
+            .on_hover_text("one recorded moment back")
+            .clicked()
+        {
+            actions.push(Action::ScrubStep(-1));
+        }
+        let mut t = scrubbed.and_then(|i| timeline.time_s(i)).unwrap_or(last);
+        // What follows the rail on this row: the value, the label and one button.
+        let width = (ui.available_width() - 210.0).max(120.0);
+        ui.spacing_mut().slider_width = width;
+        // At least two decimals shown, none rounded away: a rounded value would read as a drag.
+        let response = ui.add(
+            egui::Slider::new(&mut t, first..=last.max(first + 1e-3))
+                .text("timeline (s)")
+                .min_decimals(2),
+        );
+        if response.changed() {
+            actions.push(Action::ScrubTo(Some(t)));
+        }
+        if ui
+            .button("(]) >")
+            .on_hover_text("one recorded moment forward")
+            .clicked()
+        {
+            actions.push(Action::ScrubStep(1));
+        }
+    });
+    // A second row that is always there, so that the panel keeps its height when scrubbing starts.
+    ui.horizontal_wrapped(|ui| {
+        let scrubbing = scrubbed.is_some();
+        if ui
+            .add_enabled(scrubbing, egui::Button::new("live (End)"))
+            .on_hover_text("back to the present")
+            .clicked()
+        {
+            actions.push(Action::ScrubTo(None));
+        }
+        if ui
+            .add_enabled(scrubbing, egui::Button::new("continue from here"))
+            .on_hover_text(
+                "restore this moment exactly and simulate on from it (what came after is dropped)",
+            )
+            .clicked()
+        {
+            actions.push(Action::ContinueHere);
+        }
+        if !events.is_empty() {
+            ui.separator();
+            ui.label("events:");
+            for (t, name) in events {
+                if ui.small_button(format!("{name} @ {t:.2} s")).clicked() {
+                    actions.push(Action::ScrubTo(Some(*t)));
+                }
+            }
+        }
+    });
+    actions
+}
+
+/// Short messages for events that just fired, at the top of the scene.
+pub fn toasts(ctx: &egui::Context, scene: egui::Rect, toasts: &[(String, f64)]) {
+    if toasts.is_empty() {
+        return;
+    }
+    egui::Area::new(egui::Id::unique("event toasts"))
+        .fixed_pos(scene.center_top() + egui::vec2(-120.0, 12.0))
+        .interactable(false)
+        .show(ctx, |ui| {
+            for (text, _) in toasts {
+                egui::Frame::new()
+                    .fill(egui::Color32::from_rgba_unmultiplied(40, 40, 48, 220))
+                    .inner_margin(egui::Margin::symmetric(10, 6))
+                    .show(ui, |ui| {
+                        ui.colored_label(egui::Color32::WHITE, format!("event: {text}"));
+                    });
+            }
+        });
 }
 
 /// The shortcut help window; `Some(ToggleHelp)` when it is closed.
@@ -331,6 +602,8 @@ pub fn help(ctx: &egui::Context) -> Option<Action> {
                         "pan (switches to the free camera)",
                     ),
                     ("F12", "screenshot"),
+                    ("Home / End", "first recorded moment / back to the present"),
+                    ("[ / ]", "one recorded moment back / forward"),
                     ("F1", "this help"),
                 ] {
                     ui.label(k);

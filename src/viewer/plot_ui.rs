@@ -1,9 +1,10 @@
-//! The live plots (egui_plot): tracking, errors, wheel forces with limits, θ̂ against θ, V(t).
-//! Hovering a plot shows the values under the cursor.
+//! The live plots (egui_plot): tracking, errors, wheel forces with limits, θ̂ against θ, V(t), each with a
+//! compact key below it (never over the curves). The second robot of a comparison is dashed in the same
+//! colours; references and true values are dotted; events are vertical marks. Hovering shows values.
 
 use super::plots::{PlotBuffers, PlotSample, decimate, simplify_on_screen};
 use crate::palette::{AXES, LYAPUNOV, PARAMETERS, WHEELS};
-use egui_plot::{Legend, Line, LineStyle, Plot, PlotPoints};
+use egui_plot::{Line, LineStyle, Plot, PlotPoints, VLine};
 
 fn color([r, g, b]: crate::palette::Srgb8) -> egui::Color32 {
     egui::Color32::from_rgb(r, g, b)
@@ -47,50 +48,45 @@ impl PlotPanels {
 const BUCKET_PX: f64 = 3.0;
 /// How far (physical pixels) a drawn line may stray from the samples after [`simplify_on_screen`].
 const TOLERANCE_PX: f64 = 0.25;
+/// Height of the key under each plot, points.
+const KEY_HEIGHT: f32 = 46.0;
 
 /// How the plot maps data to pixels: the time one decimation bucket spans and the data units per pixel.
-#[derive(Clone, Copy)]
-struct Resolution {
-    bucket_s: f64,
-    units_per_px: [f64; 2],
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Resolution {
+    /// Seconds per decimation bucket.
+    pub bucket_s: f64,
+    /// Data units per physical pixel, (t, value).
+    pub units_per_px: [f64; 2],
 }
 
 impl Resolution {
-    /// For the plot `p` (its bounds as last drawn) of `size_px` physical pixels.
-    fn of(p: &egui_plot::PlotUi<'_>, buffers: &PlotBuffers, size_px: [f64; 2]) -> Self {
+    /// For the plot `p` (its bounds as last drawn) of `size_px` physical pixels over data spanning `span_s`.
+    fn of(p: &egui_plot::PlotUi<'_>, span_s: f64, size_px: [f64; 2]) -> Self {
         let bounds = p.plot_bounds();
         Self {
-            bucket_s: bucket_seconds(buffers, bounds.width(), size_px[0]),
+            bucket_s: bucket_seconds(span_s, bounds.width(), size_px[0]),
             units_per_px: [bounds.width() / size_px[0], bounds.height() / size_px[1]],
         }
     }
 }
 
-/// One series, thinned to the plot's resolution (see [`decimate`] and [`simplify_on_screen`]): the software
-/// rasterisers this viewer runs on in CI pay per triangle, and a 30 s window holds 600 samples per series for a
-/// plot about 140 px wide.
-fn series(
-    buffers: &PlotBuffers,
-    resolution: Resolution,
-    f: impl Fn(&PlotSample) -> f64,
-) -> PlotPoints<'static> {
-    let points: Vec<[f64; 2]> = buffers.samples().iter().map(|s| [s.t_s, f(s)]).collect();
-    let thinned = decimate(&points, resolution.bucket_s);
-    PlotPoints::from(simplify_on_screen(
-        &thinned,
-        resolution.units_per_px,
-        TOLERANCE_PX,
-    ))
+/// A plotted line of `points` (time, value), thinned to `resolution` (see [`decimate`] and
+/// [`simplify_on_screen`]: a software rasteriser pays per triangle). egui_plot's own "band" aggregation is off:
+/// it fills the envelope of points closer than a pixel, which drew a solid wedge at every jump and broke steep
+/// stretches into dashes.
+pub fn line(name: String, points: &[[f64; 2]], resolution: Resolution) -> Line<'static> {
+    let thinned = decimate(points, resolution.bucket_s);
+    let kept = simplify_on_screen(&thinned, resolution.units_per_px, TOLERANCE_PX);
+    Line::new(name, PlotPoints::from(kept)).allow_band(false)
 }
 
 /// Seconds per decimation bucket for a plot showing `visible_s` seconds over `width_px` pixels; the data's own
 /// span bounds it while the axes settle.
-fn bucket_seconds(buffers: &PlotBuffers, visible_s: f64, width_px: f64) -> f64 {
-    let samples = buffers.samples();
-    let span_s = match (samples.front(), samples.back()) {
-        (Some(a), Some(b)) => b.t_s - a.t_s,
-        _ => return 0.0,
-    };
+fn bucket_seconds(span_s: f64, visible_s: f64, width_px: f64) -> f64 {
+    if span_s.is_nan() || span_s <= 0.0 {
+        return 0.0;
+    }
     let shown_s = if visible_s.is_finite() && visible_s > 0.0 {
         visible_s.min(span_s)
     } else {
@@ -99,12 +95,138 @@ fn bucket_seconds(buffers: &PlotBuffers, visible_s: f64, width_px: f64) -> f64 {
     shown_s / (width_px / BUCKET_PX).max(1.0)
 }
 
+/// The plots' data: the robot, and optionally the second robot with its name, and events to mark.
+pub struct PlotData<'a> {
+    /// The robot's samples.
+    pub robot: &'a PlotBuffers,
+    /// The second robot's samples and name.
+    pub second: Option<(&'a PlotBuffers, &'a str)>,
+    /// Events: time (s) and name.
+    pub events: &'a [(f64, String)],
+}
+
+impl PlotData<'_> {
+    fn span_s(&self) -> f64 {
+        let samples = self.robot.samples();
+        match (samples.front(), samples.back()) {
+            (Some(a), Some(b)) => b.t_s - a.t_s,
+            _ => 0.0,
+        }
+    }
+}
+
+/// The points of `f` over `buffers`.
+fn points(buffers: &PlotBuffers, f: impl Fn(&PlotSample) -> f64) -> Vec<[f64; 2]> {
+    buffers.samples().iter().map(|s| [s.t_s, f(s)]).collect()
+}
+
+/// One key entry: a short stroke in the line's colour and style, and the name.
+fn key(ui: &mut egui::Ui, color: egui::Color32, style: LineStyle, name: &str) {
+    // One widget per entry (swatch and name), so that a wrapping row never splits them.
+    let text_color = ui.visuals().text_color();
+    let galley = ui.painter().layout_no_wrap(
+        name.to_string(),
+        egui::FontId::proportional(11.0),
+        text_color,
+    );
+    let swatch_w = 16.0;
+    let size = egui::vec2(swatch_w + 3.0 + galley.size().x, galley.size().y.max(10.0));
+    let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
+    let y = rect.center().y;
+    let stroke = egui::Stroke::new(2.0, color);
+    let (a, b) = (
+        egui::pos2(rect.left(), y),
+        egui::pos2(rect.left() + swatch_w, y),
+    );
+    match style {
+        LineStyle::Solid => {
+            ui.painter().line_segment([a, b], stroke);
+        }
+        LineStyle::Dotted { .. } => {
+            for k in 0..4 {
+                let x = a.x + 1.0 + 4.5 * k as f32;
+                ui.painter().circle_filled(egui::pos2(x, y), 1.2, color);
+            }
+        }
+        LineStyle::Dashed { .. } => {
+            ui.painter()
+                .line_segment([a, egui::pos2(a.x + 6.0, y)], stroke);
+            ui.painter()
+                .line_segment([egui::pos2(b.x - 6.0, y), b], stroke);
+        }
+    }
+    let text_pos = egui::pos2(
+        a.x + swatch_w + 3.0,
+        rect.center().y - galley.size().y / 2.0,
+    );
+    ui.painter().galley(text_pos, galley, text_color);
+}
+
+/// The line styles: the robot solid, references and true values dotted, the second robot dashed.
+const REFERENCE: LineStyle = LineStyle::Dotted { spacing: 4.0 };
+const SECOND: LineStyle = LineStyle::Dashed { length: 6.0 };
+
+/// One plot and its key, `width`×`height` points.
+struct Panel<'a> {
+    id: &'a str,
+    y_label: &'a str,
+    width: f32,
+    height: f32,
+    size_px: [f64; 2],
+}
+
+impl Panel<'_> {
+    fn show(
+        &self,
+        ui: &mut egui::Ui,
+        data: &PlotData<'_>,
+        lines: impl FnOnce(&mut egui_plot::PlotUi<'_>, Resolution),
+        key_ui: impl FnOnce(&mut egui::Ui),
+    ) {
+        let link = egui::Id::unique("mecanum-mrac time axis");
+        ui.vertical(|ui| {
+            ui.set_width(self.width);
+            // No background fill of its own: the panel colour under it is the window's backdrop, which costs
+            // no shading when a plot is repainted.
+            Plot::new(self.id)
+                .show_background(false)
+                .width(self.width)
+                .height(self.height)
+                .link_axis(link, [true, false])
+                .x_axis_label("t (s)")
+                .y_axis_label(self.y_label)
+                .show(ui, |p| {
+                    let resolution = Resolution::of(p, data.span_s(), self.size_px);
+                    for (t, name) in data.events {
+                        p.vline(
+                            VLine::new(format!("event: {name}"), *t)
+                                .color(egui::Color32::from_gray(120))
+                                .style(LineStyle::Dashed { length: 3.0 }),
+                        );
+                    }
+                    lines(p, resolution);
+                });
+            // The key takes exactly its fixed height (a longer key is cut), so that the panel never grows.
+            let (rect, _) =
+                ui.allocate_exact_size(egui::vec2(self.width, KEY_HEIGHT), egui::Sense::hover());
+            let mut key = ui.new_child(
+                egui::UiBuilder::new()
+                    .max_rect(rect)
+                    .layout(egui::Layout::left_to_right(egui::Align::Min).with_main_wrap(true)),
+            );
+            key.set_clip_rect(rect.intersect(ui.clip_rect()));
+            key.spacing_mut().item_spacing = egui::vec2(6.0, 2.0);
+            key_ui(&mut key);
+        });
+    }
+}
+
 /// Draws the visible plots side by side.
 #[expect(
     clippy::needless_range_loop,
     reason = "wheel and parameter indices select both the series and its colour"
 )]
-pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
+pub fn plots_ui(ui: &mut egui::Ui, data: &PlotData<'_>, panels: &PlotPanels) {
     let shown = [
         panels.tracking,
         panels.errors,
@@ -117,109 +239,213 @@ pub fn plots_ui(ui: &mut egui::Ui, buffers: &PlotBuffers, panels: &PlotPanels) {
     .count()
     .max(1);
     let width = (ui.available_width() - 8.0 * shown as f32) / shown as f32;
-    let height = ui.available_height().max(120.0);
+    let spacing = ui.spacing().item_spacing.y;
+    let height = (ui.available_height() - KEY_HEIGHT - spacing).max(80.0);
     let ppp = f64::from(ui.ctx().pixels_per_point());
     let size_px = [f64::from(width) * ppp, f64::from(height) * ppp];
-    let link = egui::Id::unique("mecanum-mrac time axis");
-    let plot = |id: &str| {
-        // No background fill of its own: the panel colour under it is the window's backdrop, which costs no
-        // shading when a plot is repainted.
-        Plot::new(id.to_string())
-            .show_background(false)
-            .width(width)
-            .height(height)
-            .legend(Legend::default())
-            .link_axis(link, [true, false])
-            .x_axis_label("t (s)")
+    let panel = |id, y_label| Panel {
+        id,
+        y_label,
+        width,
+        height,
+        size_px,
     };
-    ui.horizontal(|ui| {
+    let second = data.second;
+    let second_key = |ui: &mut egui::Ui| {
+        if let Some((_, label)) = second {
+            key(ui, egui::Color32::from_gray(90), SECOND, label);
+        }
+    };
+    ui.horizontal_top(|ui| {
         if panels.tracking {
-            plot("tracking").y_axis_label("m, rad").show(ui, |p| {
-                let resolution = Resolution::of(p, buffers, size_px);
-                for (i, name) in ["x", "y", "φ"].iter().enumerate() {
-                    p.line(
-                        Line::new(name.to_string(), series(buffers, resolution, |s| s.pose[i]))
-                            .color(color(AXES[i])),
-                    );
-                    p.line(
-                        Line::new(
-                            format!("{name}_d"),
-                            series(buffers, resolution, |s| s.desired[i]),
-                        )
-                        .color(color(AXES[i]))
-                        .style(LineStyle::dashed_loose()),
-                    );
-                }
-            });
+            panel("tracking", "m, rad").show(
+                ui,
+                data,
+                |p, r| {
+                    for (i, name) in ["x", "y", "φ"].iter().enumerate() {
+                        let c = color(AXES[i]);
+                        p.line(
+                            line(name.to_string(), &points(data.robot, |s| s.pose[i]), r).color(c),
+                        );
+                        p.line(
+                            line(
+                                format!("{name}_d"),
+                                &points(data.robot, |s| s.desired[i]),
+                                r,
+                            )
+                            .color(c)
+                            .style(REFERENCE),
+                        );
+                        if let Some((b, label)) = second {
+                            p.line(
+                                line(format!("{name} ({label})"), &points(b, |s| s.pose[i]), r)
+                                    .color(c)
+                                    .style(SECOND),
+                            );
+                        }
+                    }
+                },
+                |ui| {
+                    for (i, name) in ["x", "y", "φ"].iter().enumerate() {
+                        key(ui, color(AXES[i]), LineStyle::Solid, name);
+                    }
+                    key(ui, egui::Color32::from_gray(90), REFERENCE, "desired");
+                    second_key(ui);
+                },
+            );
         }
         if panels.errors {
-            plot("errors").y_axis_label("m, rad").show(ui, |p| {
-                let resolution = Resolution::of(p, buffers, size_px);
-                for (i, name) in ["x − x_d", "y − y_d", "φ − φ_d"].iter().enumerate() {
-                    p.line(
-                        Line::new(
-                            name.to_string(),
-                            series(buffers, resolution, |s| s.error[i]),
-                        )
-                        .color(color(AXES[i])),
-                    );
-                }
-            });
+            panel("errors", "m, rad").show(
+                ui,
+                data,
+                |p, r| {
+                    for (i, name) in ["x − x_d", "y − y_d", "φ − φ_d"].iter().enumerate() {
+                        let c = color(AXES[i]);
+                        p.line(
+                            line(name.to_string(), &points(data.robot, |s| s.error[i]), r).color(c),
+                        );
+                        if let Some((b, label)) = second {
+                            p.line(
+                                line(format!("{name} ({label})"), &points(b, |s| s.error[i]), r)
+                                    .color(c)
+                                    .style(SECOND),
+                            );
+                        }
+                    }
+                },
+                |ui| {
+                    for (i, name) in ["x − x_d", "y − y_d", "φ − φ_d"].iter().enumerate() {
+                        key(ui, color(AXES[i]), LineStyle::Solid, name);
+                    }
+                    second_key(ui);
+                },
+            );
         }
         if panels.forces {
-            plot("forces").y_axis_label("N").show(ui, |p| {
-                let resolution = Resolution::of(p, buffers, size_px);
-                for i in 0..4 {
-                    p.line(
-                        Line::new(
-                            format!("u_s{}", i + 1),
-                            series(buffers, resolution, |s| s.applied_n[i]),
-                        )
-                        .color(color(WHEELS[i])),
-                    );
-                    for sign in [1.0, -1.0] {
+            panel("forces", "N").show(
+                ui,
+                data,
+                |p, r| {
+                    for i in 0..4 {
+                        let c = color(WHEELS[i]);
                         p.line(
-                            Line::new(
-                                format!("±μN{}", i + 1),
-                                series(buffers, resolution, |s| sign * s.limits_n[i]),
+                            line(
+                                format!("u_s{}", i + 1),
+                                &points(data.robot, |s| s.applied_n[i]),
+                                r,
                             )
-                            .color(color(WHEELS[i]).gamma_multiply(0.5))
-                            .style(LineStyle::dashed_dense()),
+                            .color(c),
+                        );
+                        for sign in [1.0, -1.0] {
+                            p.line(
+                                line(
+                                    format!("±μN{}", i + 1),
+                                    &points(data.robot, |s| sign * s.limits_n[i]),
+                                    r,
+                                )
+                                .color(c.gamma_multiply(0.6))
+                                .style(REFERENCE),
+                            );
+                        }
+                        if let Some((b, label)) = second {
+                            p.line(
+                                line(
+                                    format!("u_s{} ({label})", i + 1),
+                                    &points(b, |s| s.applied_n[i]),
+                                    r,
+                                )
+                                .color(c)
+                                .style(SECOND),
+                            );
+                        }
+                    }
+                },
+                |ui| {
+                    for i in 0..4 {
+                        key(
+                            ui,
+                            color(WHEELS[i]),
+                            LineStyle::Solid,
+                            &format!("u_s{}", i + 1),
                         );
                     }
-                }
-            });
+                    key(ui, egui::Color32::from_gray(90), REFERENCE, "±μN");
+                    second_key(ui);
+                },
+            );
         }
         if panels.estimates {
-            plot("estimates").y_axis_label("θ").show(ui, |p| {
-                let resolution = Resolution::of(p, buffers, size_px);
-                for i in 0..7 {
-                    p.line(
-                        Line::new(
-                            format!("θ{} est.", i + 1),
-                            series(buffers, resolution, |s| s.theta_hat[i]),
-                        )
-                        .color(color(PARAMETERS[i])),
-                    );
-                    p.line(
-                        Line::new(
-                            format!("θ{} true", i + 1),
-                            series(buffers, resolution, |s| s.theta[i]),
-                        )
-                        .color(color(PARAMETERS[i]))
-                        .style(LineStyle::dashed_loose()),
-                    );
-                }
-            });
+            panel("estimates", "θ").show(
+                ui,
+                data,
+                |p, r| {
+                    for i in 0..7 {
+                        let c = color(PARAMETERS[i]);
+                        p.line(
+                            line(
+                                format!("θ̂{}", i + 1),
+                                &points(data.robot, |s| s.theta_hat[i]),
+                                r,
+                            )
+                            .color(c),
+                        );
+                        p.line(
+                            line(
+                                format!("θ{}", i + 1),
+                                &points(data.robot, |s| s.theta[i]),
+                                r,
+                            )
+                            .color(c)
+                            .style(REFERENCE),
+                        );
+                        if let Some((b, label)) = second {
+                            p.line(
+                                line(
+                                    format!("θ̂{} ({label})", i + 1),
+                                    &points(b, |s| s.theta_hat[i]),
+                                    r,
+                                )
+                                .color(c)
+                                .style(SECOND),
+                            );
+                        }
+                    }
+                },
+                |ui| {
+                    for i in 0..7 {
+                        key(
+                            ui,
+                            color(PARAMETERS[i]),
+                            LineStyle::Solid,
+                            &format!("{}", i + 1),
+                        );
+                    }
+                    key(ui, egui::Color32::from_gray(90), LineStyle::Solid, "θ̂");
+                    key(ui, egui::Color32::from_gray(90), REFERENCE, "θ");
+                    second_key(ui);
+                },
+            );
         }
         if panels.lyapunov {
-            plot("lyapunov").y_axis_label("V").show(ui, |p| {
-                let resolution = Resolution::of(p, buffers, size_px);
-                p.line(
-                    Line::new("V", series(buffers, resolution, |s| s.lyapunov))
-                        .color(color(LYAPUNOV)),
-                );
-            });
+            panel("lyapunov", "V").show(
+                ui,
+                data,
+                |p, r| {
+                    let c = color(LYAPUNOV);
+                    p.line(line("V".to_string(), &points(data.robot, |s| s.lyapunov), r).color(c));
+                    if let Some((b, label)) = second {
+                        p.line(
+                            line(format!("V ({label})"), &points(b, |s| s.lyapunov), r)
+                                .color(c)
+                                .style(SECOND),
+                        );
+                    }
+                },
+                |ui| {
+                    key(ui, color(LYAPUNOV), LineStyle::Solid, "V");
+                    second_key(ui);
+                },
+            );
         }
     });
 }

@@ -1,12 +1,14 @@
-//! What the viewer is showing: the scenario as loaded, the running simulation, the world drawn around it and
-//! the plot buffers; and what can be done to them as a whole (step, reset, restore, load, save).
+//! What the viewer is showing: the scenario as loaded, the running simulation (and a second robot to compare
+//! against), the world drawn around them, the plot buffers, the events so far and the timeline; and what can
+//! be done to them as a whole (step, reset, restore, load, save, fire an event, continue from a moment).
 
 use super::plots::PlotBuffers;
+use super::timeline::Timeline;
 use crate::output::atomic;
 use crate::render::camera::CameraRig;
 use crate::render::scene::{FrameScene, SceneOptions};
 use crate::scenario::{Scenario, ScenarioError};
-use crate::sim::{Divergence, Gains, ParamError, PlantParams, Simulation};
+use crate::sim::{Divergence, Event, Gains, ParamError, PlantParams, Simulation, Snapshot};
 use crate::world::{Horizon, World};
 use std::path::Path;
 
@@ -21,22 +23,42 @@ pub enum LoadError {
     Param(#[from] ParamError),
 }
 
-/// The viewer's scenario, simulation, world and plots.
+/// The second robot of a comparison.
+pub struct Second {
+    /// Its simulation.
+    pub sim: Simulation,
+    /// Its name.
+    pub label: String,
+    /// Its plot buffers.
+    pub plots: PlotBuffers,
+}
+
+/// The viewer's scenario, simulations, world, plots, events and timeline.
 pub struct Session {
     /// The scenario as loaded (what "Restore scenario values" returns to).
     pub scenario: Scenario,
     /// The running simulation.
     pub sim: Simulation,
-    /// The world drawn around the robot (it runs on past the scenario's duration).
+    /// The second robot, when comparing.
+    pub second: Option<Second>,
+    /// The overrides of the second robot (`KEY=VALUE`, like `--compare-set`).
+    pub compare_overrides: Vec<String>,
+    /// The world drawn around the robots (it runs on past the scenario's duration).
     pub world: World,
     /// Rolling plot data.
     pub plots: PlotBuffers,
+    /// Events that have happened: time (s) and name, in order.
+    pub events: Vec<(f64, String)>,
+    /// Events that happened since the UI last looked (for its toasts).
+    pub fired: Vec<String>,
+    /// Every state recorded, for scrubbing.
+    pub timeline: Timeline,
     /// The last message for the user (a refused value, a saved file), empty when there is none.
     pub status: String,
 }
 
 impl Session {
-    /// A session on `scenario` at t = 0.
+    /// A session on `scenario` at t = 0 (without a second robot).
     ///
     /// # Errors
     /// An invalid scenario configuration.
@@ -44,10 +66,15 @@ impl Session {
         let sim = Simulation::new(scenario.config.clone())?;
         let world = World::new(&scenario, SceneOptions::default(), Horizon::Rolling);
         let mut session = Self {
+            timeline: Timeline::new(sim.dt_s()),
             scenario,
             sim,
+            second: None,
+            compare_overrides: Vec::new(),
             world,
             plots: PlotBuffers::default(),
+            events: Vec::new(),
+            fired: Vec::new(),
             status: String::new(),
         };
         session.record();
@@ -59,23 +86,43 @@ impl Session {
         let r = self.sim.model().params().wheel_radius_m;
         self.world.record(&s, r);
         self.plots.offer(&s);
+        if let Some(second) = &mut self.second {
+            let s2 = second.sim.snapshot();
+            self.world
+                .record_second(&s2, second.sim.model().params().wheel_radius_m);
+            second.plots.offer(&s2);
+        }
+        self.timeline
+            .record(&self.sim, self.second.as_ref().map(|s| &s.sim));
     }
 
-    /// Takes one step of dt, recording it; `Err` (also shown as the status) once the simulation diverged.
+    /// Takes one step of dt (both robots), recording it; `Err` (also shown as the status) once the
+    /// simulation diverged. A second robot that diverges stops where it is.
     ///
     /// # Errors
     /// The [`Divergence`].
     pub fn step(&mut self) -> Result<(), Divergence> {
-        match self.sim.step() {
-            Ok(()) => {
-                self.record();
-                Ok(())
-            }
-            Err(d) => {
-                self.status = d.to_string();
-                Err(d)
-            }
+        let before = self.sim.last_event();
+        if let Err(d) = self.sim.step() {
+            self.status = d.to_string();
+            return Err(d);
         }
+        if let Some(second) = &mut self.second
+            && let Err(d) = second.sim.step()
+            && self.status.is_empty()
+        {
+            self.status = format!("{}: {d}", second.label);
+        }
+        if let Some(i) = self.sim.last_event()
+            && before != Some(i)
+        {
+            let event = &self.sim.events()[i];
+            let name = event.name(i);
+            self.events.push((self.sim.time_s(), name.clone()));
+            self.fired.push(name);
+        }
+        self.record();
+        Ok(())
     }
 
     /// Simulates (recording trail and plots) until the simulated time reaches `t_s`.
@@ -90,11 +137,17 @@ impl Session {
         Ok(())
     }
 
-    /// Back to t = 0 and θ̂ = θ̂(0), keeping the edited parameters.
+    /// Back to t = 0 and θ̂ = θ̂(0), keeping the edited parameters (and the second robot, from the same start).
     pub fn reset(&mut self) {
         self.sim.reset();
+        if let Some(second) = &mut self.second {
+            second.sim.reset();
+            second.plots.clear();
+        }
         self.world.reset();
         self.plots.clear();
+        self.events.clear();
+        self.timeline.clear();
         self.status.clear();
         self.record();
     }
@@ -104,7 +157,12 @@ impl Session {
         match Simulation::new(self.scenario.config.clone()) {
             Ok(sim) => {
                 self.sim = sim;
+                let compare = self.second.is_some();
+                self.second = None;
                 self.reset();
+                if compare {
+                    self.set_compare(true);
+                }
                 self.status = "restored the scenario's values".to_string();
             }
             Err(e) => self.status = e.to_string(),
@@ -124,6 +182,122 @@ impl Session {
             }
             Err(e) => self.status = e.to_string(),
         }
+    }
+
+    /// Adds or removes the second robot. Switched on, it is the scenario's `[compare]` (or adaptation off)
+    /// with [`Session::compare_overrides`], starting from the robot's state now.
+    pub fn set_compare(&mut self, on: bool) {
+        if !on {
+            self.second = None;
+            self.world.clear_second();
+            return;
+        }
+        match self.scenario.comparison(&self.compare_overrides) {
+            Ok(comparison) => match Simulation::new(comparison.scenario.config.clone()) {
+                Ok(mut sim) => {
+                    let c = &comparison.scenario.config;
+                    let from_here = sim.restore(
+                        &self.sim.checkpoint(),
+                        c.plant.clone(),
+                        c.controller.clone(),
+                    );
+                    match from_here {
+                        Ok(()) => {
+                            self.world.clear_second();
+                            self.second = Some(Second {
+                                sim,
+                                label: comparison.label,
+                                plots: PlotBuffers::default(),
+                            });
+                            self.record();
+                            self.status.clear();
+                        }
+                        Err(e) => self.status = e.to_string(),
+                    }
+                }
+                Err(e) => self.status = e.to_string(),
+            },
+            Err(e) => self.status = e.to_string(),
+        }
+    }
+
+    /// Fires `event` now, at both robots (a push, a payload shift, ice).
+    pub fn fire(&mut self, event: &Event) {
+        let name = event.name(self.events.len());
+        if let Err(e) = self.sim.apply_event(event) {
+            self.status = e.to_string();
+        }
+        if let Some(second) = &mut self.second
+            && let Err(e) = second.sim.apply_event(event)
+        {
+            self.status = format!("{}: {e}", second.label);
+        }
+        self.events.push((self.sim.time_s(), name.clone()));
+        self.fired.push(name);
+    }
+
+    /// The snapshots of both robots at timeline moment `index` (the present when out of range).
+    pub fn snapshots_at(&self, index: usize) -> (Snapshot, Option<Snapshot>) {
+        self.timeline
+            .snapshots(index, &self.sim, self.second.as_ref().map(|s| &s.sim))
+            .unwrap_or_else(|| {
+                (
+                    self.sim.snapshot(),
+                    self.second.as_ref().map(|s| s.sim.snapshot()),
+                )
+            })
+    }
+
+    /// Continues the run from timeline moment `index`: both robots get that moment's exact state and
+    /// parameters, and everything recorded after it is dropped.
+    pub fn continue_from(&mut self, index: usize) {
+        let Some(t) = self.timeline.time_s(index) else {
+            return;
+        };
+        let second = self.second.as_mut().map(|s| &mut s.sim);
+        if let Err(e) = self.timeline.restore(index, &mut self.sim, second) {
+            self.status = e.to_string();
+            return;
+        }
+        self.timeline.truncate_after(index);
+        self.world.truncate_after(t);
+        self.events.retain(|(at, _)| *at <= t);
+        let had_second = self
+            .timeline
+            .moment(index)
+            .is_some_and(|m| m.second.is_some());
+        if !had_second {
+            // The second robot was switched on after that moment: it did not exist then.
+            self.second = None;
+            self.world.clear_second();
+        }
+        self.plots = self.plots_until(index, false);
+        let second_plots = self.second.is_some().then(|| self.plots_until(index, true));
+        if let (Some(second), Some(plots)) = (&mut self.second, second_plots) {
+            second.plots = plots;
+        }
+        self.status = format!("continued from t = {t:.2} s");
+    }
+
+    /// The plot buffers as they were at timeline moment `index` (of the second robot when `second`).
+    pub fn plots_until(&self, index: usize, second: bool) -> PlotBuffers {
+        let mut plots = PlotBuffers::default();
+        let Some(end_s) = self.timeline.time_s(index) else {
+            return plots;
+        };
+        let start = self.timeline.index_at(end_s - plots.window_s);
+        let stride = ((plots.period_s * super::timeline::FRAMES_PER_S).round() as usize).max(1);
+        let mut i = start;
+        while i <= index {
+            let (robot, other) = self.snapshots_at(i);
+            match (second, other) {
+                (false, _) => plots.offer(&robot),
+                (true, Some(s)) => plots.offer(&s),
+                (true, None) => {}
+            }
+            i += stride;
+        }
+        plots
     }
 
     /// The current settings (edited plant and controller) as scenario TOML that `simulate` and `render`
@@ -166,12 +340,35 @@ impl Session {
         }
     }
 
-    /// The scene now, seen by `camera` advanced by `dt_s` of simulated time (∞ snaps it).
-    pub fn frame(&mut self, camera: &mut CameraRig, dt_s: f32) -> FrameScene {
-        let snapshot = self.sim.snapshot();
+    /// The scene of `robot` (and `second`), seen by `camera` advanced by `dt_s` of simulated time (∞ snaps).
+    pub fn frame(
+        &mut self,
+        camera: &mut CameraRig,
+        dt_s: f32,
+        robot: &Snapshot,
+        second: Option<&Snapshot>,
+    ) -> FrameScene {
         let plant = self.sim.model().params().clone();
-        let (target, heading) = self.world.camera_target(&snapshot, plant.slope_rad);
+        let (target, heading) = self.world.camera_target(robot, plant.slope_rad);
         let view = camera.update(target, heading, dt_s);
-        self.world.frame(&snapshot, &plant, view, None, None)
+        let second_plant = self.second.as_ref().map(|s| s.sim.model().params().clone());
+        let label = self.second.as_ref().map(|s| s.label.clone());
+        let last_event = self
+            .events
+            .iter()
+            .rev()
+            .find(|(t, _)| *t <= robot.t_s)
+            .cloned();
+        let second_view = match (second, &second_plant, &label) {
+            (Some(s), Some(p), Some(l)) => Some((s, p, l.as_str())),
+            _ => None,
+        };
+        self.world.frame(
+            robot,
+            &plant,
+            view,
+            second_view,
+            last_event.as_ref().map(|(t, name)| (name.as_str(), *t)),
+        )
     }
 }

@@ -1,23 +1,38 @@
-//! Everything the viewer shows and edits, independent of the window: the session (scenario, simulation,
-//! world, plots), the playback clock, the camera, which plots show, and the layout of the panels. The UI
-//! returns [`Action`]s; [`ViewerState::apply`] carries out all but the window's own (a screenshot).
-//! `egui_kittest` drives [`ViewerState::controls_ui`] directly.
+//! Everything the viewer shows and edits, independent of the window: the session (scenario, simulations,
+//! world, plots, events, timeline), the playback clock, the camera, which plots show, the moment being
+//! scrubbed, and the layout of the panels. The UI returns [`Action`]s; [`ViewerState::apply`] carries out all
+//! but the window's own (screenshots and recording). `egui_kittest` drives [`ViewerState::controls_ui`] and
+//! [`ViewerState::timeline_ui`] directly.
 
 use super::action::Action;
 use super::panels::{self, Controls, FileFields};
 use super::playback::Playback;
-use super::plot_ui::PlotPanels;
+use super::plot_ui::{PlotData, PlotPanels};
+use super::plots::PlotBuffers;
 use super::scene_view::SceneView;
 use super::session::Session;
 use crate::render::camera::{CameraPreset, CameraRig};
 use crate::render::scene::FrameScene;
 use crate::scenario::Scenario;
-use crate::sim::{Divergence, ParamError};
+use crate::sim::{Divergence, ParamError, Snapshot};
 use std::time::Duration;
+
+/// A recorded moment being shown instead of the present.
+#[derive(Debug, Clone)]
+pub struct Scrub {
+    /// Its index in the timeline.
+    pub index: usize,
+    /// Replaying onwards from it at the playback speed.
+    pub replaying: bool,
+    /// Recorded moments owed to the wall clock while replaying.
+    debt: f64,
+    /// Both robots' snapshots there, and the plots as they were then.
+    view: Option<(Snapshot, Option<Snapshot>, PlotBuffers, Option<PlotBuffers>)>,
+}
 
 /// The viewer's state.
 pub struct ViewerState {
-    /// Scenario, simulation, world and plots.
+    /// Scenario, simulations, world, plots, events and timeline.
     pub session: Session,
     /// Play/pause and speed.
     pub playback: Playback,
@@ -31,11 +46,30 @@ pub struct ViewerState {
     pub files: FileFields,
     /// The central area with the 3D scene.
     pub scene_view: SceneView,
+    /// The moment shown, when scrubbing the timeline.
+    pub scrub: Option<Scrub>,
+    /// Messages about events that just fired: text and when they stop showing (simulated time, s).
+    pub toasts: Vec<(String, f64)>,
+    /// The second robot's overrides as typed, one per line.
+    pub compare_text: String,
+    /// The live-event settings: payload shift (m), push (N·s, direction in degrees), ice (μ).
+    pub event_settings: panels::EventSettings,
+    /// Where the window is recorded to, as typed.
+    pub record_path: String,
+    /// Whether the window is recording (the window says).
+    pub recording: bool,
+    /// The last scene's labels and camera, drawn over the scene by the UI.
+    labels: (
+        Vec<crate::render::scene::SceneLabel>,
+        Option<crate::render::camera::Camera>,
+    ),
     last_camera_t: Option<f64>,
 }
 
 /// The longest simulated time the camera's smoothing catches up on in one frame, s.
 const MAX_CAMERA_DT_S: f32 = 0.5;
+/// How long an event's toast shows, simulated s.
+const TOAST_S: f64 = 3.0;
 
 impl ViewerState {
     /// A viewer on `scenario`, paused at t = 0 unless `play`.
@@ -48,6 +82,7 @@ impl ViewerState {
             save_path: format!("{}-edited.toml", scenario.slug),
         };
         Ok(Self {
+            record_path: format!("{}.mp4", scenario.slug),
             session: Session::new(scenario)?,
             playback: Playback::new(play),
             camera: CameraRig::new(CameraPreset::Default),
@@ -55,13 +90,44 @@ impl ViewerState {
             show_help: false,
             files,
             scene_view: SceneView::default(),
+            scrub: None,
+            toasts: Vec::new(),
+            compare_text: String::new(),
+            event_settings: panels::EventSettings::default(),
+            recording: false,
+            labels: (Vec::new(), None),
             last_camera_t: None,
         })
     }
 
-    /// Advances the simulation by `wall_dt_s` of wall time at the playback speed, within `budget`.
+    /// Advances the simulation (or the replay of a scrubbed moment) by `wall_dt_s` of wall time at the
+    /// playback speed, within `budget`.
     pub fn advance(&mut self, wall_dt_s: f64, budget: Duration) {
+        if let Some(scrub) = &mut self.scrub {
+            if scrub.replaying {
+                scrub.debt += wall_dt_s.clamp(0.0, 0.25)
+                    * self.playback.speed
+                    * super::timeline::FRAMES_PER_S;
+                let steps = scrub.debt.floor();
+                scrub.debt -= steps;
+                let last = self.session.timeline.len().saturating_sub(1);
+                let next = (scrub.index + steps as usize).min(last);
+                if next == last {
+                    scrub.replaying = false;
+                }
+                if next != scrub.index {
+                    scrub.index = next;
+                    scrub.view = None;
+                }
+            }
+            return;
+        }
         self.playback.advance(&mut self.session, wall_dt_s, budget);
+        let now = self.session.sim.time_s();
+        for name in self.session.fired.drain(..) {
+            self.toasts.push((name, now + TOAST_S));
+        }
+        self.toasts.retain(|(_, until)| *until > now);
     }
 
     /// Simulates until `t_s` (to open with the plots' window already full).
@@ -72,30 +138,47 @@ impl ViewerState {
         self.session.run_to(t_s)
     }
 
-    /// Frames follow one another: the simulation is running.
+    /// Frames follow one another: the simulation runs, or a scrubbed moment is being replayed.
     pub fn running(&self) -> bool {
-        self.playback.playing && self.session.sim.divergence().is_none()
+        match &self.scrub {
+            Some(scrub) => scrub.replaying,
+            None => self.playback.playing && self.session.sim.divergence().is_none(),
+        }
     }
 
-    /// Carries out `action`; [`Action::Screenshot`] is the window's and is ignored here.
+    /// The simulated time shown: the scrubbed moment's, or the present.
+    pub fn shown_time_s(&self) -> f64 {
+        self.scrub
+            .as_ref()
+            .and_then(|s| self.session.timeline.time_s(s.index))
+            .unwrap_or_else(|| self.session.sim.time_s())
+    }
+
+    /// Carries out `action`; [`Action::Screenshot`] and [`Action::Record`] are the window's and are ignored here.
     pub fn apply(&mut self, action: Action) {
         match action {
-            Action::TogglePlay => self.playback.playing = !self.playback.playing,
+            Action::TogglePlay => match &mut self.scrub {
+                Some(scrub) => scrub.replaying = !scrub.replaying,
+                None => self.playback.playing = !self.playback.playing,
+            },
             Action::Step => {
                 self.playback.playing = false;
                 // A divergence shows as the status.
                 let _ = self.session.step();
             }
             Action::Reset => {
+                self.scrub = None;
                 self.session.reset();
                 self.playback.clear_debt();
             }
             Action::Restore => {
+                self.scrub = None;
                 self.session.restore();
                 self.playback.clear_debt();
             }
             Action::ResetThetaHat => self.session.sim.reset_theta_hat(),
             Action::Load(spec) => {
+                self.scrub = None;
                 self.session.load(&spec);
                 self.files.save_path = format!("{}-edited.toml", self.session.scenario.slug);
                 self.playback.clear_debt();
@@ -104,15 +187,70 @@ impl ViewerState {
             Action::Camera(preset) => self.camera.set_preset(preset),
             Action::Reframe => self.camera.reframe(),
             Action::ToggleHelp => self.show_help = !self.show_help,
-            Action::Screenshot => {}
+            Action::Compare(on) => self.session.set_compare(on),
+            Action::CompareOverrides(overrides) => {
+                self.session.compare_overrides = overrides;
+                self.session.set_compare(true);
+            }
+            Action::Fire(event) => self.session.fire(&event),
+            Action::ScrubTo(None) => self.scrub = None,
+            Action::ScrubTo(Some(t_s)) => {
+                let index = self.session.timeline.index_at(t_s);
+                self.scrub_to(index);
+            }
+            Action::ScrubStep(delta) => {
+                let last = self.session.timeline.len().saturating_sub(1);
+                let from = self.scrub.as_ref().map_or(last, |s| s.index);
+                let index = from.saturating_add_signed(delta as isize).min(last);
+                self.scrub_to(index);
+            }
+            Action::ContinueHere => {
+                if let Some(scrub) = self.scrub.take() {
+                    self.session.continue_from(scrub.index);
+                    self.playback.clear_debt();
+                }
+            }
+            Action::Screenshot | Action::Record(_) => {}
+        }
+    }
+
+    fn scrub_to(&mut self, index: usize) {
+        let replaying = self.scrub.as_ref().is_some_and(|s| s.replaying);
+        self.playback.playing = false;
+        self.scrub = Some(Scrub {
+            index,
+            replaying,
+            debt: 0.0,
+            view: None,
+        });
+    }
+
+    /// The snapshots and plots shown: the scrubbed moment's (computed once per moment), or the present's.
+    fn shown(&mut self) -> (Snapshot, Option<Snapshot>) {
+        let Some(scrub) = &mut self.scrub else {
+            return (
+                self.session.sim.snapshot(),
+                self.session.second.as_ref().map(|s| s.sim.snapshot()),
+            );
+        };
+        if scrub.view.is_none() {
+            let (robot, second) = self.session.snapshots_at(scrub.index);
+            let plots = self.session.plots_until(scrub.index, false);
+            let second_plots = second.map(|_| self.session.plots_until(scrub.index, true));
+            scrub.view = Some((robot, second, plots, second_plots));
+        }
+        match &scrub.view {
+            Some((robot, second, _, _)) => (*robot, *second),
+            None => (self.session.sim.snapshot(), None),
         }
     }
 
     /// The scene for this frame, with the camera advanced by the simulated time since the last one (snapped
     /// while paused, so a camera change shows at once).
     pub fn frame_scene(&mut self) -> FrameScene {
-        let t = self.session.sim.time_s();
-        let dt = if self.playback.playing {
+        let (robot, second) = self.shown();
+        let t = robot.t_s;
+        let dt = if self.running() {
             self.last_camera_t
                 .map_or(0.0, |last| (t - last).max(0.0) as f32)
                 .min(MAX_CAMERA_DT_S)
@@ -120,7 +258,11 @@ impl ViewerState {
             f32::INFINITY
         };
         self.last_camera_t = Some(t);
-        self.session.frame(&mut self.camera, dt)
+        let scene = self
+            .session
+            .frame(&mut self.camera, dt, &robot, second.as_ref());
+        self.labels = (scene.labels.clone(), Some(scene.camera));
+        scene
     }
 
     /// The control panel alone (what the UI tests drive); returns what the user asked for.
@@ -131,15 +273,29 @@ impl ViewerState {
             camera: &mut self.camera,
             panels: &mut self.panels,
             files: &mut self.files,
+            compare_text: &mut self.compare_text,
+            events: &mut self.event_settings,
+            record_path: &mut self.record_path,
+            recording: self.recording,
         }
         .show(ui)
     }
 
-    /// The whole UI: controls on the left, plots at the bottom, the scene and its camera in the centre.
-    /// Returns what the user asked for (shortcuts included).
+    /// The timeline bar alone (what the UI tests drive); returns what the user asked for.
+    pub fn timeline_ui(&mut self, ui: &mut egui::Ui) -> Vec<Action> {
+        panels::timeline(
+            ui,
+            &self.session.timeline,
+            self.scrub.as_ref().map(|s| s.index),
+            &self.session.events,
+        )
+    }
+
+    /// The whole UI: controls on the left, the timeline and plots at the bottom, the scene and its camera in
+    /// the centre, toasts for events. Returns what the user asked for (shortcuts included).
     pub fn ui(&mut self, root: &mut egui::Ui) -> Vec<Action> {
         let ctx = root.ctx().clone();
-        let mut actions = panels::shortcuts(&ctx);
+        let mut actions = panels::shortcuts(&ctx, self.scrub.is_some());
         // Panels without a fill of their own: the window image's backdrop is the panel colour already, and a
         // fill would shade every panel pixel again whenever a part of the panel is repainted.
         let panel_frame =
@@ -151,20 +307,50 @@ impl ViewerState {
             .show(root, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| actions.extend(self.controls_ui(ui)));
             });
+        egui::Panel::bottom("timeline")
+            .frame(panel_frame)
+            .show(root, |ui| actions.extend(self.timeline_ui(ui)));
         if self.panels.any() {
+            self.shown();
+            let (robot_plots, second_plots) =
+                match self.scrub.as_ref().and_then(|s| s.view.as_ref()) {
+                    Some((_, _, plots, second)) => (plots, second.as_ref()),
+                    None => (
+                        &self.session.plots,
+                        self.session.second.as_ref().map(|s| &s.plots),
+                    ),
+                };
+            let label = self.session.second.as_ref().map(|s| s.label.as_str());
+            let data = PlotData {
+                robot: robot_plots,
+                second: second_plots.zip(label),
+                events: &self.session.events,
+            };
+            let panels = self.panels;
             egui::Panel::bottom("plots")
                 .frame(panel_frame)
                 .resizable(true)
-                .default_size(260.0)
+                .default_size(280.0)
                 .show(root, |ui| {
-                    super::plot_ui::plots_ui(ui, &self.session.plots, &self.panels);
+                    super::plot_ui::plots_ui(ui, &data, &panels);
                 });
         }
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)
             .show(root, |ui| {
                 actions.extend(self.scene_view.show(ui, &mut self.camera));
+                if let (Some(rect), Some(camera)) = (self.scene_view.rect, &self.labels.1) {
+                    crate::render::hud::paint_labels(
+                        &ui.painter_at(rect),
+                        &self.labels.0,
+                        camera,
+                        rect,
+                    );
+                }
             });
+        if let Some(rect) = self.scene_view.rect {
+            panels::toasts(&ctx, rect, &self.toasts);
+        }
         if self.show_help {
             actions.extend(panels::help(&ctx));
         }

@@ -169,6 +169,10 @@ struct App {
     repaint_at: Option<Instant>,
     /// The UI asked for a screenshot of the next frame drawn.
     screenshot_requested: bool,
+    /// The UI asked to start (`Some(path)`) or stop (`None`) recording.
+    record_to: Option<Option<PathBuf>>,
+    /// The recording in progress: the video, when it started, and how many frames it has.
+    recording: Option<(crate::output::video::VideoWriter, Instant, u64)>,
     /// egui took an input event since the last [`App::prepare`] (the pending frame has not seen it).
     input_since_prepare: bool,
     egui_ctx: egui::Context,
@@ -209,6 +213,8 @@ pub fn run(state: ViewerState, options: ViewerOptions) -> Result<ViewerSummary, 
         last_scene: None,
         repaint_at: None,
         screenshot_requested: false,
+        record_to: None,
+        recording: None,
         input_since_prepare: false,
         egui_ctx,
         display,
@@ -361,6 +367,7 @@ impl App {
         for action in actions {
             match action {
                 Action::Screenshot => self.screenshot_requested = true,
+                Action::Record(path) => self.record_to = Some(path),
                 other => self.state.apply(other),
             }
         }
@@ -559,27 +566,83 @@ impl App {
                 Err(e) => self.state.session.status = e.to_string(),
             }
         }
+        if let Some(request) = self.record_to.take() {
+            let status = match (request, self.recording.take()) {
+                (None, Some((writer, _, frames))) => match writer.finish() {
+                    Ok(()) => format!("recorded {frames} frames"),
+                    Err(e) => e.to_string(),
+                },
+                (Some(path), previous) => {
+                    drop(previous);
+                    let size = (gpu.config.width, gpu.config.height);
+                    match crate::output::video::VideoWriter::start(
+                        "record", &path, size, RECORD_FPS,
+                    ) {
+                        Ok(writer) => {
+                            self.recording = Some((writer, Instant::now(), 0));
+                            format!("recording to {}", path.display())
+                        }
+                        Err(e) => e.to_string(),
+                    }
+                }
+                (None, None) => String::new(),
+            };
+            self.state.session.status = status;
+        }
+        if let Some((writer, started, frames)) = &mut self.recording {
+            // Frames by the wall clock: a slow frame repeats, a fast one is skipped.
+            let due = (started.elapsed().as_secs_f64() * RECORD_FPS).floor() as u64 + 1;
+            let pushed = read_window(gpu)
+                .map_err(|e| e.to_string())
+                .and_then(|(rgb, size)| {
+                    if size != writer.frame_size() {
+                        return Err("the window changed size; recording stopped".to_string());
+                    }
+                    while *frames < due {
+                        writer.push(&rgb).map_err(|e| e.to_string())?;
+                        *frames += 1;
+                    }
+                    Ok(())
+                });
+            if let Err(e) = pushed {
+                self.recording = None;
+                self.state.session.status = e;
+            }
+        }
+        self.state.recording = self.recording.is_some();
         if last {
+            if let Some((writer, _, _)) = self.recording.take()
+                && let Err(e) = writer.finish()
+            {
+                self.state.session.status = e.to_string();
+            }
             event_loop.exit();
         }
     }
 }
 
-/// Reads the window image back (the pixels the window showed) and writes it as a PNG.
-fn screenshot(gpu: &mut Gpu, path: &std::path::Path) -> Result<(), ViewerError> {
+/// Frames per second of a recording of the window.
+const RECORD_FPS: f64 = 30.0;
+
+/// The window image as RGB8 (the pixels the window showed), with its size.
+fn read_window(gpu: &mut Gpu) -> Result<(Vec<u8>, (u32, u32)), ViewerError> {
     let Some(window) = gpu.compositor.window_image() else {
         return Err(ViewerError::NothingDrawn);
     };
-    let (w, h) = window.size();
     let mut encoder = gpu
         .ctx
         .device
         .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("screenshot"),
+            label: Some("window readback"),
         });
     window.record_copy(&mut encoder);
     gpu.ctx.queue.submit([encoder.finish()]);
-    let rgb = window.read_rgb(&gpu.ctx.device)?;
+    Ok((window.read_rgb(&gpu.ctx.device)?, window.size()))
+}
+
+/// Reads the window image back (the pixels the window showed) and writes it as a PNG.
+fn screenshot(gpu: &mut Gpu, path: &std::path::Path) -> Result<(), ViewerError> {
+    let (rgb, (w, h)) = read_window(gpu)?;
     let png = crate::output::png::encode_rgb(&rgb, w, h)?;
     Ok(atomic::write_bytes("--screenshot", path, &png)?)
 }
