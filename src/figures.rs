@@ -2,6 +2,7 @@
 //!
 //! (a) x, (b) y, (c) φ with their references; (d) the tracking errors; (e) the applied wheel forces with their
 //! ±μN_i limits; (f) θ̂(t) with the true θ dashed. With a baseline (adaptation off) its curves are overlaid.
+//! On request a fourth row adds (g) the feasibility ρ(t) with the line ρ = 1 and (h) the information λ_min(t).
 
 use crate::output::atomic::AtomicFile;
 use crate::palette;
@@ -17,6 +18,24 @@ const FONT: &str = "sans-serif";
 
 /// Pixel size of the composite (two panels across, three down, for a printed column).
 pub const FIGURE_SIZE_PX: (u32, u32) = (1400, 1650);
+/// Height the fourth row (ρ, λ_min) adds, pixels.
+pub const EXTRA_ROW_PX: u32 = 527;
+
+/// The panels beyond the paper's six.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ExtraPanels {
+    /// (g) the feasibility ρ(t) with the line ρ = 1.
+    pub feasibility: bool,
+    /// (h) λ_min(t) of the information window.
+    pub information: bool,
+}
+
+impl ExtraPanels {
+    /// Whether any is asked for.
+    pub fn any(&self) -> bool {
+        self.feasibility || self.information
+    }
+}
 
 /// Why a figure could not be drawn.
 #[derive(Debug, thiserror::Error)]
@@ -49,6 +68,8 @@ pub struct Series {
     limits: [Vec<f64>; 4],
     theta_hat: [Vec<f64>; 7],
     theta: [Vec<f64>; 7],
+    rho: Vec<f64>,
+    info_min: Vec<f64>,
 }
 
 impl Series {
@@ -68,6 +89,8 @@ impl Series {
             self.theta_hat[i].push(s.theta_hat[i]);
             self.theta[i].push(s.theta[i]);
         }
+        self.rho.push(s.rho);
+        self.info_min.push(s.info_min);
     }
 
     /// Number of samples.
@@ -90,6 +113,8 @@ pub struct FigureInput<'a> {
     pub mrac: &'a Series,
     /// The second robot (by default adaptation off), overlaid when present, with its label.
     pub baseline: Option<(&'a Series, &'a str)>,
+    /// The panels beyond the paper's six.
+    pub extra: ExtraPanels,
 }
 
 const fn rgb([r, g, b]: palette::Srgb8) -> RGBColor {
@@ -140,7 +165,10 @@ pub fn write_figure(
     if input.mrac.is_empty() {
         return Err(FigureError::Empty);
     }
-    let (w, h) = FIGURE_SIZE_PX;
+    let (w, mut h) = FIGURE_SIZE_PX;
+    if input.extra.any() {
+        h += EXTRA_ROW_PX;
+    }
     let mut pixels = vec![0_u8; w as usize * h as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
@@ -184,7 +212,7 @@ fn draw<DB: DrawingBackend>(
         (30, 20),
         (FONT, 34).into_font().color(&BLACK),
     ))?;
-    let panels = body.split_evenly((3, 2));
+    let panels = body.split_evenly((if input.extra.any() { 4 } else { 3 }, 2));
     let m = input.mrac;
     let b = input.baseline.map(|(series, _)| series);
     let b_label = input.baseline.map_or("", |(_, label)| label);
@@ -300,6 +328,67 @@ fn draw<DB: DrawingBackend>(
         &curves,
         &[],
     )?;
+    let mut next = 6;
+    if input.extra.feasibility {
+        let one = vec![1.0; m.t.len()];
+        let mut curves = b.map_or_else(Vec::new, |b| {
+            vec![Curve::dashed(
+                &b.t,
+                &b.rho,
+                BASELINE_COLOR,
+                b_label.to_string(),
+            )]
+        });
+        curves.push(Curve::dotted(
+            &m.t,
+            &one,
+            RGBColor(200, 40, 40),
+            "ρ = 1".to_string(),
+        ));
+        curves.push(Curve::solid(
+            &m.t,
+            &m.rho,
+            rgb(palette::LYAPUNOV),
+            "ρ".to_string(),
+        ));
+        panel(
+            &panels[next],
+            &format!(
+                "({}) feasibility: best wheel utilisation ρ",
+                panel_letter(next)
+            ),
+            "ρ",
+            &curves,
+            &[],
+        )?;
+        next += 1;
+    }
+    if input.extra.information {
+        let mut curves = b.map_or_else(Vec::new, |b| {
+            vec![Curve::dashed(
+                &b.t,
+                &b.info_min,
+                BASELINE_COLOR,
+                b_label.to_string(),
+            )]
+        });
+        curves.push(Curve::solid(
+            &m.t,
+            &m.info_min,
+            rgb(palette::LYAPUNOV),
+            "λ_min".to_string(),
+        ));
+        panel(
+            &panels[next],
+            &format!(
+                "({}) information: λ_min of ∫YᵀY dt over 10 s",
+                panel_letter(next)
+            ),
+            "λ_min",
+            &curves,
+            &[],
+        )?;
+    }
     Ok(())
 }
 
@@ -515,6 +604,11 @@ fn panel<DB: DrawingBackend>(
         };
     }
     Ok(())
+}
+
+/// The letter of the panel at `index` (0 = a).
+fn panel_letter(index: usize) -> char {
+    char::from(b'a' + u8::try_from(index.min(25)).unwrap_or(25))
 }
 
 /// A tick label without float noise: up to four significant decimals, trailing zeros dropped, no "-0".

@@ -571,6 +571,10 @@ pub fn render(
         "scenario": scenario.slug,
         "name": scenario.file.name,
         "parameters": scenario.file,
+        "projection_box": {
+            "theta_min": scenario.config.controller.theta_min.as_slice(),
+            "theta_max": scenario.config.controller.theta_max.as_slice(),
+        },
         "size": [options.size.0, options.size.1],
         "fps": options.fps,
         "start_s": options.start_s,

@@ -13,6 +13,7 @@ use mecanum_mrac::run::{self, RunSummary, Sampling};
 use mecanum_mrac::scenario::compare::Comparison;
 use mecanum_mrac::scenario::{Scenario, ScenarioError, builtin};
 use mecanum_mrac::sim::ParamError;
+use mecanum_mrac::sim::params::format_list;
 use mecanum_mrac::viewer::window::ViewerError;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -208,6 +209,31 @@ struct FiguresArgs {
     /// Samples per simulated second in the plots; must divide 1/sim.dt evenly.
     #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
     sample_hz: f64,
+    /// Panels beyond the paper's six, comma-separated: `rho` (feasibility ρ with the line ρ = 1), `info`
+    /// (λ_min of the information window), or `all`.
+    #[arg(long, value_delimiter = ',')]
+    panels: Vec<String>,
+}
+
+/// The extra panels `--panels` names.
+fn extra_panels(words: &[String]) -> Result<figures::ExtraPanels, Failure> {
+    let mut extra = figures::ExtraPanels::default();
+    for word in words {
+        match word.trim() {
+            "rho" => extra.feasibility = true,
+            "info" => extra.information = true,
+            "all" => {
+                extra.feasibility = true;
+                extra.information = true;
+            }
+            other => {
+                return Err(invalid(format!(
+                    "--panels {other}: no such panel (valid: rho, info, all; the paper's six are always drawn)"
+                )));
+            }
+        }
+    }
+    Ok(extra)
 }
 
 #[derive(Args, Debug)]
@@ -519,6 +545,7 @@ fn figures_command(args: &FiguresArgs) -> Result<(), Failure> {
     let scenario = load(&args.scenario)?;
     let sampling = Sampling::from_hz(args.sample_hz, scenario.config.dt_s)?;
     let comparison = args.compare.resolve(&scenario)?;
+    let extra = extra_panels(&args.panels)?;
     let dir = OutputDir::claim("--out", &args.out, Contents::Any)?;
     let (mrac, summary) = collect(&scenario, sampling)?;
     let baseline = match &comparison {
@@ -533,6 +560,7 @@ fn figures_command(args: &FiguresArgs) -> Result<(), Failure> {
             title: &scenario.file.name,
             mrac: &mrac,
             baseline: baseline.as_ref().map(|(series, label)| (series, *label)),
+            extra,
         },
         &png,
         &svg,
@@ -731,7 +759,18 @@ fn scenarios(args: &ScenariosArgs) -> Result<(), Failure> {
                 ),
             });
         };
-        print!("{}", found.toml);
+        let scenario = Scenario::load(key, &[])?;
+        let c = &scenario.config.controller;
+        let mut out = std::io::stdout().lock();
+        write!(
+            out,
+            "{}\n# As loaded: the projection box for controller.adaptation = \"projection\" (from the robot's \
+             geometry unless the file sets it)\n# theta_min = {}\n# theta_max = {}\n",
+            found.toml,
+            format_list(c.theta_min.as_slice()),
+            format_list(c.theta_max.as_slice()),
+        )
+        .context("writing to standard output")?;
         return Ok(());
     }
     let mut out = std::io::stdout().lock();

@@ -1,6 +1,7 @@
 //! Summary numbers of a run, accumulated at every integration step: settling times, peak and saturated wheel
 //! forces, final errors and estimates, and the Lyapunov function's behaviour.
 
+use crate::sim::information::WINDOW_S as INFORMATION_WINDOW_S;
 use crate::sim::params::WHEEL_NAMES;
 use crate::sim::{Event, Snapshot};
 use serde::Serialize;
@@ -88,6 +89,28 @@ pub struct EventMetrics {
     pub recovery_s: Option<f64>,
 }
 
+/// What friction allowed: ρ, the best wheel utilisation any allocation could reach for the commanded wrench.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FeasibilityMetrics {
+    /// Largest ρ.
+    pub peak_rho: f64,
+    /// When it was reached (first occurrence), s.
+    pub peak_rho_time_s: f64,
+    /// Seconds with ρ > 1 (steps times dt): no wheel forces within friction give the commanded wrench.
+    pub infeasible_s: f64,
+}
+
+/// What the trajectory told the controller: λ_min of ∫ YᵀY dt over a sliding window.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InformationMetrics {
+    /// The window's length, s.
+    pub window_s: f64,
+    /// Smallest λ_min once the window spans its whole length (`None` for a run shorter than the window).
+    pub min: Option<f64>,
+    /// λ_min at the end.
+    pub r#final: f64,
+}
+
 /// Position error below which a run counts as recovered from an event, m.
 pub const RECOVERY_THRESHOLD_M: f64 = 0.05;
 
@@ -116,6 +139,10 @@ pub struct Metrics {
     pub lyapunov: LyapunovMetrics,
     /// Recovery from each scheduled event.
     pub events: Vec<EventMetrics>,
+    /// ρ: what friction allowed.
+    pub feasibility: FeasibilityMetrics,
+    /// λ_min of the information window.
+    pub information: InformationMetrics,
 }
 
 /// Accumulates [`Metrics`] one snapshot at a time, in constant memory.
@@ -136,6 +163,9 @@ pub struct MetricsAccumulator {
     max_increase_unsaturated: f64,
     /// Per event: its time, label, and the time of the last state since then at or above the threshold.
     events: Vec<(f64, String, Option<f64>)>,
+    peak_rho: (f64, f64),
+    infeasible_steps: u64,
+    info_min: Option<f64>,
 }
 
 impl MetricsAccumulator {
@@ -158,6 +188,9 @@ impl MetricsAccumulator {
                 .iter()
                 .map(|e| (e.step as f64 * dt_s, e.label.clone(), None))
                 .collect(),
+            peak_rho: (0.0, 0.0),
+            infeasible_steps: 0,
+            info_min: None,
         }
     }
 
@@ -205,6 +238,15 @@ impl MetricsAccumulator {
             }
         }
         self.last_saturated = saturated;
+        if s.rho > self.peak_rho.0 {
+            self.peak_rho = (s.rho, t);
+        }
+        if s.rho > 1.0 {
+            self.infeasible_steps += 1;
+        }
+        if t >= INFORMATION_WINDOW_S - 0.5 * self.dt_s {
+            self.info_min = Some(self.info_min.map_or(s.info_min, |m| m.min(s.info_min)));
+        }
         self.last = Some(*s);
         self.states += 1;
     }
@@ -271,6 +313,16 @@ impl MetricsAccumulator {
                     },
                 })
                 .collect(),
+            feasibility: FeasibilityMetrics {
+                peak_rho: self.peak_rho.0,
+                peak_rho_time_s: self.peak_rho.1,
+                infeasible_s: self.infeasible_steps as f64 * self.dt_s,
+            },
+            information: InformationMetrics {
+                window_s: INFORMATION_WINDOW_S,
+                min: self.info_min,
+                r#final: end.map_or(f64::NAN, |s| s.info_min),
+            },
         }
     }
 }

@@ -20,7 +20,7 @@ fn ok(output: Output) -> Output {
 }
 
 const HEADER: &str = "t,x,y,phi,x_d,y_d,phi_d,v_bx,v_by,omega,u1,u2,u3,u4,us1,us2,us3,us4,n1,n2,n3,n4,\
-theta_hat1,theta_hat2,theta_hat3,theta_hat4,theta_hat5,theta_hat6,theta_hat7,V";
+theta_hat1,theta_hat2,theta_hat3,theta_hat4,theta_hat5,theta_hat6,theta_hat7,V,rho,info_min";
 
 #[test]
 fn simulate_writes_one_row_per_sample_period_inclusive() {
@@ -50,7 +50,7 @@ fn simulate_writes_one_row_per_sample_period_inclusive() {
             "row {k} at t = {}",
             row[0]
         );
-        assert_eq!(row.len(), 30);
+        assert_eq!(row.len(), 32);
     }
     // t = 0 of paper-slope: wheel 2 saturated at μN2 = 44.28 N, wheels 2 and 4 commanded 45.25 N.
     let first = &rows[0];

@@ -206,5 +206,12 @@ fn restoring_a_checkpoint_continues_bit_for_bit() {
         .expect("restore");
     assert_eq!(sim.time_s(), 1.5);
     steps(&mut sim, 1500);
-    assert_eq!(sim.snapshot(), expected, "the same states, bit for bit");
+    // The information window is not part of a checkpoint: it restarts empty (docs/CONTROL.md).
+    let without_window =
+        |s: mecanum_mrac::sim::Snapshot| mecanum_mrac::sim::Snapshot { info_min: 0.0, ..s };
+    assert_eq!(
+        without_window(sim.snapshot()),
+        without_window(expected),
+        "the same states, bit for bit"
+    );
 }

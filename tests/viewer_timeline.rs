@@ -91,9 +91,12 @@ fn continuing_from_a_moment_with_an_edit_equals_a_fresh_run_with_that_edit() {
     for _ in 0..2000 {
         fresh.step().expect("step");
     }
+    // Everything but the information window, which restarts empty after a jump (docs/CONTROL.md).
+    let without_window =
+        |s: mecanum_mrac::sim::Snapshot| mecanum_mrac::sim::Snapshot { info_min: 0.0, ..s };
     assert_eq!(
-        h.state().session.sim.snapshot(),
-        fresh.snapshot(),
+        without_window(h.state().session.sim.snapshot()),
+        without_window(fresh.snapshot()),
         "bit for bit"
     );
     let (first, last) = h.state().session.timeline.span_s().expect("recorded");

@@ -5,7 +5,7 @@ use std::io::{self, Write};
 
 /// The header, in column order. The names are a contract (README, tests, the reference data).
 pub const HEADER: &str = "t,x,y,phi,x_d,y_d,phi_d,v_bx,v_by,omega,u1,u2,u3,u4,us1,us2,us3,us4,n1,n2,n3,n4,\
-theta_hat1,theta_hat2,theta_hat3,theta_hat4,theta_hat5,theta_hat6,theta_hat7,V";
+theta_hat1,theta_hat2,theta_hat3,theta_hat4,theta_hat5,theta_hat6,theta_hat7,V,rho,info_min";
 
 /// Writes the header line.
 ///
@@ -29,7 +29,7 @@ pub fn write_row(out: &mut (impl Write + ?Sized), s: &Snapshot) -> io::Result<()
         s.applied_n.as_slice(),
         s.limits_n.as_slice(),
         s.theta_hat.as_slice(),
-        &[s.lyapunov],
+        &[s.lyapunov, s.rho, s.info_min],
     ];
     for value in groups.iter().flat_map(|g| g.iter()) {
         write!(out, ",{value:?}")?;

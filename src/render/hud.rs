@@ -145,6 +145,15 @@ fn hud_contents(ui: &mut egui::Ui, info: &HudInfo) {
                 u[0], u[1], u[2], u[3]
             ));
         });
+        let rho = format!("ρ {:.2}: best any split could do", info.rho);
+        if info.rho > 1.0 {
+            ui.label(
+                egui::RichText::new(format!("{rho}, > 1: beyond friction"))
+                    .color(egui::Color32::from_rgb(190, 30, 30)),
+            );
+        } else {
+            ui.label(rho);
+        }
     });
 }
 

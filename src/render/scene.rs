@@ -155,6 +155,8 @@ pub struct HudInfo {
     pub force_scale_n_per_m: f32,
     /// Wheel utilisation |u_s,i|/(μN_i).
     pub utilisation: [f64; 4],
+    /// Feasibility ρ of the commanded wrench (> 1: no wheel forces within friction give it).
+    pub rho: f64,
     /// The second robot: its label and tracking errors.
     pub compare: Option<(String, [f64; 3])>,
     /// The last event that fired: its name and time, s.
@@ -339,6 +341,7 @@ impl FrameScene {
                 errors: [s.pose_error.x, s.pose_error.y, s.pose_error.z],
                 force_scale_n_per_m: input.options.force_scale_n_per_m,
                 utilisation: [0, 1, 2, 3].map(|i| (s.applied_n[i].abs() / s.limits_n[i]).min(1.0)),
+                rho: s.rho,
                 compare: input.second.map(|r| {
                     let e = r.snapshot.pose_error;
                     (r.label.to_string(), [e.x, e.y, e.z])

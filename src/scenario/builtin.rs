@@ -36,6 +36,10 @@ pub const BUILTIN: &[BuiltinScenario] = &[
         toml: include_str!("../../assets/scenarios/paper-typos.toml"),
     },
     BuiltinScenario {
+        key: "identify-slope",
+        toml: include_str!("../../assets/scenarios/identify-slope.toml"),
+    },
+    BuiltinScenario {
         key: "payload-shift",
         toml: include_str!("../../assets/scenarios/payload-shift.toml"),
     },

@@ -2,8 +2,11 @@
 //! viewer) written into the scenario they came from, so that `simulate` and `render` reproduce them.
 
 use super::Scenario;
-use super::schema::{CoriolisName, RegressorName, ScenarioFile};
-use crate::sim::{ControllerConfig, CoriolisModel, PlantParams, RegressorVariant};
+use super::schema::{AdaptationName, AllocationName, CoriolisName, RegressorName, ScenarioFile};
+use crate::sim::adaptation::default_box;
+use crate::sim::{
+    AdaptationLaw, AllocationMethod, ControllerConfig, CoriolisModel, PlantParams, RegressorVariant,
+};
 
 impl Scenario {
     /// This scenario's file with `plant` and `controller` in place of its own, named "… (edited)". Reference,
@@ -35,6 +38,25 @@ impl Scenario {
             RegressorVariant::Matched => RegressorName::Matched,
             RegressorVariant::Printed => RegressorName::Printed,
         };
+        c.adaptation = match controller.adaptation {
+            AdaptationLaw::Plain => AdaptationName::Plain,
+            AdaptationLaw::Projection => AdaptationName::Projection,
+            AdaptationLaw::Sigma => AdaptationName::Sigma,
+            AdaptationLaw::Emod => AdaptationName::Emod,
+        };
+        // The box is written only where it is not the one the geometry gives.
+        let (box_min, box_max) = default_box(plant.half_width_m, plant.half_length_m);
+        let box_is_default = controller.theta_min == box_min && controller.theta_max == box_max;
+        c.theta_min = (!box_is_default).then(|| controller.theta_min.into());
+        c.theta_max = (!box_is_default).then(|| controller.theta_max.into());
+        c.sigma = controller.sigma;
+        c.eta = controller.eta;
+        c.freeze_when_saturated = controller.freeze_when_saturated;
+        c.allocation = match controller.allocation {
+            AllocationMethod::PseudoInverse => AllocationName::PseudoInverse,
+            AllocationMethod::MinMax => AllocationName::MinMax,
+        };
+        c.allocation_weights = controller.allocation_weights.into();
         if !file.name.ends_with("(edited)") {
             file.name = format!("{} (edited)", self.file.name);
         }
@@ -58,6 +80,12 @@ mod tests {
         controller.gains.k.x = 123.0;
         controller.adapt = false;
         controller.regressor = crate::sim::RegressorVariant::Printed;
+        controller.adaptation = crate::sim::AdaptationLaw::Emod;
+        controller.eta = 2.5;
+        controller.theta_max[0] = 80.0;
+        controller.allocation = crate::sim::AllocationMethod::MinMax;
+        controller.allocation_weights.x = 3.0;
+        controller.freeze_when_saturated = true;
         let file = scenario.edited_file(&plant, &controller);
         let text = toml::to_string(&file).expect("toml");
         let back = Scenario::from_toml("edited", "edited.toml", &text, &[]).expect("loads");

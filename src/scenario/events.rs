@@ -116,6 +116,16 @@ pub(super) fn resolve(file: &ScenarioFile, duration_s: f64) -> Result<Vec<Event>
                 gamma: has("controller.gamma").then_some(SVector::from(c.gains.gamma)),
                 adapt: has("controller.adapt").then_some(c.adapt),
                 regressor: has("controller.regressor").then_some(c.regressor),
+                adaptation: has("controller.adaptation").then_some(c.adaptation),
+                theta_min: has("controller.theta_min").then_some(c.theta_min),
+                theta_max: has("controller.theta_max").then_some(c.theta_max),
+                sigma: has("controller.sigma").then_some(c.sigma),
+                eta: has("controller.eta").then_some(c.eta),
+                freeze_when_saturated: has("controller.freeze_when_saturated")
+                    .then_some(c.freeze_when_saturated),
+                allocation: has("controller.allocation").then_some(c.allocation),
+                allocation_weights: has("controller.allocation_weights")
+                    .then_some(c.allocation_weights),
             },
             impulse_body: impulse,
         });

@@ -11,11 +11,13 @@ pub mod schema;
 
 use crate::sim::params::{clip, clip_message, format_list, number};
 use crate::sim::{
-    AxisReference, ControllerConfig, CoriolisModel, Gains, ParamError, PlantParams, Reference,
-    RegressorVariant, SimulationConfig, SineTerm,
+    AdaptationLaw, AllocationMethod, AxisReference, ControllerConfig, CoriolisModel, Gains,
+    ParamError, PlantParams, Reference, RegressorVariant, SimulationConfig, SineTerm,
 };
-use nalgebra::{SVector, Vector3};
-use schema::{CoriolisName, FieldKind, RegressorName, ScenarioFile};
+use nalgebra::{SVector, Vector3, Vector4};
+use schema::{
+    AdaptationName, AllocationName, CoriolisName, FieldKind, RegressorName, ScenarioFile,
+};
 use std::path::{Path, PathBuf};
 use toml::{Table, Value};
 
@@ -577,6 +579,8 @@ fn to_config(file: &ScenarioFile) -> Result<SimulationConfig, ParamError> {
             CoriolisName::Paper => CoriolisModel::Paper,
         },
     };
+    let (box_min, box_max) =
+        crate::sim::adaptation::default_box(robot.half_width, robot.half_length);
     let controller = ControllerConfig {
         gains: Gains {
             lambda: Vector3::from(controller.lambda),
@@ -589,6 +593,22 @@ fn to_config(file: &ScenarioFile) -> Result<SimulationConfig, ParamError> {
         },
         adapt: controller.adapt,
         theta0: SVector::from(controller.theta0),
+        adaptation: match controller.adaptation {
+            AdaptationName::Plain => AdaptationLaw::Plain,
+            AdaptationName::Projection => AdaptationLaw::Projection,
+            AdaptationName::Sigma => AdaptationLaw::Sigma,
+            AdaptationName::Emod => AdaptationLaw::Emod,
+        },
+        theta_min: controller.theta_min.map_or(box_min, SVector::from),
+        theta_max: controller.theta_max.map_or(box_max, SVector::from),
+        sigma: controller.sigma,
+        eta: controller.eta,
+        freeze_when_saturated: controller.freeze_when_saturated,
+        allocation: match controller.allocation {
+            AllocationName::PseudoInverse => AllocationMethod::PseudoInverse,
+            AllocationName::MinMax => AllocationMethod::MinMax,
+        },
+        allocation_weights: Vector4::from(controller.allocation_weights),
     };
     let reference = Reference {
         x: to_axis("reference.x", &file.reference.x)?,

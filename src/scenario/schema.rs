@@ -77,6 +77,14 @@ pub const EVENT_FIELDS: &[&str] = &[
     "controller.gamma",
     "controller.adapt",
     "controller.regressor",
+    "controller.adaptation",
+    "controller.theta_min",
+    "controller.theta_max",
+    "controller.sigma",
+    "controller.eta",
+    "controller.freeze_when_saturated",
+    "controller.allocation",
+    "controller.allocation_weights",
 ];
 
 /// `[robot]`.
@@ -130,6 +138,24 @@ pub struct ControllerSection {
     pub regressor: RegressorName,
     /// Whether θ̂ adapts.
     pub adapt: bool,
+    /// `"plain"` (the paper), `"projection"`, `"sigma"` or `"emod"`.
+    pub adaptation: AdaptationName,
+    /// Lower corner of the projection box; derived from the robot's geometry when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta_min: Option<[f64; 7]>,
+    /// Upper corner of the projection box; derived from the robot's geometry when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub theta_max: Option<[f64; 7]>,
+    /// σ of σ-modification.
+    pub sigma: f64,
+    /// η of e-modification.
+    pub eta: f64,
+    /// θ̂̇ = 0 while a wheel's command exceeds its friction limit.
+    pub freeze_when_saturated: bool,
+    /// `"pseudo-inverse"` (the paper) or `"min-max"`.
+    pub allocation: AllocationName,
+    /// Weights of the min-max allocation, wheels 1..4.
+    pub allocation_weights: [f64; 4],
 }
 
 /// `[initial]`.
@@ -196,6 +222,30 @@ pub enum RegressorName {
     Printed,
 }
 
+/// `controller.adaptation`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AdaptationName {
+    /// θ̂̇ = −Γ·Yᵀ·s.
+    Plain,
+    /// Projection onto the box.
+    Projection,
+    /// σ-modification.
+    Sigma,
+    /// e-modification.
+    Emod,
+}
+
+/// `controller.allocation`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AllocationName {
+    /// B⁺·F.
+    PseudoInverse,
+    /// B⁺·F + c·n, c minimising the largest weighted wheel force.
+    MinMax,
+}
+
 /// How a field of the schema may be filled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FieldKind {
@@ -231,6 +281,14 @@ pub const FIELDS: &[(&str, FieldKind)] = &[
     ("controller.theta0", FieldKind::Value),
     ("controller.regressor", FieldKind::Value),
     ("controller.adapt", FieldKind::Value),
+    ("controller.adaptation", FieldKind::Value),
+    ("controller.theta_min", FieldKind::Value),
+    ("controller.theta_max", FieldKind::Value),
+    ("controller.sigma", FieldKind::Value),
+    ("controller.eta", FieldKind::Value),
+    ("controller.freeze_when_saturated", FieldKind::Value),
+    ("controller.allocation", FieldKind::Value),
+    ("controller.allocation_weights", FieldKind::Value),
     ("initial", FieldKind::Table),
     ("initial.pose", FieldKind::Value),
     ("initial.velocity", FieldKind::Value),
@@ -274,4 +332,9 @@ pub fn children_of(parent: &str) -> Vec<&'static str> {
 pub const CHOICES: &[(&str, &[&str])] = &[
     ("robot.coriolis", &["exact", "paper"]),
     ("controller.regressor", &["matched", "printed"]),
+    (
+        "controller.adaptation",
+        &["plain", "projection", "sigma", "emod"],
+    ),
+    ("controller.allocation", &["pseudo-inverse", "min-max"]),
 ];

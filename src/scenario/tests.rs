@@ -160,6 +160,14 @@ gamma = [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
 theta0 = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
 regressor = "matched"
 adapt = true
+adaptation = "projection"
+theta_min = [0.0, 0.0, -40.0, -60.0, -50.0, -20.0, -30.0]
+theta_max = [100.0, 52.0, 40.0, 60.0, 50.0, 20.0, 30.0]
+sigma = 0.01
+eta = 1.0
+freeze_when_saturated = false
+allocation = "min-max"
+allocation_weights = [1.0, 1.0, 1.0, 1.0]
 [initial]
 pose = [0.0, 0.0, 0.0]
 velocity = [0.0, 0.0, 0.0]

@@ -1,8 +1,11 @@
-//! The MRAC law: reference velocity, filtered error s, control force u = B⁺(Y·θ̂ − K·s) and θ̂̇ = −Γ·Yᵀ·s.
+//! The MRAC law: reference velocity, filtered error s, control force u = B⁺(Y·θ̂ − K·s) and θ̂̇ = −Γ·Yᵀ·s,
+//! with the optional adaptation laws and allocation of [`super::adaptation`] and [`super::allocation`].
 //!
 //! The controller sees the measured state and the reference, and knows only the geometry (through B), g and
 //! the structure of C; it never reads the plant's mass, CoG or slope.
 
+use super::adaptation;
+use super::allocation::{self, AllocationMethod};
 use super::model::Heading;
 use super::params::{ControllerConfig, CoriolisModel};
 use super::reference::ReferenceSample;
@@ -18,6 +21,9 @@ pub struct KnownPlant<'a> {
     pub gravity_m_s2: f64,
     /// Which C a matched regressor must match.
     pub coriolis: CoriolisModel,
+    /// The wheels' friction limits μ·N_i, N: read only to freeze adaptation while a wheel slips (a real robot
+    /// sees its wheels slip); the control law itself never uses them.
+    pub friction_limits_n: &'a Vector4<f64>,
 }
 
 /// The measured state the controller acts on.
@@ -48,6 +54,8 @@ pub struct ControlOutput {
     pub s: Vector3<f64>,
     /// The regressor Y.
     pub y: Regressor,
+    /// The commanded body force and torque F = Y·θ̂ − K·s (N, N, N·m).
+    pub body_force: Vector3<f64>,
     /// Commanded wheel forces u, N.
     pub command_n: Vector4<f64>,
     /// θ̂̇ (zero when adaptation is off).
@@ -121,11 +129,20 @@ pub fn control(
         },
     );
     let body_force = y * measured.theta_hat - gains.k.component_mul(&s);
-    let command_n = known.wheel_from_body * body_force;
-    let theta_hat_rate = if config.adapt {
-        -(gains.gamma.component_mul(&(y.transpose() * s)))
-    } else {
+    let pseudo_inverse_n = known.wheel_from_body * body_force;
+    let command_n = match config.allocation {
+        AllocationMethod::PseudoInverse => pseudo_inverse_n,
+        AllocationMethod::MinMax => {
+            allocation::min_max(&pseudo_inverse_n, &config.allocation_weights)
+        }
+    };
+    let theta_hat_rate = if !config.adapt
+        || (config.freeze_when_saturated && is_saturated(&command_n, known.friction_limits_n))
+    {
         SVector::zeros()
+    } else {
+        let tau = -(gains.gamma.component_mul(&(y.transpose() * s)));
+        adaptation::rate(config, tau, &measured.theta_hat, &s)
     };
     ControlOutput {
         heading,
@@ -135,7 +152,14 @@ pub fn control(
         v_r_dot,
         s,
         y,
+        body_force,
         command_n,
         theta_hat_rate,
     }
+}
+
+/// Whether max_i |u_i|/(μ·N_i) > 1.
+#[inline]
+fn is_saturated(command_n: &Vector4<f64>, limits_n: &Vector4<f64>) -> bool {
+    (0..4).any(|i| command_n[i].abs() > limits_n[i])
 }

@@ -2,8 +2,10 @@
 //! steepens, ground that turns icy, a push, or a gain changed on schedule. The plant's changes are not told to
 //! the controller (it keeps its own estimates); controller changes are how gain scheduling is taught.
 
+use super::adaptation::AdaptationLaw;
+use super::allocation::AllocationMethod;
 use super::params::{ControllerConfig, Gains, PlantParams, RegressorVariant};
-use nalgebra::{SVector, Vector3};
+use nalgebra::{SVector, Vector3, Vector4};
 
 /// New values for some of the plant's parameters; `None` keeps the current one.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -54,6 +56,22 @@ pub struct ControllerChange {
     pub adapt: Option<bool>,
     /// The regressor.
     pub regressor: Option<RegressorVariant>,
+    /// The adaptation law.
+    pub adaptation: Option<AdaptationLaw>,
+    /// The projection box's lower corner.
+    pub theta_min: Option<SVector<f64, 7>>,
+    /// The projection box's upper corner.
+    pub theta_max: Option<SVector<f64, 7>>,
+    /// σ of σ-modification.
+    pub sigma: Option<f64>,
+    /// η of e-modification.
+    pub eta: Option<f64>,
+    /// Freezing θ̂ while a wheel saturates.
+    pub freeze_when_saturated: Option<bool>,
+    /// The allocation.
+    pub allocation: Option<AllocationMethod>,
+    /// The min-max allocation's weights.
+    pub allocation_weights: Option<Vector4<f64>>,
 }
 
 impl ControllerChange {
@@ -72,6 +90,16 @@ impl ControllerChange {
         };
         c.adapt = self.adapt.unwrap_or(c.adapt);
         c.regressor = self.regressor.unwrap_or(c.regressor);
+        c.adaptation = self.adaptation.unwrap_or(c.adaptation);
+        c.theta_min = self.theta_min.unwrap_or(c.theta_min);
+        c.theta_max = self.theta_max.unwrap_or(c.theta_max);
+        c.sigma = self.sigma.unwrap_or(c.sigma);
+        c.eta = self.eta.unwrap_or(c.eta);
+        c.freeze_when_saturated = self
+            .freeze_when_saturated
+            .unwrap_or(c.freeze_when_saturated);
+        c.allocation = self.allocation.unwrap_or(c.allocation);
+        c.allocation_weights = self.allocation_weights.unwrap_or(c.allocation_weights);
         c
     }
 }

@@ -2,8 +2,11 @@
 //!
 //! Pure numerics on nalgebra: no I/O, no graphics, no allocation per step.
 
+pub mod adaptation;
+pub mod allocation;
 pub mod controller;
 pub mod events;
+pub mod information;
 pub mod integrator;
 pub mod model;
 pub mod params;
@@ -11,6 +14,8 @@ pub mod reference;
 pub mod regressor;
 pub mod simulation;
 
+pub use adaptation::AdaptationLaw;
+pub use allocation::AllocationMethod;
 pub use events::{ControllerChange, Event, PlantChange};
 pub use params::{
     ControllerConfig, CoriolisModel, Gains, ParamError, PlantParams, RegressorVariant,

@@ -3,7 +3,9 @@
 //! Every field is in SI units and radians. The checks live here, not in the scenario parser, so that a value
 //! changed live (a viewer slider, a test) is refused with the same message as the same value in a file.
 
-use nalgebra::{SVector, Vector3};
+use super::adaptation::{AdaptationLaw, default_box};
+use super::allocation::AllocationMethod;
+use nalgebra::{SVector, Vector3, Vector4};
 
 /// Which Coriolis/centrifugal matrix C(ω) the plant integrates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -430,33 +432,134 @@ pub struct ControllerConfig {
     pub adapt: bool,
     /// The initial estimate θ̂(0) = [m, I_z, m·x_g, m·y_g, m·sin α, m·x_g·sin α, m·y_g·sin α].
     pub theta0: SVector<f64, 7>,
+    /// Which adaptation law updates θ̂ (the paper's by default).
+    pub adaptation: AdaptationLaw,
+    /// Lower corner of the projection box, θ's units; used by [`AdaptationLaw::Projection`].
+    pub theta_min: SVector<f64, 7>,
+    /// Upper corner of the projection box; each entry above the same entry of `theta_min`.
+    pub theta_max: SVector<f64, 7>,
+    /// σ of σ-modification: the leak Γ·σ·θ̂ pulls θ̂ toward 0 (units of Yᵀs per unit θ), 0–100; typical
+    /// 0.001–0.1.
+    pub sigma: f64,
+    /// η of e-modification: the leak Γ·η·‖s‖₂·θ̂ (η per unit of ‖s‖₂), 0–100; typical 0.1–10.
+    pub eta: f64,
+    /// Whether θ̂̇ = 0 while the commanded force of any wheel exceeds its friction limit (a real robot sees its
+    /// wheels slip), combinable with any law.
+    pub freeze_when_saturated: bool,
+    /// How the body force is split over the four wheels.
+    pub allocation: AllocationMethod,
+    /// Weights w_i of the min-max allocation (max_i |u_i|/w_i is minimised), N or any common unit, > 0.
+    pub allocation_weights: Vector4<f64>,
 }
 
+/// Largest σ and η accepted.
+pub const LEAK_RANGE: (f64, f64) = (0.0, 100.0);
+
 impl ControllerConfig {
-    /// The paper's controller: its gains, the matched regressor, adapting from θ̂(0) = 0.
+    /// The paper's controller: its gains, the matched regressor, adapting from θ̂(0) = 0 with the plain law and
+    /// the pseudo-inverse allocation; the projection box is the default one for the paper's robot.
     pub fn paper() -> Self {
+        let (theta_min, theta_max) = default_box(0.4, 0.6);
         Self {
             gains: Gains::paper(),
             regressor: RegressorVariant::Matched,
             adapt: true,
             theta0: SVector::zeros(),
+            adaptation: AdaptationLaw::Plain,
+            theta_min,
+            theta_max,
+            sigma: 0.01,
+            eta: 1.0,
+            freeze_when_saturated: false,
+            allocation: AllocationMethod::PseudoInverse,
+            allocation_weights: Vector4::repeat(1.0),
         }
     }
 
-    /// Checks the gains and θ̂(0).
+    /// Checks the gains, θ̂(0), the box, σ, η and the allocation weights.
     ///
     /// # Errors
-    /// A non-positive or non-finite gain, or a non-finite entry of θ̂(0).
+    /// A non-positive or non-finite gain, a non-finite entry of θ̂(0), a box corner that is not finite or not
+    /// below the other, θ̂(0) outside the box under projection, σ or η outside 0–100, or a weight that is not
+    /// a positive finite number.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.gains.validate()?;
-        if self.theta0.iter().all(|v| v.is_finite()) {
-            Ok(())
-        } else {
-            Err(ParamError::new(
+        if !self.theta0.iter().all(|v| v.is_finite()) {
+            return Err(ParamError::new(
                 "controller.theta0",
                 format_list(self.theta0.as_slice()),
                 "must be seven finite numbers",
-            ))
+            ));
         }
+        for (field, corner) in [
+            ("controller.theta_min", &self.theta_min),
+            ("controller.theta_max", &self.theta_max),
+        ] {
+            if !corner.iter().all(|v| v.is_finite()) {
+                return Err(ParamError::new(
+                    field,
+                    format_list(corner.as_slice()),
+                    "must be seven finite numbers",
+                ));
+            }
+        }
+        if let Some(j) = (0..7).find(|&j| self.theta_min[j] >= self.theta_max[j]) {
+            return Err(ParamError::new(
+                "controller.theta_max",
+                format_list(self.theta_max.as_slice()),
+                format!(
+                    "every entry must exceed controller.theta_min's (entry {}: {} ≤ {})",
+                    j + 1,
+                    number(self.theta_max[j]),
+                    number(self.theta_min[j])
+                ),
+            ));
+        }
+        if self.adaptation == AdaptationLaw::Projection
+            && let Some(j) = (0..7)
+                .find(|&j| self.theta0[j] < self.theta_min[j] || self.theta0[j] > self.theta_max[j])
+        {
+            return Err(ParamError::new(
+                "controller.theta0",
+                format_list(self.theta0.as_slice()),
+                format!(
+                    "must lie inside the projection box (entry {}: {} is outside [{}, {}]; see controller.theta_min \
+                     and controller.theta_max)",
+                    j + 1,
+                    number(self.theta0[j]),
+                    number(self.theta_min[j]),
+                    number(self.theta_max[j])
+                ),
+            ));
+        }
+        for (field, value) in [
+            ("controller.sigma", self.sigma),
+            ("controller.eta", self.eta),
+        ] {
+            check_finite(field, value)?;
+            if !(LEAK_RANGE.0..=LEAK_RANGE.1).contains(&value) {
+                return Err(ParamError::new(
+                    field,
+                    value,
+                    format!(
+                        "must lie between {} and {} (0 turns the leak off)",
+                        number(LEAK_RANGE.0),
+                        number(LEAK_RANGE.1)
+                    ),
+                ));
+            }
+        }
+        if !self
+            .allocation_weights
+            .iter()
+            .all(|w| w.is_finite() && *w > 0.0)
+        {
+            return Err(ParamError::new(
+                "controller.allocation_weights",
+                format_list(self.allocation_weights.as_slice()),
+                "must be four positive finite numbers (one per wheel, 1..4)",
+            ));
+        }
+        Ok(())
     }
 }

@@ -4,8 +4,11 @@
 //! current state is cached: it is both the first stage of the next step and the outputs a caller reads (the
 //! forces and limits "now"), so stepping costs four evaluations.
 
+use super::adaptation::{self, AdaptationLaw};
+use super::allocation;
 use super::controller::{ControlOutput, KnownPlant, Measured, control};
 use super::events::Event;
+use super::information::InformationWindow;
 use super::integrator::{StageTime, rk4_step};
 use super::model::{Model, Theta};
 use super::params::{
@@ -103,6 +106,12 @@ pub struct Snapshot {
     pub lyapunov: f64,
     /// The last scheduled event that has fired, by index into the simulation's events.
     pub last_event: Option<usize>,
+    /// Feasibility ρ = min_c max_i |(B⁺F + c·n)_i|/(μ·N_i) of the commanded wrench F with the true limits: the
+    /// best wheel utilisation any allocation could reach. ρ > 1: no wheel forces within friction produce F.
+    pub rho: f64,
+    /// λ_min of ∫ YᵀY dt over the last 10 s (over the run so far before that): how much the trajectory
+    /// excites the least visible direction of θ (kg², ...; 0 = some combination of θ cannot be learnt).
+    pub info_min: f64,
 }
 
 impl Snapshot {
@@ -192,6 +201,8 @@ pub struct Simulation {
     refused_events: Vec<usize>,
     /// Plant and controller before the first event of the run fired: what a reset returns to.
     before_events: Option<(PlantParams, ControllerConfig)>,
+    /// The sliding window of YᵀY (restarts empty after a reset or a restore).
+    information: InformationWindow,
 }
 
 /// The exact state of a simulation at one step: restoring it (with the plant and controller it had then)
@@ -262,6 +273,7 @@ impl Simulation {
             last_event: None,
             refused_events: Vec::new(),
             before_events: None,
+            information: InformationWindow::new(config.dt_s),
         };
         sim.fire_due_events();
         sim.refresh();
@@ -347,9 +359,19 @@ impl Simulation {
             self.dt_s,
         );
         self.state = next;
+        if self.controller.adaptation == AdaptationLaw::Projection && self.controller.adapt {
+            let theta_hat: Theta = self.state.fixed_rows::<7>(6).into();
+            let clamped = adaptation::clamp_into_box(
+                &theta_hat,
+                &self.controller.theta_min,
+                &self.controller.theta_max,
+            );
+            self.state.fixed_rows_mut::<7>(6).copy_from(&clamped);
+        }
         self.step_count += 1;
         self.fire_due_events();
         self.current = closed_loop(&self.model, &self.controller, &end, &self.state);
+        self.information.push(&self.current.control.y);
         self.divergence = self.check_state();
         match &self.divergence {
             Some(d) => Err(d.clone()),
@@ -459,6 +481,7 @@ impl Simulation {
         if self.next_event == 0 {
             self.before_events = None;
         }
+        self.information.clear();
         self.refresh();
         Ok(())
     }
@@ -514,7 +537,20 @@ impl Simulation {
             theta,
             lyapunov,
             last_event: self.last_event,
+            rho: self.feasibility(),
+            info_min: self.information.lambda_min(),
         }
+    }
+
+    /// ρ for the wrench commanded now (see [`Snapshot::rho`]).
+    pub fn feasibility(&self) -> f64 {
+        let u = self.model.wheel_from_body() * self.current.control.body_force;
+        allocation::min_max_offset(&u, self.model.friction_limits_n()).1
+    }
+
+    /// Whether the information window spans its whole 10 s.
+    pub fn information_is_full(&self) -> bool {
+        self.information.is_full()
     }
 
     /// Changes the plant (slope, CoG, mass, friction, ...) between steps; the controller is not told.
@@ -586,6 +622,7 @@ impl Simulation {
         self.next_event = 0;
         self.last_event = None;
         self.refused_events.clear();
+        self.information.clear();
         self.fire_due_events();
         self.refresh();
     }
@@ -611,6 +648,7 @@ fn closed_loop(
         wheel_from_body: model.wheel_from_body(),
         gravity_m_s2: params.gravity_m_s2,
         coriolis: params.coriolis,
+        friction_limits_n: model.friction_limits_n(),
     };
     let control = control(controller, known, &measured, desired);
     let applied_n = model.saturate(&control.command_n);

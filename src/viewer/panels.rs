@@ -9,7 +9,7 @@ use super::session::Session;
 use super::timeline::Timeline;
 use crate::render::camera::{CameraPreset, CameraRig};
 use crate::scenario::builtin;
-use crate::sim::{Event, PlantChange, RegressorVariant};
+use crate::sim::{AdaptationLaw, AllocationMethod, Event, PlantChange, RegressorVariant};
 use nalgebra::Vector3;
 
 /// The settings of the live-event buttons.
@@ -381,6 +381,7 @@ impl Controls<'_> {
         {
             sim.set_adapt(adapt);
         }
+        self.laws(ui);
         ui.horizontal(|ui| {
             if ui.button("reset θ̂ to θ̂(0)").clicked() {
                 actions.push(Action::ResetThetaHat);
@@ -389,6 +390,133 @@ impl Controls<'_> {
                 actions.push(Action::Restore);
             }
         });
+    }
+
+    /// The adaptation law with its parameters, freezing under saturation, and the allocation.
+    fn laws(&mut self, ui: &mut egui::Ui) {
+        let before = self.session.sim.controller().clone();
+        let mut c = before.clone();
+        let law_name = |law: AdaptationLaw| match law {
+            AdaptationLaw::Plain => "plain (the paper)",
+            AdaptationLaw::Projection => "projection onto a box",
+            AdaptationLaw::Sigma => "σ-modification",
+            AdaptationLaw::Emod => "e-modification",
+        };
+        egui::ComboBox::from_label("adaptation law")
+            .selected_text(law_name(c.adaptation))
+            .show_ui(ui, |ui| {
+                for (law, tip_text) in [
+                    (AdaptationLaw::Plain, "θ̂̇ = −Γ·Yᵀ·s: no protection against wind-up"),
+                    (
+                        AdaptationLaw::Projection,
+                        "θ̂ stays in the box controller.theta_min..theta_max (physical bounds): a component at a \
+                         face does not move outward",
+                    ),
+                    (
+                        AdaptationLaw::Sigma,
+                        "θ̂̇ = −Γ·Yᵀ·s − Γ·σ·θ̂: a constant leak toward 0. It biases the estimates (y settles \
+                         σ·θ̂5/(λg) low on the slope) and does NOT stop wind-up under saturation",
+                    ),
+                    (
+                        AdaptationLaw::Emod,
+                        "θ̂̇ = −Γ·Yᵀ·s − Γ·η·‖s‖·θ̂: a leak that acts only while the error is large; bounds θ̂ \
+                         and the forces on the μ = 0.3 slope",
+                    ),
+                ] {
+                    ui.selectable_value(&mut c.adaptation, law, law_name(law))
+                        .on_hover_text(tip_text);
+                }
+            });
+        match c.adaptation {
+            AdaptationLaw::Sigma => {
+                ui.add(
+                    egui::Slider::new(&mut c.sigma, 1e-4..=10.0)
+                        .logarithmic(true)
+                        .text("σ"),
+                )
+                .on_hover_text(
+                    "σ-modification's leak Γ·σ·θ̂. Not a fix for wind-up: on the μ = 0.3 slope θ̂ still grows \
+                     to hundreds of kg; on paper-slope it costs a steady y error of σ·θ̂5/(λg)",
+                );
+            }
+            AdaptationLaw::Emod => {
+                ui.add(
+                    egui::Slider::new(&mut c.eta, 1e-3..=100.0)
+                        .logarithmic(true)
+                        .text("η"),
+                )
+                .on_hover_text(
+                    "e-modification's leak Γ·η·‖s‖₂·θ̂: strong while tracking is poor, gone when s → 0",
+                );
+            }
+            AdaptationLaw::Projection => {
+                ui.label(format!(
+                    "box: θ_min = {}\nθ_max = {}",
+                    crate::sim::params::format_list(c.theta_min.as_slice()),
+                    crate::sim::params::format_list(c.theta_max.as_slice())
+                ))
+                .on_hover_text(
+                    "set controller.theta_min / theta_max in the scenario file to change it",
+                );
+            }
+            AdaptationLaw::Plain => {}
+        }
+        ui.checkbox(&mut c.freeze_when_saturated, "freeze θ̂ while a wheel slips")
+            .on_hover_text(
+                "θ̂̇ = 0 while any commanded wheel force exceeds its friction limit μ·N_i (with any law)",
+            );
+        let allocation_name = |a: AllocationMethod| match a {
+            AllocationMethod::PseudoInverse => "pseudo-inverse (the paper)",
+            AllocationMethod::MinMax => "min-max",
+        };
+        egui::ComboBox::from_label("allocation")
+            .selected_text(allocation_name(c.allocation))
+            .show_ui(ui, |ui| {
+                ui.selectable_value(
+                    &mut c.allocation,
+                    AllocationMethod::PseudoInverse,
+                    allocation_name(AllocationMethod::PseudoInverse),
+                )
+                .on_hover_text("u = B⁺·F: the minimum-norm split");
+                ui.selectable_value(
+                    &mut c.allocation,
+                    AllocationMethod::MinMax,
+                    allocation_name(AllocationMethod::MinMax),
+                )
+                .on_hover_text(
+                    "u = B⁺·F + c·n along B's null direction n, c minimising max_i |u_i|/w_i: the same wrench \
+                     with the largest weighted wheel force as small as it can be",
+                );
+            });
+        if c.allocation == AllocationMethod::MinMax {
+            ui.horizontal(|ui| {
+                ui.label("w");
+                for i in 0..4 {
+                    ui.add(
+                        egui::DragValue::new(&mut c.allocation_weights[i])
+                            .range(1e-3..=1e6)
+                            .speed(0.5),
+                    )
+                    .on_hover_text(format!("weight of wheel {}", i + 1));
+                }
+            });
+            if ui
+                .button("weights = nominal loads")
+                .on_hover_text(
+                    "w_i = N_i of the scenario's plant: the split then spares lightly loaded wheels (the \
+                     controller is given the loads; by default it knows nothing of them)",
+                )
+                .clicked()
+            {
+                c.allocation_weights =
+                    nalgebra::Vector4::from(self.session.scenario.config.plant.normal_forces_n());
+            }
+        }
+        if c != before
+            && let Err(e) = self.session.sim.set_controller(c)
+        {
+            self.session.status = e.to_string();
+        }
     }
 
     fn scenario(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
@@ -453,7 +581,16 @@ impl Controls<'_> {
             ui.checkbox(&mut panels.errors, "errors");
             ui.checkbox(&mut panels.forces, "wheel forces");
             ui.checkbox(&mut panels.estimates, "θ̂ vs θ");
+            ui.checkbox(&mut panels.information, "information λ_min")
+                .on_hover_text(
+                    "λ_min of ∫YᵀY dt over the last 10 s: 0 means some combination of θ cannot be learnt on \
+                     this trajectory (the paper's parabola); identify-slope keeps it well above 0",
+                );
             ui.checkbox(&mut panels.lyapunov, "V(t)");
+            ui.checkbox(&mut panels.feasibility, "feasibility ρ").on_hover_text(
+                "ρ: the best wheel utilisation any split of the commanded force could reach with the true \
+                 friction limits; above 1 no wheel forces within friction give it",
+            );
         });
     }
 }

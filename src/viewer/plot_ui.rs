@@ -1,10 +1,11 @@
-//! The live plots (egui_plot): tracking, errors, wheel forces with limits, θ̂ against θ, V(t), each with a
+//! The live plots (egui_plot): tracking, errors, wheel forces with limits, θ̂ against θ, the information λ_min,
+//! V(t) and the feasibility ρ, each with a
 //! compact key below it (never over the curves). The second robot of a comparison is dashed in the same
 //! colours; references and true values are dotted; events are vertical marks. Hovering shows values.
 
 use super::plots::{PlotBuffers, PlotSample, decimate, simplify_on_screen};
 use crate::palette::{AXES, LYAPUNOV, PARAMETERS, WHEELS};
-use egui_plot::{Line, LineStyle, Plot, PlotPoints, VLine};
+use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, VLine};
 
 fn color([r, g, b]: crate::palette::Srgb8) -> egui::Color32 {
     egui::Color32::from_rgb(r, g, b)
@@ -21,8 +22,12 @@ pub struct PlotPanels {
     pub forces: bool,
     /// θ̂ against θ.
     pub estimates: bool,
+    /// λ_min of the information window (how much the trajectory tells about θ).
+    pub information: bool,
     /// V(t).
     pub lyapunov: bool,
+    /// Feasibility ρ with the line ρ = 1.
+    pub feasibility: bool,
 }
 
 impl Default for PlotPanels {
@@ -32,7 +37,9 @@ impl Default for PlotPanels {
             errors: true,
             forces: true,
             estimates: true,
+            information: false,
             lyapunov: true,
+            feasibility: false,
         }
     }
 }
@@ -40,7 +47,13 @@ impl Default for PlotPanels {
 impl PlotPanels {
     /// Whether any panel is shown.
     pub fn any(&self) -> bool {
-        self.tracking || self.errors || self.forces || self.estimates || self.lyapunov
+        self.tracking
+            || self.errors
+            || self.forces
+            || self.estimates
+            || self.information
+            || self.lyapunov
+            || self.feasibility
     }
 }
 
@@ -232,7 +245,9 @@ pub fn plots_ui(ui: &mut egui::Ui, data: &PlotData<'_>, panels: &PlotPanels) {
         panels.errors,
         panels.forces,
         panels.estimates,
+        panels.information,
         panels.lyapunov,
+        panels.feasibility,
     ]
     .iter()
     .filter(|v| **v)
@@ -426,6 +441,15 @@ pub fn plots_ui(ui: &mut egui::Ui, data: &PlotData<'_>, panels: &PlotPanels) {
                 },
             );
         }
+        if panels.information {
+            scalar_panel(
+                ui,
+                data,
+                &panel("information", "λ_min of ∫YᵀY dt (10 s)"),
+                ("λ_min", |s: &PlotSample| s.info_min),
+                None,
+            );
+        }
         if panels.lyapunov {
             panel("lyapunov", "V").show(
                 ui,
@@ -447,5 +471,61 @@ pub fn plots_ui(ui: &mut egui::Ui, data: &PlotData<'_>, panels: &PlotPanels) {
                 },
             );
         }
+        if panels.feasibility {
+            scalar_panel(
+                ui,
+                data,
+                &panel("feasibility", "ρ (best utilisation)"),
+                ("ρ", |s: &PlotSample| s.rho),
+                Some((1.0, "ρ = 1: friction's limit")),
+            );
+        }
     });
+}
+
+/// A panel of one scalar series per robot, with an optional horizontal guide line.
+fn scalar_panel(
+    ui: &mut egui::Ui,
+    data: &PlotData<'_>,
+    panel: &Panel<'_>,
+    (name, value): (&str, fn(&PlotSample) -> f64),
+    guide: Option<(f64, &str)>,
+) {
+    let c = color(LYAPUNOV);
+    let second = data.second;
+    panel.show(
+        ui,
+        data,
+        |p, r| {
+            if let Some((y, label)) = guide {
+                p.hline(
+                    HLine::new(label.to_string(), y)
+                        .color(egui::Color32::from_rgb(200, 40, 40))
+                        .style(LineStyle::Dashed { length: 6.0 }),
+                );
+            }
+            p.line(line(name.to_string(), &points(data.robot, value), r).color(c));
+            if let Some((b, label)) = second {
+                p.line(
+                    line(format!("{name} ({label})"), &points(b, value), r)
+                        .color(c)
+                        .style(SECOND),
+                );
+            }
+        },
+        |ui| {
+            key(ui, c, LineStyle::Solid, name);
+            if let Some((_, label)) = guide {
+                key(
+                    ui,
+                    egui::Color32::from_rgb(200, 40, 40),
+                    LineStyle::Dashed { length: 6.0 },
+                    label,
+                );
+            }
+            if let Some((_, label)) = second {
+                key(ui, egui::Color32::from_gray(90), SECOND, label);
+            }
+        },
+    );
 }

@@ -24,6 +24,10 @@ pub struct PlotSample {
     pub theta: [f64; 7],
     /// Lyapunov function V.
     pub lyapunov: f64,
+    /// Feasibility ρ (best wheel utilisation any allocation could reach).
+    pub rho: f64,
+    /// λ_min of the information window.
+    pub info_min: f64,
 }
 
 impl From<&Snapshot> for PlotSample {
@@ -38,6 +42,8 @@ impl From<&Snapshot> for PlotSample {
             theta_hat: s.theta_hat.into(),
             theta: s.theta.into(),
             lyapunov: s.lyapunov,
+            rho: s.rho,
+            info_min: s.info_min,
         }
     }
 }
