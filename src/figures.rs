@@ -331,63 +331,25 @@ fn draw<DB: DrawingBackend>(
     let mut next = 6;
     if input.extra.feasibility {
         let one = vec![1.0; m.t.len()];
-        let mut curves = b.map_or_else(Vec::new, |b| {
-            vec![Curve::dashed(
-                &b.t,
-                &b.rho,
-                BASELINE_COLOR,
-                b_label.to_string(),
-            )]
-        });
-        curves.push(Curve::dotted(
-            &m.t,
-            &one,
-            RGBColor(200, 40, 40),
-            "ρ = 1".to_string(),
-        ));
-        curves.push(Curve::solid(
-            &m.t,
-            &m.rho,
-            rgb(palette::LYAPUNOV),
-            "ρ".to_string(),
-        ));
-        panel(
-            &panels[next],
-            &format!(
-                "({}) feasibility: best wheel utilisation ρ",
-                panel_letter(next)
-            ),
-            "ρ",
-            &curves,
-            &[],
-        )?;
+        let mut curves = scalar_curves(input, |s| &s.rho, "ρ");
+        curves.insert(
+            curves.len() - 1,
+            Curve::dotted(&m.t, &one, RGBColor(200, 40, 40), "ρ = 1".to_string()),
+        );
+        let caption = format!(
+            "({}) feasibility: best wheel utilisation ρ",
+            panel_letter(next)
+        );
+        panel(&panels[next], &caption, "ρ", &curves, &[])?;
         next += 1;
     }
     if input.extra.information {
-        let mut curves = b.map_or_else(Vec::new, |b| {
-            vec![Curve::dashed(
-                &b.t,
-                &b.info_min,
-                BASELINE_COLOR,
-                b_label.to_string(),
-            )]
-        });
-        curves.push(Curve::solid(
-            &m.t,
-            &m.info_min,
-            rgb(palette::LYAPUNOV),
-            "λ_min".to_string(),
-        ));
-        panel(
-            &panels[next],
-            &format!(
-                "({}) information: λ_min of ∫YᵀY dt over 10 s",
-                panel_letter(next)
-            ),
-            "λ_min",
-            &curves,
-            &[],
-        )?;
+        let curves = scalar_curves(input, |s| &s.info_min, "λ_min");
+        let caption = format!(
+            "({}) information: λ_min of ∫YᵀY dt over 10 s",
+            panel_letter(next)
+        );
+        panel(&panels[next], &caption, "λ_min", &curves, &[])?;
     }
     Ok(())
 }
@@ -604,6 +566,29 @@ fn panel<DB: DrawingBackend>(
         };
     }
     Ok(())
+}
+
+/// One scalar series of both robots: the second robot's dashed grey (first), the MRAC run's solid (last).
+fn scalar_curves<'a>(
+    input: &FigureInput<'a>,
+    series: impl Fn(&'a Series) -> &'a [f64],
+    name: &str,
+) -> Vec<Curve<'a>> {
+    let mut curves: Vec<Curve<'a>> = input.baseline.map_or_else(Vec::new, |(b, label)| {
+        vec![Curve::dashed(
+            &b.t,
+            series(b),
+            BASELINE_COLOR,
+            label.to_string(),
+        )]
+    });
+    curves.push(Curve::solid(
+        &input.mrac.t,
+        series(input.mrac),
+        rgb(palette::LYAPUNOV),
+        name.to_string(),
+    ));
+    curves
 }
 
 /// The letter of the panel at `index` (0 = a).

@@ -5,23 +5,9 @@
 
 mod common;
 
-use common::read_csv;
+use common::{bin, ok, read_csv};
 use std::path::Path;
 use std::process::{Command, Output};
-
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_mecanum-mrac"))
-}
-
-fn ok(output: Output) -> Output {
-    assert!(
-        output.status.success(),
-        "exit {:?}: {}",
-        output.status.code(),
-        String::from_utf8_lossy(&output.stderr)
-    );
-    output
-}
 
 fn refused(output: Output) -> String {
     assert_eq!(

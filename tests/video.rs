@@ -4,23 +4,15 @@
 
 mod common;
 
+use common::ok;
+
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Command;
 
 fn render(args: &[&str]) -> Command {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_mecanum-mrac"));
     cmd.arg("render").args(args);
     cmd
-}
-
-fn ok(output: Output) -> Output {
-    assert!(
-        output.status.success(),
-        "exit {:?}: {}",
-        output.status.code(),
-        String::from_utf8_lossy(&output.stderr)
-    );
-    output
 }
 
 /// `ffprobe`'s view of the first video stream: (codec, width, height, frames counted by decoding, pixel

@@ -5,6 +5,23 @@ use mecanum_mrac::render::context::BackendChoice;
 use mecanum_mrac::run::{self, RunSummary, Sampling};
 use mecanum_mrac::scenario::Scenario;
 use mecanum_mrac::sim::{ParamError, Snapshot};
+use std::process::{Command, Output};
+
+/// The program under test.
+pub fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_mecanum-mrac"))
+}
+
+/// `output`, after asserting that the command succeeded (its stderr in the message otherwise).
+pub fn ok(output: Output) -> Output {
+    assert!(
+        output.status.success(),
+        "exit {:?}: {}",
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    output
+}
 
 /// The backends GPU tests run on: `MECANUM_RENDER_BACKENDS` (default `vulkan,gl`). A missing adapter then
 /// fails the test rather than skipping it.
