@@ -37,6 +37,42 @@ fn bench(c: &mut Criterion) {
         })
     });
     group.finish();
+    // Writing a CSV row must cost less than simulating the step between two rows at 1 kHz (dt = 1 ms).
+    let mut group = c.benchmark_group("one 1 kHz sample");
+    let mut sim = Simulation::new(scenario.config.clone()).expect("valid");
+    for _ in 0..2000 {
+        sim.step().expect("finite");
+    }
+    // Two seconds of consecutive 1 kHz rows, written in turn: what `simulate --sample-hz 1000` writes.
+    let mut recorded = Vec::new();
+    for _ in 0..2000 {
+        sim.step().expect("finite");
+        recorded.push(sim.snapshot());
+    }
+    group.bench_function("Simulation::step + snapshot (one step of 1 ms)", |b| {
+        b.iter(|| {
+            // Back to the start now and then, so that the parabola never runs off to the divergence limits.
+            if sim.step_count() > 100_000 {
+                sim.reset();
+            }
+            sim.step().expect("finite");
+            black_box(sim.snapshot())
+        })
+    });
+    group.bench_function("csv::RowWriter::write (one row)", |b| {
+        let mut rows = mecanum_mrac::output::csv::RowWriter::new();
+        let mut out: Vec<u8> = Vec::with_capacity(1 << 20);
+        let mut k = 0;
+        b.iter(|| {
+            if out.len() > (1 << 20) - 1024 {
+                out.clear();
+            }
+            k = (k + 1) % recorded.len();
+            rows.write(&mut out, black_box(&recorded[k]))
+                .expect("write");
+        })
+    });
+    group.finish();
 }
 
 criterion_group! {

@@ -14,7 +14,7 @@ use std::path::Path;
 /// The font every figure uses, bundled so the output is the same on every machine (DejaVu Sans, see
 /// `assets/fonts/DejaVu-LICENSE.txt`).
 const FONT_BYTES: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
-const FONT: &str = "sans-serif";
+pub(crate) const FONT: &str = "sans-serif";
 
 /// Pixel size of the composite (two panels across, three down, for a printed column).
 pub const FIGURE_SIZE_PX: (u32, u32) = (1400, 1650);
@@ -143,7 +143,7 @@ const THETA_COLORS: [RGBColor; 7] = [
 ];
 const BASELINE_COLOR: RGBColor = rgb(palette::BASELINE);
 
-fn register_font() -> Result<(), FigureError> {
+pub(crate) fn register_font() -> Result<(), FigureError> {
     static REGISTERED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     let ok = *REGISTERED.get_or_init(|| {
         plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok()

@@ -13,6 +13,7 @@
 //!   paper's six panels.
 //! - [`palette`]: the colours of axes, wheels and parameters in every plot.
 //! - [`polyline`]: line simplification for the 3D ribbons and the live plots.
+//! - [`sweep`]: many runs over a grid of parameter values, in parallel or in shards.
 //! - [`interrupt`]: Ctrl-C, SIGTERM and SIGHUP end a run cleanly.
 
 pub mod figures;
@@ -26,5 +27,6 @@ pub mod render;
 pub mod run;
 pub mod scenario;
 pub mod sim;
+pub mod sweep;
 pub mod viewer;
 pub mod world;

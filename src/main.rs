@@ -14,6 +14,9 @@ use mecanum_mrac::scenario::compare::Comparison;
 use mecanum_mrac::scenario::{Scenario, ScenarioError, builtin};
 use mecanum_mrac::sim::ParamError;
 use mecanum_mrac::sim::params::format_list;
+use mecanum_mrac::sweep::plan::Plan;
+use mecanum_mrac::sweep::runner::{RunError, SweepOptions, merge as sweep_merge, run_sweep};
+use mecanum_mrac::sweep::spec::Vary;
 use mecanum_mrac::viewer::window::ViewerError;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -62,6 +65,10 @@ enum Command {
     Render(RenderArgs),
     /// Open the interactive viewer (the default when no subcommand is given).
     View(ViewArgs),
+    /// Run the scenario over a grid (or random samples) of values: one row of metrics per point, a heat map.
+    Sweep(SweepArgs),
+    /// Merge the shards of one sweep in DIR into sweep.csv and the heat map.
+    SweepMerge(SweepMergeArgs),
 }
 
 #[derive(Args, Debug)]
@@ -237,6 +244,49 @@ fn extra_panels(words: &[String]) -> Result<figures::ExtraPanels, Failure> {
 }
 
 #[derive(Args, Debug)]
+struct SweepArgs {
+    #[command(flatten)]
+    scenario: ScenarioArgs,
+    /// KEY=SPEC with SPEC lin:START:STOP:COUNT, log:START:STOP:COUNT or list:V1,V2,... (TOML values); KEY may
+    /// be `controller.k[0]` or `controller.k[*]`. Several form the full grid, the first outermost.
+    #[arg(long, value_name = "KEY=SPEC", allow_hyphen_values = true)]
+    vary: Vec<String>,
+    /// The metric of the heat map (a column of sweep.csv, e.g. `settle_time_s.y_5cm`, the default); repeatable.
+    #[arg(long)]
+    metric: Vec<String>,
+    /// Directory for sweep.csv, manifest.json and heatmap.png/.svg (created if missing).
+    #[arg(long, short = 'o')]
+    out: PathBuf,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// I/N: compute only the points with index ≡ I (mod N), 0 ≤ I < N, into sweep.shard-I-of-N.csv.
+    #[arg(long)]
+    shard: Option<String>,
+    /// Sample N points uniformly (log-uniformly for log:) in the --vary ranges instead of the grid.
+    #[arg(long)]
+    random: Option<u64>,
+    /// Seed of --random.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Continue an interrupted sweep: points already in the partial file are not recomputed.
+    #[arg(long)]
+    resume: bool,
+    /// Write a point that is not a valid scenario as a row with its reason, instead of refusing the sweep.
+    #[arg(long)]
+    skip_invalid: bool,
+    /// Allow more than 1,000,000 points.
+    #[arg(long)]
+    yes: bool,
+}
+
+#[derive(Args, Debug)]
+struct SweepMergeArgs {
+    /// The directory holding every sweep.shard-I-of-N.csv and manifest.shard-I-of-N.json of one sweep.
+    dir: PathBuf,
+}
+
+#[derive(Args, Debug)]
 struct ScenariosArgs {
     /// Print this built-in scenario's TOML instead of the list.
     #[arg(long)]
@@ -371,6 +421,8 @@ fn main() -> ExitCode {
         Some(Command::Scenarios(args)) => scenarios(&args),
         Some(Command::Render(args)) => render_command(&args),
         Some(Command::View(args)) => view_command(&args),
+        Some(Command::Sweep(args)) => sweep_command(&args),
+        Some(Command::SweepMerge(args)) => sweep_merge_command(&args),
     };
     drop(runtime_dir);
     match result {
@@ -404,28 +456,14 @@ fn diverged(summary: &RunSummary, what: &str) -> Result<(), Failure> {
     }
 }
 
-fn run_json(scenario: &Scenario, summary: &RunSummary) -> serde_json::Value {
-    serde_json::json!({
-        "scenario": scenario.slug,
-        "name": scenario.file.name,
-        "duration_s": scenario.duration_s,
-        "dt_s": scenario.config.dt_s,
-        "completed": summary.divergence.is_none(),
-        "divergence": summary.divergence.as_ref().map(|d| serde_json::json!({
-            "t_s": d.t_s, "quantity": d.quantity, "value": d.value.to_string(), "limit": d.limit,
-        })),
-        "metrics": summary.metrics,
-    })
-}
-
 fn metrics_json(
     scenario: &Scenario,
     summary: &RunSummary,
     compare: Option<(&Comparison, &RunSummary)>,
 ) -> Result<Vec<u8>> {
-    let mut value = run_json(scenario, summary);
+    let mut value = run::summary_json(scenario, summary);
     if let (Some((comparison, compare_summary)), Some(object)) = (compare, value.as_object_mut()) {
-        let mut second = run_json(&comparison.scenario, compare_summary);
+        let mut second = run::summary_json(&comparison.scenario, compare_summary);
         if let Some(o) = second.as_object_mut() {
             o.insert("label".into(), comparison.label.clone().into());
         }
@@ -451,9 +489,10 @@ fn simulate_into(
     file: &mut AtomicFile,
 ) -> Result<RunSummary, Failure> {
     csv::write_header(file.writer()).map_err(|e| file.io_error(e))?;
+    let mut rows = csv::RowWriter::new();
     let summary = run::run(scenario, sampling, |s| -> Result<(), anyhow::Error> {
         interrupt::check()?;
-        csv::write_row(file.writer(), s).map_err(|e| file.io_error(e))?;
+        rows.write(file.writer(), s).map_err(|e| file.io_error(e))?;
         Ok(())
     })?;
     Ok(summary)
@@ -567,6 +606,97 @@ fn figures_command(args: &FiguresArgs) -> Result<(), Failure> {
     )?;
     eprintln!("wrote {} and {}", display(&png), display(&svg));
     diverged(&summary, "figures")
+}
+
+fn sweep_failure(error: RunError) -> Failure {
+    let code = match &error {
+        RunError::Sweep(_) => EXIT_INVALID_INPUT,
+        RunError::Output(e) if e.is_usage() => EXIT_INVALID_INPUT,
+        RunError::Interrupted(i) => u8::try_from(i.exit_code()).unwrap_or(EXIT_FAILURE),
+        _ => EXIT_FAILURE,
+    };
+    Failure {
+        code,
+        error: error.into(),
+    }
+}
+
+fn parse_shard(text: &str) -> Result<(u64, u64), Failure> {
+    let parsed = text
+        .split_once('/')
+        .and_then(|(i, n)| Some((i.trim().parse::<u64>().ok()?, n.trim().parse::<u64>().ok()?)));
+    match parsed {
+        Some((i, n)) if n >= 1 && i < n => Ok((i, n)),
+        _ => Err(invalid(format!(
+            "--shard {text}: must be I/N with whole numbers 0 ≤ I < N (for example 0/4 … 3/4)"
+        ))),
+    }
+}
+
+fn sweep_command(args: &SweepArgs) -> Result<(), Failure> {
+    let varies = args
+        .vary
+        .iter()
+        .map(|v| Vary::parse(v))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| sweep_failure(e.into()))?;
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    if args.jobs == Some(0) {
+        return Err(invalid(
+            "--jobs 0: must be at least 1 (leave it out for one per core)".into(),
+        ));
+    }
+    let random = args.random.map(|n| (n, args.seed));
+    let plan = Plan::new(
+        &args.scenario.scenario,
+        &args.scenario.overrides,
+        varies,
+        random,
+        args.yes,
+    )
+    .map_err(|e| sweep_failure(e.into()))?;
+    let bar = indicatif::ProgressBar::new(0);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{bar:30} {pos}/{len} points  {per_sec}  ETA {eta}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let options = SweepOptions {
+        plan,
+        metrics: args.metric.clone(),
+        out: args.out.clone(),
+        jobs: args.jobs.unwrap_or(0),
+        shard,
+        resume: args.resume,
+        skip_invalid: args.skip_invalid,
+    };
+    let summary = run_sweep(&options, |done, total| {
+        if bar.length() != Some(total) {
+            bar.set_length(total);
+        }
+        bar.set_position(done);
+    })
+    .map_err(sweep_failure)?;
+    bar.finish_and_clear();
+    let rate = summary.computed as f64 / summary.wall_s.max(1e-9);
+    eprintln!(
+        "swept {} points ({} resumed) in {:.2} s ({rate:.1} points/s) into {}",
+        summary.computed,
+        summary.resumed,
+        summary.wall_s,
+        display(&summary.table)
+    );
+    Ok(())
+}
+
+fn sweep_merge_command(args: &SweepMergeArgs) -> Result<(), Failure> {
+    let (shards, points) = sweep_merge(&args.dir).map_err(sweep_failure)?;
+    eprintln!(
+        "merged {shards} shards, {points} points into {}",
+        display(&args.dir.join("sweep.csv"))
+    );
+    Ok(())
 }
 
 fn invalid(message: String) -> Failure {

@@ -84,3 +84,19 @@ pub fn run<E: From<ParamError>>(
         divergence,
     })
 }
+
+/// What `simulate --metrics` writes for one run: the scenario, its timing, whether it completed, the
+/// divergence if any, and the metrics.
+pub fn summary_json(scenario: &Scenario, summary: &RunSummary) -> serde_json::Value {
+    serde_json::json!({
+        "scenario": scenario.slug,
+        "name": scenario.file.name,
+        "duration_s": scenario.duration_s,
+        "dt_s": scenario.config.dt_s,
+        "completed": summary.divergence.is_none(),
+        "divergence": summary.divergence.as_ref().map(|d| serde_json::json!({
+            "t_s": d.t_s, "quantity": d.quantity, "value": d.value.to_string(), "limit": d.limit,
+        })),
+        "metrics": summary.metrics,
+    })
+}

@@ -64,10 +64,21 @@ fn csv_numbers_round_trip_exactly() {
         .output()
         .expect("runs"));
     let text = std::fs::read_to_string(&csv).expect("csv");
+    // The significant digits of a number's text, without sign, point, exponent or leading/trailing zeros.
+    fn digits(text: &str) -> String {
+        let mantissa = text.split(['e', 'E']).next().unwrap_or_default();
+        let d: String = mantissa.chars().filter(char::is_ascii_digit).collect();
+        d.trim_start_matches('0').trim_end_matches('0').to_string()
+    }
     for line in text.lines().skip(1) {
         for field in line.split(',') {
             let value: f64 = field.parse().expect("number");
-            assert_eq!(format!("{value:?}"), field, "shortest round-trip form");
+            // Rust's `{:?}` is the shortest text that reads back exactly; the file must use no more digits.
+            assert_eq!(
+                digits(field),
+                digits(&format!("{value:?}")),
+                "shortest round-trip digits: {field}"
+            );
         }
     }
     // Full precision: positions carry more than 12 significant digits somewhere.

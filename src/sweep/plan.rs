@@ -1,0 +1,283 @@
+//! The points of a sweep: the full grid of the `--vary` values (first key outermost) or `--random N` samples,
+//! each turned into `--set` overrides on the base scenario, so that a point is exactly what `simulate --set`
+//! would run.
+
+use super::SweepError;
+use super::spec::{Element, Vary};
+use crate::scenario::{Scenario, ScenarioError, builtin, schema};
+use std::collections::BTreeMap;
+use toml::Value;
+
+/// Points a sweep may have without `--yes`.
+pub const MAX_POINTS_UNASKED: u64 = 1_000_000;
+
+/// What to sweep.
+#[derive(Debug, Clone)]
+pub struct Plan {
+    /// The scenario as given (`-s`).
+    pub scenario: String,
+    /// Its `--set` overrides.
+    pub sets: Vec<String>,
+    /// The varied keys, in order.
+    pub varies: Vec<Vary>,
+    /// `--random N --seed S`, instead of the grid.
+    pub random: Option<(u64, u64)>,
+    slug: String,
+    origin: String,
+    text: String,
+    /// The base scenario's values of the varied fields.
+    base: BTreeMap<String, Value>,
+    /// Number of points.
+    pub points: u64,
+}
+
+fn nearest_field(field: &str) -> String {
+    let best = schema::FIELDS
+        .iter()
+        .filter(|(_, kind)| *kind == schema::FieldKind::Value)
+        .map(|(p, _)| *p)
+        .min_by_key(|p| strsim::levenshtein(p, field));
+    match best {
+        Some(p) => format!("did you mean `{p}`?"),
+        None => String::new(),
+    }
+}
+
+fn lookup(table: &toml::Table, path: &str) -> Option<Value> {
+    let mut segments = path.split('.');
+    let mut value = table.get(segments.next()?)?;
+    for segment in segments {
+        value = value.as_table()?.get(segment)?;
+    }
+    Some(value.clone())
+}
+
+/// splitmix64: a fixed, portable sequence, so `--random N --seed S` draws the same points everywhere.
+fn splitmix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+impl Plan {
+    /// Checks the keys against the base scenario and counts the points.
+    ///
+    /// # Errors
+    /// An unreadable or invalid base scenario, an unknown key (with the nearest valid name), an index on a
+    /// field that is not a vector or beyond its length, no `--vary`, more than 10⁶ points without `yes`.
+    pub fn new(
+        scenario: &str,
+        sets: &[String],
+        varies: Vec<Vary>,
+        random: Option<(u64, u64)>,
+        yes: bool,
+    ) -> Result<Self, SweepError> {
+        let base_scenario = Scenario::load(scenario, sets)?;
+        let (slug, origin, text) = match builtin::find(scenario) {
+            Some(b) => (b.key.to_string(), b.key.to_string(), b.toml.to_string()),
+            None => (
+                base_scenario.slug.clone(),
+                scenario.to_string(),
+                std::fs::read_to_string(scenario).map_err(|source| ScenarioError::Read {
+                    path: scenario.into(),
+                    source,
+                })?,
+            ),
+        };
+        if varies.is_empty() {
+            return Err(SweepError::Usage(
+                "give at least one --vary KEY=SPEC".to_string(),
+            ));
+        }
+        let table = toml::Table::try_from(&base_scenario.file)
+            .map_err(|e| SweepError::Usage(format!("the scenario does not serialise: {e}")))?;
+        let mut base = BTreeMap::new();
+        for v in &varies {
+            let why = match schema::field_kind(&v.field) {
+                None => Some(format!("no such field; {}", nearest_field(&v.field))),
+                Some(schema::FieldKind::Value)
+                    if ![
+                        "name",
+                        "description",
+                        "events",
+                        "compare.label",
+                        "compare.set",
+                    ]
+                    .contains(&v.field.as_str()) =>
+                {
+                    None
+                }
+                Some(_) => Some(
+                    "is not a value that can be varied (give a numeric, vector or switch field)"
+                        .to_string(),
+                ),
+            };
+            if let Some(why) = why {
+                return Err(SweepError::Key {
+                    key: v.key.clone(),
+                    why,
+                });
+            }
+            let value = lookup(&table, &v.field);
+            match (v.element, &value) {
+                (Element::Whole, _) => {}
+                (Element::One(i), Some(Value::Array(a))) if i < a.len() => {}
+                (Element::All, Some(Value::Array(_))) => {}
+                (Element::One(i), Some(Value::Array(a))) => {
+                    return Err(SweepError::Key {
+                        key: v.key.clone(),
+                        why: format!(
+                            "index {i} is beyond the {} elements of {}",
+                            a.len(),
+                            v.field
+                        ),
+                    });
+                }
+                _ => {
+                    return Err(SweepError::Key {
+                        key: v.key.clone(),
+                        why: format!("{} is not a vector, so it has no elements", v.field),
+                    });
+                }
+            }
+            if let Some(value) = value {
+                base.insert(v.field.clone(), value);
+            }
+        }
+        let points = match random {
+            Some((n, _)) => n,
+            None => varies
+                .iter()
+                .try_fold(1_u64, |acc, v| acc.checked_mul(v.values.len() as u64))
+                .unwrap_or(u64::MAX),
+        };
+        if points == 0 {
+            return Err(SweepError::Usage("--random needs N ≥ 1".to_string()));
+        }
+        if points > MAX_POINTS_UNASKED && !yes {
+            return Err(SweepError::Usage(format!(
+                "the sweep has {points} points, more than {MAX_POINTS_UNASKED}; add --yes to run it anyway"
+            )));
+        }
+        Ok(Self {
+            scenario: scenario.to_string(),
+            sets: sets.to_vec(),
+            varies,
+            random,
+            slug,
+            origin,
+            text,
+            base,
+            points,
+        })
+    }
+
+    /// The base scenario's short name.
+    pub fn slug(&self) -> &str {
+        &self.slug
+    }
+
+    /// The varied values of point `index` (grid order: the first key outermost).
+    pub fn values(&self, index: u64) -> Vec<Value> {
+        match self.random {
+            Some((_, seed)) => self
+                .varies
+                .iter()
+                .enumerate()
+                .map(|(j, v)| {
+                    let bits = splitmix(splitmix(seed ^ splitmix(index)) ^ j as u64);
+                    v.values.sample((bits >> 11) as f64 / (1_u64 << 53) as f64)
+                })
+                .collect(),
+            None => {
+                let mut rest = index;
+                let mut out = vec![Value::Boolean(false); self.varies.len()];
+                for (j, v) in self.varies.iter().enumerate().rev() {
+                    let n = v.values.len() as u64;
+                    out[j] = v.values.at((rest % n) as usize);
+                    rest /= n;
+                }
+                out
+            }
+        }
+    }
+
+    /// The `--set` overrides of a point with `values` (several keys on one vector compose).
+    pub fn overrides(&self, values: &[Value]) -> Vec<String> {
+        let mut fields: BTreeMap<&str, Value> = BTreeMap::new();
+        for (v, value) in self.varies.iter().zip(values) {
+            match v.element {
+                Element::Whole => {
+                    fields.insert(&v.field, value.clone());
+                }
+                Element::One(_) | Element::All => {
+                    let entry = fields.entry(&v.field).or_insert_with(|| {
+                        self.base
+                            .get(&v.field)
+                            .cloned()
+                            .unwrap_or(Value::Array(Vec::new()))
+                    });
+                    if let Value::Array(items) = entry {
+                        match v.element {
+                            Element::One(i) => {
+                                if let Some(slot) = items.get_mut(i) {
+                                    *slot = value.clone();
+                                }
+                            }
+                            _ => items.iter_mut().for_each(|slot| *slot = value.clone()),
+                        }
+                    }
+                }
+            }
+        }
+        let mut out = self.sets.clone();
+        out.extend(fields.iter().map(|(k, v)| format!("{k}={v}")));
+        out
+    }
+
+    /// The scenario of point `index`.
+    ///
+    /// # Errors
+    /// The point is not a valid scenario (its message names the field).
+    pub fn scenario(&self, index: u64) -> Result<Scenario, ScenarioError> {
+        let overrides = self.overrides(&self.values(index));
+        Scenario::from_toml(&self.slug, &self.origin, &self.text, &overrides)
+    }
+
+    /// The point's values as text, `key = value` joined by commas, for messages.
+    pub fn describe(&self, index: u64) -> String {
+        let parts: Vec<String> = self
+            .varies
+            .iter()
+            .zip(self.values(index))
+            .map(|(v, value)| format!("{} = {value}", v.key))
+            .collect();
+        parts.join(", ")
+    }
+
+    /// What identifies this sweep: the base scenario text, its overrides, the keys and specs, the sampling and
+    /// the crate version, as JSON (the manifest's `spec`).
+    pub fn spec_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "scenario": self.scenario,
+            "scenario_toml": self.text,
+            "set": self.sets,
+            "vary": self.varies.iter().map(|v| format!("{}={}", v.key, v.spec)).collect::<Vec<_>>(),
+            "random": self.random.map(|(n, seed)| serde_json::json!({"n": n, "seed": seed})),
+            "points": self.points,
+            "crate_version": env!("CARGO_PKG_VERSION"),
+        })
+    }
+
+    /// A 64-bit FNV-1a hash of [`Plan::spec_json`], hex: shards of one sweep carry the same one.
+    pub fn spec_hash(&self) -> String {
+        let text = self.spec_json().to_string();
+        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+        for b in text.bytes() {
+            h ^= u64::from(b);
+            h = h.wrapping_mul(0x0100_0000_01b3);
+        }
+        format!("{h:016x}")
+    }
+}
