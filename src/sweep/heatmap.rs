@@ -93,15 +93,29 @@ fn axis_values(table: &Table, rows: &[&Vec<String>], column: usize) -> Vec<Strin
 fn short(text: &str) -> String {
     match text.parse::<f64>() {
         Ok(v) => {
-            let s = format!("{v:.4}");
-            let s = s.trim_end_matches('0').trim_end_matches('.').to_string();
+            // Four significant digits.
+            let magnitude = if v == 0.0 {
+                0
+            } else {
+                v.abs().log10().floor() as i32
+            };
+            let decimals = usize::try_from(3 - magnitude).unwrap_or(0);
+            let s = format!("{v:.decimals$}");
+            let s = if s.contains('.') {
+                s.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                s
+            };
             if s.is_empty() || s == "-0" {
                 "0".to_string()
             } else {
                 s
             }
         }
-        Err(_) => text.trim_matches('"').replace(".0", ""),
+        Err(_) => text
+            .trim_matches('"')
+            .replace(".0,", ",")
+            .replace(".0]", "]"),
     }
 }
 
@@ -283,8 +297,9 @@ fn paint<DB: DrawingBackend>(
         .y_desc(input.keys[1].as_str())
         .axis_desc_style((FONT, 22))
         .label_style((FONT, 18))
-        .x_labels(xs.len().min(12) * 2 + 1)
-        .y_labels(ys.len().min(12) * 2 + 1)
+        // Ticks every half cell, so that every centre has one; the formatter names every stride-th centre.
+        .x_labels(xs.len() * 2 + 1)
+        .y_labels(ys.len() * 2 + 1)
         .x_label_formatter(&|v| index_label(*v, &x_names))
         .y_label_formatter(&|v| index_label(*v, &y_names))
         .draw()?;
@@ -320,10 +335,12 @@ fn w_of<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>) -> u32 {
     area.dim_in_pixel().0
 }
 
-/// The label of a grid axis at `v`: the value's text at cell centres, nothing elsewhere.
+/// The label of a grid axis at `v`: the value's text at every stride-th cell centre (at most ten labelled),
+/// nothing elsewhere.
 fn index_label(v: f64, names: &[String]) -> String {
     let i = v - 0.5;
-    if (i - i.round()).abs() < 1e-6 && i >= 0.0 {
+    let stride = names.len().div_ceil(10).max(1);
+    if (i - i.round()).abs() < 1e-6 && i >= 0.0 && (i.round() as usize).is_multiple_of(stride) {
         names
             .get(i.round() as usize)
             .map(|s| short(s))
@@ -376,4 +393,20 @@ fn draw_bar<DB: DrawingBackend>(
         (FONT, 18).into_font().color(&BLACK),
     ))?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::short;
+
+    #[test]
+    fn labels_keep_four_significant_digits_and_whole_numbers() {
+        assert_eq!(short("200.0"), "200");
+        assert_eq!(short("1000.0"), "1000");
+        assert_eq!(short("38.94736842105263"), "38.95");
+        assert_eq!(short("0.13713737056616552"), "0.1371");
+        assert_eq!(short("0.0"), "0");
+        assert_eq!(short("\"emod\""), "emod");
+        assert_eq!(short("[80.0, 80.0, 80.0]"), "[80, 80, 80]");
+    }
 }

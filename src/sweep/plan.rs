@@ -205,34 +205,8 @@ impl Plan {
 
     /// The `--set` overrides of a point with `values` (several keys on one vector compose).
     pub fn overrides(&self, values: &[Value]) -> Vec<String> {
-        let mut fields: BTreeMap<&str, Value> = BTreeMap::new();
-        for (v, value) in self.varies.iter().zip(values) {
-            match v.element {
-                Element::Whole => {
-                    fields.insert(&v.field, value.clone());
-                }
-                Element::One(_) | Element::All => {
-                    let entry = fields.entry(&v.field).or_insert_with(|| {
-                        self.base
-                            .get(&v.field)
-                            .cloned()
-                            .unwrap_or(Value::Array(Vec::new()))
-                    });
-                    if let Value::Array(items) = entry {
-                        match v.element {
-                            Element::One(i) => {
-                                if let Some(slot) = items.get_mut(i) {
-                                    *slot = value.clone();
-                                }
-                            }
-                            _ => items.iter_mut().for_each(|slot| *slot = value.clone()),
-                        }
-                    }
-                }
-            }
-        }
         let mut out = self.sets.clone();
-        out.extend(fields.iter().map(|(k, v)| format!("{k}={v}")));
+        out.extend(point_overrides(&self.base, &self.varies, values));
         out
     }
 
@@ -280,4 +254,47 @@ impl Plan {
         }
         format!("{h:016x}")
     }
+}
+
+/// The `--set` overrides that give `values` to the keys of `varies`, starting from the `base` values of the
+/// vector fields they address element-wise (several keys on one vector compose).
+pub fn point_overrides(
+    base: &BTreeMap<String, Value>,
+    varies: &[Vary],
+    values: &[Value],
+) -> Vec<String> {
+    let mut fields: BTreeMap<&str, Value> = BTreeMap::new();
+    for (v, value) in varies.iter().zip(values) {
+        match v.element {
+            Element::Whole => {
+                fields.insert(&v.field, value.clone());
+            }
+            Element::One(_) | Element::All => {
+                let entry = fields.entry(&v.field).or_insert_with(|| {
+                    base.get(&v.field)
+                        .cloned()
+                        .unwrap_or(Value::Array(Vec::new()))
+                });
+                if let Value::Array(items) = entry {
+                    match v.element {
+                        Element::One(i) => {
+                            if let Some(slot) = items.get_mut(i) {
+                                *slot = value.clone();
+                            }
+                        }
+                        _ => items.iter_mut().for_each(|slot| *slot = value.clone()),
+                    }
+                }
+            }
+        }
+    }
+    fields.iter().map(|(k, v)| format!("{k}={v}")).collect()
+}
+
+/// The values of the fields `varies` address in the scenario file `file` (as a TOML table).
+pub fn field_values(file: &toml::Table, varies: &[Vary]) -> BTreeMap<String, Value> {
+    varies
+        .iter()
+        .filter_map(|v| lookup(file, &v.field).map(|value| (v.field.clone(), value)))
+        .collect()
 }

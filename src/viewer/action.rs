@@ -44,4 +44,13 @@ pub enum Action {
     ScrubStep(i32),
     /// Continue the run from the moment shown (dropping what came after it).
     ContinueHere,
+    /// Load a sweep table (a `sweep.csv` or its directory) to show as a heat map.
+    OpenSweep(PathBuf),
+    /// Apply row `row` of the loaded sweep to the running robot, or (`second`) to the comparison robot.
+    ApplySweepPoint {
+        /// The row.
+        row: usize,
+        /// To the second robot instead.
+        second: bool,
+    },
 }

@@ -19,5 +19,6 @@ pub mod scene_view;
 pub mod session;
 pub mod state;
 pub mod style;
+pub mod sweep_panel;
 pub mod timeline;
 pub mod window;

@@ -43,6 +43,8 @@ pub struct FileFields {
     pub open_path: String,
     /// Path typed into "save".
     pub save_path: String,
+    /// Path typed into "sweep".
+    pub sweep_path: String,
 }
 
 /// What the control panel shows and edits.
@@ -65,6 +67,8 @@ pub struct Controls<'a> {
     pub record_path: &'a mut String,
     /// Whether the window is recording.
     pub recording: bool,
+    /// The sweep shown as a heat map, if one is open.
+    pub sweep: Option<&'a super::sweep_panel::LoadedSweep>,
 }
 
 /// A slider's description: symbol, meaning, unit.
@@ -129,6 +133,7 @@ impl Controls<'_> {
         self.live_events(ui, &mut actions);
         ui.separator();
         self.scenario(ui, &mut actions);
+        self.sweep(ui, &mut actions);
         ui.separator();
         self.camera_and_plots(ui, &mut actions);
         ui.horizontal(|ui| {
@@ -552,6 +557,32 @@ impl Controls<'_> {
                 actions.push(Action::Save(files.save_path.trim().into()));
             }
         });
+    }
+
+    /// "Open sweep…" and, once one is open, its heat map.
+    fn sweep(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        let files = &mut *self.files;
+        ui.horizontal(|ui| {
+            let label = ui.label("sweep");
+            ui.add(
+                egui::TextEdit::singleline(&mut files.sweep_path)
+                    .hint_text("dir/sweep.csv")
+                    .desired_width(150.0),
+            )
+            .labelled_by(label.id);
+            if ui
+                .button("Open sweep…")
+                .on_hover_text(
+                    "a sweep.csv written by `mecanum-mrac sweep` (its manifest.json beside it)",
+                )
+                .clicked()
+            {
+                actions.push(Action::OpenSweep(files.sweep_path.trim().into()));
+            }
+        });
+        if let Some(sweep) = self.sweep {
+            super::sweep_panel::sweep_ui(ui, sweep, actions);
+        }
     }
 
     fn camera_and_plots(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {

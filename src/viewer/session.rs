@@ -326,6 +326,51 @@ impl Session {
         };
     }
 
+    /// The `--set` overrides that give the running robot the values of row `row` of `sweep` (vector elements
+    /// set on top of the robot's current vectors).
+    ///
+    /// # Errors
+    /// A message when the row or its values cannot be read.
+    pub fn sweep_point_overrides(
+        &self,
+        sweep: &super::sweep_panel::LoadedSweep,
+        row: usize,
+    ) -> Result<Vec<String>, String> {
+        let (varies, values) = sweep
+            .point(row)
+            .ok_or_else(|| format!("sweep row {row}: its values do not read as TOML"))?;
+        let file = self
+            .scenario
+            .edited_file(self.sim.model().params(), self.sim.controller());
+        let table = toml::Table::try_from(&file).map_err(|e| e.to_string())?;
+        let base = crate::sweep::plan::field_values(&table, &varies);
+        Ok(crate::sweep::plan::point_overrides(&base, &varies, &values))
+    }
+
+    /// Applies `overrides` to the running robot's plant and controller (the scenario's other fields, such as
+    /// the initial state or the duration, need a new run and are not applied); the status says what was done.
+    pub fn apply_overrides(&mut self, overrides: &[String], what: &str) {
+        let file = self
+            .scenario
+            .edited_file(self.sim.model().params(), self.sim.controller());
+        let applied = toml::to_string(&file)
+            .map_err(|e| e.to_string())
+            .and_then(|text| {
+                Scenario::from_toml(&self.scenario.slug, "the sweep point", &text, overrides)
+                    .map_err(|e| e.to_string())
+            })
+            .and_then(|point| {
+                self.sim
+                    .set_plant(point.config.plant)
+                    .and_then(|()| self.sim.set_controller(point.config.controller))
+                    .map_err(|e| e.to_string())
+            });
+        self.status = match applied {
+            Ok(()) => format!("applied {what} (plant and controller; other fields need a new run)"),
+            Err(e) => e,
+        };
+    }
+
     /// Changes the plant (the controller is not told); a refused value shows as the status.
     pub fn set_plant(&mut self, plant: PlantParams) {
         if let Err(e) = self.sim.set_plant(plant) {

@@ -58,6 +58,8 @@ pub struct ViewerState {
     pub record_path: String,
     /// Whether the window is recording (the window says).
     pub recording: bool,
+    /// The sweep shown as a heat map.
+    pub sweep: Option<super::sweep_panel::LoadedSweep>,
     /// The last scene's labels and camera, drawn over the scene by the UI.
     labels: (
         Vec<crate::render::scene::SceneLabel>,
@@ -79,6 +81,7 @@ impl ViewerState {
     pub fn new(scenario: Scenario, play: bool) -> Result<Self, ParamError> {
         let files = FileFields {
             open_path: String::new(),
+            sweep_path: String::new(),
             save_path: format!("{}-edited.toml", scenario.slug),
         };
         Ok(Self {
@@ -95,6 +98,7 @@ impl ViewerState {
             compare_text: String::new(),
             event_settings: panels::EventSettings::default(),
             recording: false,
+            sweep: None,
             labels: (Vec::new(), None),
             last_camera_t: None,
         })
@@ -193,6 +197,28 @@ impl ViewerState {
                 self.session.set_compare(true);
             }
             Action::Fire(event) => self.session.fire(&event),
+            Action::OpenSweep(path) => match super::sweep_panel::LoadedSweep::load(&path) {
+                Ok(sweep) => {
+                    self.session.status.clear();
+                    self.sweep = Some(sweep);
+                }
+                Err(e) => self.session.status = e,
+            },
+            Action::ApplySweepPoint { row, second } => {
+                if let Some(sweep) = &self.sweep {
+                    match self.session.sweep_point_overrides(sweep, row) {
+                        Ok(overrides) if second => {
+                            self.compare_text = overrides.join("\n");
+                            self.session.compare_overrides = overrides;
+                            self.session.set_compare(true);
+                        }
+                        Ok(overrides) => self
+                            .session
+                            .apply_overrides(&overrides, &sweep.describe(row)),
+                        Err(e) => self.session.status = e,
+                    }
+                }
+            }
             Action::ScrubTo(None) => self.scrub = None,
             Action::ScrubTo(Some(t_s)) => {
                 let index = self.session.timeline.index_at(t_s);
@@ -277,6 +303,7 @@ impl ViewerState {
             events: &mut self.event_settings,
             record_path: &mut self.record_path,
             recording: self.recording,
+            sweep: self.sweep.as_ref(),
         }
         .show(ui)
     }

@@ -1,0 +1,210 @@
+//! "Open sweep…": a `sweep.csv` (with the `manifest.json` beside it) shown as a heat map of its first metric
+//! over its first two keys; clicking a cell asks to apply that point's values to the running robot (with Shift,
+//! to the comparison robot).
+
+use super::action::Action;
+use crate::sweep::spec::Vary;
+use crate::sweep::table::Table;
+use std::path::Path;
+
+/// A sweep loaded into the viewer.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedSweep {
+    /// The table.
+    pub table: Table,
+    /// The varied keys, in order.
+    pub keys: Vec<String>,
+    /// The metric coloured.
+    pub metric: String,
+}
+
+impl LoadedSweep {
+    /// Reads `path` (a `sweep.csv`, or the directory holding it) and its manifest.
+    ///
+    /// # Errors
+    /// A message naming the file: unreadable, not a sweep table, or without a manifest.
+    pub fn load(path: &Path) -> Result<Self, String> {
+        let csv = if path.is_dir() {
+            path.join("sweep.csv")
+        } else {
+            path.to_path_buf()
+        };
+        let text = std::fs::read_to_string(&csv)
+            .map_err(|e| format!("open sweep {}: {e}", csv.display()))?;
+        let table = Table::parse(&text);
+        if table.header.first().map(String::as_str) != Some("point") {
+            return Err(format!(
+                "open sweep {}: not a sweep table (its first column is not `point`)",
+                csv.display()
+            ));
+        }
+        let manifest_path = csv.with_file_name("manifest.json");
+        let manifest: serde_json::Value = std::fs::read_to_string(&manifest_path)
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .ok_or_else(|| {
+                format!(
+                    "open sweep: {} is missing or unreadable (it names the keys and the metric)",
+                    manifest_path.display()
+                )
+            })?;
+        let strings = |key: &str| -> Vec<String> {
+            manifest[key]
+                .as_array()
+                .map(|a| {
+                    a.iter()
+                        .filter_map(|v| v.as_str().map(String::from))
+                        .collect()
+                })
+                .unwrap_or_default()
+        };
+        let keys = strings("keys");
+        let metric = strings("metrics")
+            .into_iter()
+            .next()
+            .unwrap_or_else(|| crate::sweep::runner::DEFAULT_METRIC.to_string());
+        if keys.is_empty() || keys.iter().any(|k| table.column(k).is_none()) {
+            return Err(format!(
+                "open sweep {}: the manifest's keys are not columns of the table",
+                csv.display()
+            ));
+        }
+        Ok(Self {
+            table,
+            keys,
+            metric,
+        })
+    }
+
+    /// The `--vary`-like keys and the TOML values of row `row`.
+    pub fn point(&self, row: usize) -> Option<(Vec<Vary>, Vec<toml::Value>)> {
+        let cells = self.table.rows.get(row)?;
+        let mut varies = Vec::new();
+        let mut values = Vec::new();
+        for key in &self.keys {
+            let text = &cells[self.table.column(key)?];
+            let value = format!("v = {text}")
+                .parse::<toml::Table>()
+                .ok()?
+                .remove("v")?;
+            varies.push(Vary::parse(&format!("{key}=list:{text}")).ok()?);
+            values.push(value);
+        }
+        Some((varies, values))
+    }
+
+    /// The values of row `row` as `key = value` text.
+    pub fn describe(&self, row: usize) -> String {
+        let Some(cells) = self.table.rows.get(row) else {
+            return String::new();
+        };
+        let mut parts: Vec<String> = self
+            .keys
+            .iter()
+            .filter_map(|k| Some(format!("{k} = {}", cells[self.table.column(k)?])))
+            .collect();
+        if let Some(c) = self.table.column(&self.metric) {
+            let value = cells.get(c).map_or("", String::as_str);
+            parts.push(format!(
+                "{} = {}",
+                self.metric,
+                if value.is_empty() { "never" } else { value }
+            ));
+        }
+        parts.join(", ")
+    }
+}
+
+fn viridis(f: f64) -> egui::Color32 {
+    use plotters::style::colors::colormaps::ViridisRGB;
+    let c = ViridisRGB::get_color(f.clamp(0.0, 1.0) as f32);
+    egui::Color32::from_rgb(c.0, c.1, c.2)
+}
+
+/// The heat map; a click on a cell pushes [`Action::ApplySweepPoint`].
+pub fn sweep_ui(ui: &mut egui::Ui, sweep: &LoadedSweep, actions: &mut Vec<Action>) {
+    let t = &sweep.table;
+    let x_col = t.column(&sweep.keys[0]).unwrap_or(0);
+    let y_col = sweep.keys.get(1).and_then(|k| t.column(k));
+    let metric = t.column(&sweep.metric);
+    let distinct = |col: usize| -> Vec<&String> {
+        let mut out: Vec<&String> = Vec::new();
+        for r in &t.rows {
+            if let Some(v) = r.get(col)
+                && !out.contains(&v)
+            {
+                out.push(v);
+            }
+        }
+        out
+    };
+    let xs = distinct(x_col);
+    let ys = y_col.map_or_else(Vec::new, distinct);
+    let value = |r: &Vec<String>| {
+        metric
+            .and_then(|c| r.get(c))
+            .and_then(|s| s.parse::<f64>().ok())
+    };
+    let (lo, hi) = t
+        .rows
+        .iter()
+        .filter_map(value)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+            (a.min(v), b.max(v))
+        });
+    ui.label(format!(
+        "{} over {} × {} (click: apply; Shift+click: to the second robot)",
+        sweep.metric,
+        sweep.keys[0],
+        sweep.keys.get(1).map_or("-", String::as_str)
+    ));
+    let width = ui.available_width().min(300.0);
+    let (nx, ny) = (xs.len().max(1), ys.len().max(1));
+    let cell = egui::vec2(
+        width / nx as f32,
+        (160.0 / ny as f32).min(width / nx as f32),
+    );
+    let (rect, _) =
+        ui.allocate_exact_size(egui::vec2(width, cell.y * ny as f32), egui::Sense::hover());
+    let shift = ui.input(|i| i.modifiers.shift);
+    for (row, r) in t.rows.iter().enumerate() {
+        let Some(i) = xs.iter().position(|v| *v == &r[x_col]) else {
+            continue;
+        };
+        let j = y_col
+            .and_then(|c| ys.iter().position(|v| *v == &r[c]))
+            .unwrap_or(0);
+        let min = rect.left_bottom() + egui::vec2(cell.x * i as f32, -cell.y * (j + 1) as f32);
+        let cell_rect = egui::Rect::from_min_size(min, cell);
+        let diverged = t
+            .column("diverged")
+            .and_then(|c| r.get(c))
+            .is_some_and(|s| s == "true");
+        let fill = match value(r) {
+            _ if diverged => egui::Color32::from_gray(20),
+            Some(v) if hi > lo => viridis((v - lo) / (hi - lo)),
+            Some(_) => viridis(0.0),
+            None => egui::Color32::from_gray(200),
+        };
+        ui.painter().rect_filled(cell_rect.shrink(0.5), 0.0, fill);
+        let label = format!("sweep point {}", r[0]);
+        let response = ui
+            .interact(
+                cell_rect,
+                ui.scope_id().with(("sweep cell", row)),
+                egui::Sense::click(),
+            )
+            .on_hover_text(sweep.describe(row));
+        response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, label.clone()));
+        if response.clicked() {
+            actions.push(Action::ApplySweepPoint { row, second: shift });
+        }
+    }
+    if lo.is_finite() {
+        ui.label(format!(
+            "dark {} · yellow {} · grey never · black diverged",
+            crate::sim::params::number(lo),
+            crate::sim::params::number(hi)
+        ));
+    }
+}

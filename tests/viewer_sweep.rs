@@ -1,0 +1,87 @@
+//! "Open sweep…" in the viewer through egui_kittest, by accessible labels: a sweep written by the command line
+//! opens as a heat map; a click on a cell applies its values to the running robot, a Shift+click to the second
+//! robot; a file that is not a sweep is refused in the status line.
+
+mod common;
+
+use common::{bin, ok};
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use mecanum_mrac::viewer::state::ViewerState;
+
+fn harness() -> Harness<'static, ViewerState> {
+    let state = ViewerState::new(common::scenario("paper-slope", &[]), false).expect("state");
+    Harness::builder()
+        .with_size(egui::vec2(340.0, 1700.0))
+        .build_ui_state(
+            |ui, state: &mut ViewerState| {
+                mecanum_mrac::viewer::style::apply_style(ui.ctx());
+                for action in state.controls_ui(ui) {
+                    state.apply(action);
+                }
+            },
+            state,
+        )
+}
+
+fn open(h: &mut Harness<'static, ViewerState>, path: &str) {
+    h.get_by_label("sweep").click();
+    h.run();
+    h.get_by_label("sweep").type_text(path);
+    h.run();
+    h.get_by_label("Open sweep…").click();
+    h.run();
+}
+
+#[test]
+fn a_clicked_cell_applies_its_point_and_shift_sends_it_to_the_second_robot() {
+    let d = tempfile::tempdir().expect("dir");
+    ok(bin()
+        .args(["sweep", "-s", "paper-slope", "--set", "sim.duration=1"])
+        .args(["--vary", "controller.k[*]=lin:20:200:3"])
+        .args(["--vary", "controller.lambda[1]=log:0.1:2:3", "--out"])
+        .arg(d.path())
+        .output()
+        .expect("runs"));
+    let mut h = harness();
+    h.run();
+    open(&mut h, &d.path().display().to_string());
+    assert!(h.state().sweep.is_some(), "{}", h.state().session.status);
+    // Point 5: K = 110 on all three axes, λ_y = 2, the other λ as they were.
+    h.get_by_label("sweep point 5").click();
+    h.run();
+    let gains = h.state().session.sim.controller().gains.clone();
+    assert_eq!(gains.k.as_slice(), &[110.0, 110.0, 110.0]);
+    assert_eq!(gains.lambda.as_slice(), &[0.4, 2.0, 0.4]);
+    assert!(h.state().session.status.contains("applied"));
+    assert!(h.state().session.second.is_none());
+    h.get_by_label("sweep point 0")
+        .click_modifiers(egui::Modifiers::SHIFT);
+    h.run();
+    let second = h.state().session.second.as_ref().expect("a second robot");
+    assert_eq!(
+        second.sim.controller().gains.k.as_slice(),
+        &[20.0, 20.0, 20.0]
+    );
+    assert_eq!(
+        h.state().session.sim.controller().gains.k.as_slice(),
+        &[110.0, 110.0, 110.0],
+        "the first robot keeps its point"
+    );
+}
+
+#[test]
+fn a_file_that_is_not_a_sweep_is_refused_in_the_status() {
+    let d = tempfile::tempdir().expect("dir");
+    let path = d.path().join("sweep.csv");
+    std::fs::write(&path, "t,x\n0,1\n").expect("write");
+    let mut h = harness();
+    h.run();
+    open(&mut h, &path.display().to_string());
+    assert!(h.state().sweep.is_none());
+    assert!(
+        h.state().session.status.contains("not a sweep table"),
+        "{}",
+        h.state().session.status
+    );
+}
