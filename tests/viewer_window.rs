@@ -102,6 +102,7 @@ fn screenshot(
     env: &[(&str, &str)],
 ) -> image::RgbImage {
     let shot = dir.join(name);
+    park_pointer();
     let mut command = paused_viewer(backend, 3);
     command.arg("--screenshot").arg(&shot);
     for (k, v) in env {
@@ -114,6 +115,30 @@ fn screenshot(
         String::from_utf8_lossy(&o.stderr)
     );
     image::open(&shot).expect("screenshot").to_rgb8()
+}
+
+/// Moves the X pointer to the screen's bottom-right corner, outside the 1280×800 window: where Xvfb leaves it
+/// (the screen's centre) it hovers a plot, and whether the hover reaches a frame before the screenshot is a
+/// matter of timing (it made two screenshots differ by a crosshair under load).
+fn park_pointer() {
+    use x11rb::connection::Connection;
+    use x11rb::protocol::xproto::ConnectionExt;
+    use x11rb::wrapper::ConnectionExt as _;
+    let (conn, screen) = x11rb::connect(None).expect("the X display");
+    let root = &conn.setup().roots[screen];
+    let (w, h) = (root.width_in_pixels, root.height_in_pixels);
+    conn.warp_pointer(
+        x11rb::NONE,
+        root.root,
+        0,
+        0,
+        0,
+        0,
+        (w - 1) as i16,
+        (h - 1) as i16,
+    )
+    .expect("warp");
+    conn.sync().expect("sync");
 }
 
 /// The centroid of the robot's dark deck within the central area (x 348..1280, y 0..540 at 1280×800).
