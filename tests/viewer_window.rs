@@ -8,7 +8,11 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_mecanum-mrac"))
 }
 
-fn require_display() {
+/// The window tests share one X server and its pointer, so they take turns: a window mapped under the pointer
+/// by one test, or the pointer left over a plot, must not reach another test's frames.
+static DISPLAY_LOCK: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn require_display() -> std::sync::MutexGuard<'static, ()> {
     let has =
         std::env::var_os("DISPLAY").is_some() || std::env::var_os("WAYLAND_DISPLAY").is_some();
     assert!(
@@ -16,11 +20,16 @@ fn require_display() {
         "no display: run the tests under xvfb-run (CI={:?})",
         std::env::var("CI").ok()
     );
+    let guard = DISPLAY_LOCK
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
+    park_pointer();
+    guard
 }
 
 #[test]
 fn viewer_runs_frames_and_screenshots_scene_and_ui() {
-    require_display();
+    let _display = require_display();
     let d = tempfile::tempdir().expect("dir");
     let shot = d.path().join("viewer.png");
     let o = bin()
@@ -124,7 +133,19 @@ fn park_pointer() {
     use x11rb::connection::Connection;
     use x11rb::protocol::xproto::ConnectionExt;
     use x11rb::wrapper::ConnectionExt as _;
-    let (conn, screen) = x11rb::connect(None).expect("the X display");
+    // A connection is sometimes refused while another client is starting; try again a few times.
+    let mut attempt = 0;
+    let (conn, screen) = loop {
+        match x11rb::connect(None) {
+            Ok(c) => break c,
+            Err(e) if attempt < 20 => {
+                attempt += 1;
+                eprintln!("connecting to the X display to park the pointer: {e}; retrying");
+                std::thread::sleep(std::time::Duration::from_millis(100));
+            }
+            Err(e) => panic!("the X display: {e}"),
+        }
+    };
     let root = &conn.setup().roots[screen];
     let (w, h) = (root.width_in_pixels, root.height_in_pixels);
     conn.warp_pointer(
@@ -162,7 +183,7 @@ fn deck_centroid(shot: &image::RgbImage) -> (f64, f64) {
 /// `MECANUM_PRESENT_BY_DRAW`); the robot sits in the middle of the central area.
 #[test]
 fn damage_tracking_and_both_present_paths_show_the_same_centred_frame() {
-    require_display();
+    let _display = require_display();
     let d = tempfile::tempdir().expect("dir");
     let tracked = screenshot(d.path(), "tracked.png", "vulkan", &[]);
     let whole = screenshot(
@@ -258,7 +279,7 @@ fn differing_pixels(a: &image::RgbImage, b: &image::RgbImage) -> usize {
 /// drawing into it (GL).
 #[test]
 fn the_screen_shows_what_the_screenshot_shows() {
-    require_display();
+    let _display = require_display();
     let d = tempfile::tempdir().expect("dir");
     for backend in ["vulkan", "gl"] {
         let expected = screenshot(d.path(), &format!("{backend}.png"), backend, &[]);
@@ -346,7 +367,7 @@ fn stop(mut child: std::process::Child) -> std::process::Output {
 
 #[test]
 fn a_paused_viewer_with_no_input_sleeps() {
-    require_display();
+    let _display = require_display();
     let secs = std::time::Duration::from_secs;
     let spawn = |extra: &[&str]| {
         bin()
