@@ -16,8 +16,11 @@
 //! - [`sweep`]: many runs over a grid of parameter values, in parallel or in shards.
 //! - [`interrupt`]: Ctrl-C, SIGTERM and SIGHUP end a run cleanly.
 
+#[cfg(not(target_arch = "wasm32"))]
 pub mod figures;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod headless;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod interrupt;
 pub mod metrics;
 pub mod output;
@@ -29,4 +32,24 @@ pub mod scenario;
 pub mod sim;
 pub mod sweep;
 pub mod viewer;
+#[cfg(target_arch = "wasm32")]
+pub mod web;
 pub mod world;
+
+/// An error and its causes, each once (a cause whose text its parent already includes is not repeated),
+/// joined by `: `: the text the command line prints after `error: `, and the page shows.
+pub fn error_text(error: &(dyn std::error::Error + 'static)) -> String {
+    let mut text = String::new();
+    let mut cause = Some(error);
+    while let Some(e) = cause {
+        let part = e.to_string();
+        if !text.contains(&part) {
+            if !text.is_empty() {
+                text.push_str(": ");
+            }
+            text.push_str(&part);
+        }
+        cause = e.source();
+    }
+    text
+}

@@ -336,19 +336,9 @@ fn exit_code(error: &anyhow::Error) -> u8 {
     EXIT_FAILURE
 }
 
-/// The message: each cause once (a cause whose text its parent already includes is not repeated).
+/// The message: each cause once (see [`mecanum_mrac::error_text`]).
 fn message(error: &anyhow::Error) -> String {
-    let mut text = String::new();
-    for cause in error.chain() {
-        let part = cause.to_string();
-        if !text.contains(&part) {
-            if !text.is_empty() {
-                text.push_str(": ");
-            }
-            text.push_str(&part);
-        }
-    }
-    text
+    mecanum_mrac::error_text(error.as_ref())
 }
 
 /// True when the error is standard output's reader going away (`simulate --out - | head`).

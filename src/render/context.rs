@@ -32,6 +32,7 @@ impl BackendChoice {
         }
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     fn candidates(self) -> Vec<wgpu::Backends> {
         match self {
             Self::Vulkan => vec![wgpu::Backends::VULKAN],
@@ -121,6 +122,7 @@ impl GpuContext {
     ///
     /// # Errors
     /// [`ContextError`] naming the backends tried and what to install.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn headless(choice: BackendChoice) -> Result<Self, ContextError> {
         Self::new(choice, |backends| wgpu::InstanceDescriptor {
             backends,
@@ -128,10 +130,12 @@ impl GpuContext {
         })
     }
 
-    /// Creates a context from instances built by `descriptor` for each candidate backend set.
+    /// Creates a context from instances built by `descriptor` for each candidate backend set, blocking on
+    /// wgpu's futures (a browser cannot block: it awaits [`GpuContext::request`] instead).
     ///
     /// # Errors
     /// [`ContextError`] naming the backends tried and what to install.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn new(
         choice: BackendChoice,
         descriptor: impl Fn(wgpu::Backends) -> wgpu::InstanceDescriptor,
@@ -140,48 +144,69 @@ impl GpuContext {
         for backends in choice.candidates() {
             tried.push(format!("{backends:?}"));
             let instance = wgpu::Instance::new(descriptor(backends));
-            let options = wgpu::RequestAdapterOptions {
-                power_preference: wgpu::PowerPreference::HighPerformance,
-                ..Default::default()
-            };
-            let Ok(adapter) = pollster::block_on(instance.request_adapter(&options)) else {
-                continue;
-            };
-            let name = adapter.get_info().name;
-            let limits = wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits());
-            let desc = wgpu::DeviceDescriptor {
-                label: Some("mecanum-mrac"),
-                required_features: wgpu::Features::empty(),
-                required_limits: limits,
-                ..Default::default()
-            };
-            let (device, queue) =
-                pollster::block_on(adapter.request_device(&desc)).map_err(|source| {
-                    ContextError::Device {
-                        adapter: name,
-                        source,
-                    }
-                })?;
-            let errors = ErrorSlot::default();
-            let slot = errors.clone();
-            device.on_uncaptured_error(std::sync::Arc::new(move |error: wgpu::Error| {
-                log::error!("graphics device: {error}");
-                let mut first = slot
-                    .lock()
-                    .unwrap_or_else(std::sync::PoisonError::into_inner);
-                first.get_or_insert(error);
-            }));
-            return Ok(Self {
-                instance,
-                adapter,
-                device,
-                queue,
-                errors,
-            });
+            if let Some(ctx) = pollster::block_on(Self::request(instance, None))? {
+                return Ok(ctx);
+            }
         }
         Err(ContextError::NoAdapter {
             tried: tried.join(", "),
         })
+    }
+
+    /// An adapter of `instance` (one that can present to `compatible_surface` when given), its device and
+    /// queue; `None` when the instance has no adapter.
+    ///
+    /// # Errors
+    /// [`ContextError::Device`] when the adapter refuses a device.
+    pub async fn request(
+        instance: wgpu::Instance,
+        compatible_surface: Option<&wgpu::Surface<'_>>,
+    ) -> Result<Option<Self>, ContextError> {
+        let options = wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            compatible_surface,
+            ..Default::default()
+        };
+        let Ok(adapter) = instance.request_adapter(&options).await else {
+            return Ok(None);
+        };
+        let info = adapter.get_info();
+        // WebGL2 has fewer of everything than the downlevel defaults assume.
+        let base = if info.backend == wgpu::Backend::Gl && cfg!(target_arch = "wasm32") {
+            wgpu::Limits::downlevel_webgl2_defaults()
+        } else {
+            wgpu::Limits::downlevel_defaults()
+        };
+        let desc = wgpu::DeviceDescriptor {
+            label: Some("mecanum-mrac"),
+            required_features: wgpu::Features::empty(),
+            required_limits: base.using_resolution(adapter.limits()),
+            ..Default::default()
+        };
+        let (device, queue) =
+            adapter
+                .request_device(&desc)
+                .await
+                .map_err(|source| ContextError::Device {
+                    adapter: info.name,
+                    source,
+                })?;
+        let errors = ErrorSlot::default();
+        let slot = errors.clone();
+        device.on_uncaptured_error(std::sync::Arc::new(move |error: wgpu::Error| {
+            log::error!("graphics device: {error}");
+            let mut first = slot
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            first.get_or_insert(error);
+        }));
+        Ok(Some(Self {
+            instance,
+            adapter,
+            device,
+            queue,
+            errors,
+        }))
     }
 }
 
@@ -189,8 +214,10 @@ impl GpuContext {
 /// when dropped. Without one, the Wayland client library that Mesa's Vulkan drivers load prints
 /// "error: XDG_RUNTIME_DIR is invalid or not set" even though nothing is wrong.
 #[derive(Debug)]
+#[cfg(not(target_arch = "wasm32"))]
 pub struct RuntimeDir(Option<tempfile::TempDir>);
 
+#[cfg(not(target_arch = "wasm32"))]
 impl RuntimeDir {
     /// The directory made, if one was.
     pub fn made(&self) -> Option<&std::path::Path> {
@@ -205,6 +232,7 @@ impl RuntimeDir {
 ///
 /// # Errors
 /// The directory cannot be created.
+#[cfg(not(target_arch = "wasm32"))]
 pub unsafe fn ensure_runtime_dir() -> std::io::Result<RuntimeDir> {
     if std::env::var_os("XDG_RUNTIME_DIR").is_some_and(|v| !v.is_empty()) {
         return Ok(RuntimeDir(None));

@@ -150,34 +150,50 @@ impl OffscreenTarget {
     /// # Errors
     /// [`OffscreenError`] if the GPU could not finish or the buffer could not be mapped.
     pub fn read_rgb(&self, device: &wgpu::Device) -> Result<Vec<u8>, OffscreenError> {
-        let slice = self.readback.slice(..);
         let (sender, receiver) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |result| {
+        self.read_rgb_then(move |rgb| {
             // The receiver waits below; if it is gone there is nobody to tell.
-            let _ = sender.send(result);
+            let _ = sender.send(rgb);
         });
         device
             .poll(wgpu::PollType::wait_indefinitely())
             .map_err(OffscreenError::Poll)?;
-        receiver
-            .recv()
-            .map_err(|_| OffscreenError::Lost)?
-            .map_err(OffscreenError::Map)?;
+        receiver.recv().map_err(|_| OffscreenError::Lost)?
+    }
+
+    /// Maps the submitted copy and hands the frame as RGB8 (as [`Self::read_rgb`]) to `done` once the GPU has
+    /// finished it, without waiting: a browser calls it back after the page's code returns.
+    pub fn read_rgb_then(
+        &self,
+        done: impl FnOnce(Result<Vec<u8>, OffscreenError>) + wgpu::WasmNotSend + 'static,
+    ) {
+        let buffer = self.readback.clone();
         let (w, h) = (self.size.0 as usize, self.size.1 as usize);
-        let mut rgb = Vec::with_capacity(w * h * 3);
-        {
-            let data = slice.get_mapped_range().map_err(OffscreenError::Range)?;
-            for row in data.chunks_exact(self.padded_row_bytes as usize).take(h) {
-                for px in row[..w * 4].chunks_exact(4) {
-                    if self.bgra {
-                        rgb.extend_from_slice(&[px[2], px[1], px[0]]);
-                    } else {
-                        rgb.extend_from_slice(&px[..3]);
+        let (padded, bgra) = (self.padded_row_bytes as usize, self.bgra);
+        self.readback
+            .slice(..)
+            .map_async(wgpu::MapMode::Read, move |mapped| {
+                let rgb = mapped.map_err(OffscreenError::Map).and_then(|()| {
+                    let mut rgb = Vec::with_capacity(w * h * 3);
+                    {
+                        let data = buffer
+                            .slice(..)
+                            .get_mapped_range()
+                            .map_err(OffscreenError::Range)?;
+                        for row in data.chunks_exact(padded).take(h) {
+                            for px in row[..w * 4].chunks_exact(4) {
+                                if bgra {
+                                    rgb.extend_from_slice(&[px[2], px[1], px[0]]);
+                                } else {
+                                    rgb.extend_from_slice(&px[..3]);
+                                }
+                            }
+                        }
                     }
-                }
-            }
-        }
-        self.readback.unmap();
-        Ok(rgb)
+                    buffer.unmap();
+                    Ok(rgb)
+                });
+                done(rgb);
+            });
     }
 }

@@ -7,8 +7,10 @@
 //! - [`heatmap`]: the picture of one metric over the first two keys.
 //! - [`runner`]: the parallel run into a directory, resuming, and merging shards.
 
+#[cfg(not(target_arch = "wasm32"))]
 pub mod heatmap;
 pub mod plan;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod runner;
 pub mod spec;
 pub mod table;
@@ -17,6 +19,9 @@ use crate::run::{self, Sampling};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sim::ParamError;
 use plan::Plan;
+
+/// The metric drawn when none is named.
+pub const DEFAULT_METRIC: &str = "settle_time_s.y_5cm";
 
 /// Why a sweep cannot start.
 #[derive(Debug, thiserror::Error)]

@@ -2,6 +2,7 @@
 //! `NAME.inprogress` as they finish (so `--resume` can skip them), then the whole table written in grid order
 //! with its manifest and heat map, all or nothing.
 
+use super::DEFAULT_METRIC;
 use super::heatmap::{self, HeatmapInput};
 use super::plan::Plan;
 use super::table::{self, Table};
@@ -64,9 +65,6 @@ pub struct SweepSummary {
     /// The table written.
     pub table: PathBuf,
 }
-
-/// The metric drawn when none is named.
-pub const DEFAULT_METRIC: &str = "settle_time_s.y_5cm";
 
 fn usage(text: String) -> RunError {
     RunError::Sweep(SweepError::Usage(text))

@@ -20,8 +20,21 @@ pub enum Action {
     ResetThetaHat,
     /// Open a scenario (built-in name or path).
     Load(String),
-    /// Save the current settings as a scenario file.
+    /// Open a scenario from TOML text (a file picked in the browser): its name for messages, and the text.
+    LoadText {
+        /// The file's name (`robot.toml`).
+        name: String,
+        /// Its contents.
+        text: String,
+    },
+    /// Show the browser's file picker for a scenario (the page answers with [`Action::LoadText`]): carried
+    /// out by the window.
+    PickScenarioFile,
+    /// Save the current settings as a scenario file (in a browser: download it under this file name).
     Save(PathBuf),
+    /// Put a link to the current settings on the clipboard and in the address bar: carried out by the window
+    /// (in a browser).
+    CopyLink,
     /// A camera preset (following the robot again).
     Camera(CameraPreset),
     /// Follow the robot at the preset's distance, keeping the angles.

@@ -214,11 +214,32 @@ impl Compositor {
         msaa_samples: u32,
         background: egui::Color32,
     ) -> Self {
+        // The scene in the sRGB twin of the window's format: the rasteriser encodes (cheaper than the shader
+        // doing it on the software adapters), and the copy into the window image moves the encoded bytes.
+        let scene_format = format.add_srgb_suffix();
+        Self::with_scene_format(
+            device,
+            queue,
+            format,
+            scene_format,
+            msaa_samples,
+            background,
+        )
+    }
+
+    /// As [`Compositor::new`], with the scene drawn in `scene_format`: `format` itself where a copy from its
+    /// sRGB twin is refused (WebGL2 copies only between formats of the same encoding), the shader encoding.
+    pub fn with_scene_format(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        format: wgpu::TextureFormat,
+        scene_format: wgpu::TextureFormat,
+        msaa_samples: u32,
+        background: egui::Color32,
+    ) -> Self {
         let mut painter = EguiPass::new(device, queue, format);
         painter.callback_resources().insert(SceneResources {
-            // The scene in the sRGB twin of the window's format: the rasteriser encodes (cheaper than the shader
-            // doing it on the software adapters), and the copy into the window image moves the encoded bytes.
-            renderer: Renderer::new(device, queue, format.add_srgb_suffix(), msaa_samples),
+            renderer: Renderer::new(device, queue, scene_format, msaa_samples),
             target: None,
             pending: None,
             window: None,

@@ -11,6 +11,7 @@
 pub mod action;
 pub mod compositor;
 pub mod damage;
+pub mod link;
 pub mod panels;
 pub mod playback;
 pub mod plot_ui;

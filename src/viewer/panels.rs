@@ -36,6 +36,22 @@ impl Default for EventSettings {
     }
 }
 
+/// In a browser: F1 and F12 are the browser's (help, developer tools), so help and screenshot take letters
+/// there, and the file system is the browser's file picker and downloads.
+const IN_BROWSER: bool = cfg!(target_arch = "wasm32");
+/// The help key and its name.
+const HELP_KEY: (egui::Key, &str) = if IN_BROWSER {
+    (egui::Key::H, "H")
+} else {
+    (egui::Key::F1, "F1")
+};
+/// The screenshot key and its name.
+const SCREENSHOT_KEY: (egui::Key, &str) = if IN_BROWSER {
+    (egui::Key::S, "S")
+} else {
+    (egui::Key::F12, "F12")
+};
+
 /// The text fields for opening and saving a scenario.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct FileFields {
@@ -97,7 +113,7 @@ impl Controls<'_> {
                 actions.push(Action::Reset);
             }
             if ui
-                .button("? (F1)")
+                .button(format!("? ({})", HELP_KEY.1))
                 .on_hover_text("keyboard and mouse shortcuts")
                 .clicked()
             {
@@ -133,12 +149,21 @@ impl Controls<'_> {
         self.live_events(ui, &mut actions);
         ui.separator();
         self.scenario(ui, &mut actions);
-        self.sweep(ui, &mut actions);
+        if !IN_BROWSER {
+            self.sweep(ui, &mut actions);
+        }
         ui.separator();
         self.camera_and_plots(ui, &mut actions);
         ui.horizontal(|ui| {
-            if ui.button("Screenshot (F12)").clicked() {
+            if ui
+                .button(format!("Screenshot ({})", SCREENSHOT_KEY.1))
+                .clicked()
+            {
                 actions.push(Action::Screenshot);
+            }
+            if IN_BROWSER {
+                // Recording pipes frames to ffmpeg, which a page does not have.
+                return;
             }
             let label = if self.recording {
                 "Stop recording"
@@ -274,13 +299,17 @@ impl Controls<'_> {
         let mut plant = self.session.sim.model().params().clone();
         let before = plant.clone();
         let mut slope_deg = plant.slope_rad.to_degrees();
-        ui.add(egui::Slider::new(&mut slope_deg, -25.0..=25.0).text("slope α (°)"))
+        let slope = ui
+            .add(egui::Slider::new(&mut slope_deg, -25.0..=25.0).text("slope α (°)"))
             .on_hover_text(tip(
                 "α",
                 "slope angle of the plane, +Y climbs",
                 "degrees here, radians in files",
             ));
-        plant.slope_rad = slope_deg.to_radians();
+        // Only a moved slider sets α: degrees and back would change it by a rounding error every frame.
+        if slope.changed() {
+            plant.slope_rad = slope_deg.to_radians();
+        }
         let (lx, ly) = (plant.half_width_m, plant.half_length_m);
         // Each CoG slider is bounded so that |x_g|/l_x + |y_g|/l_y stays below 0.98: no wheel lifts off.
         let x_max = lx * (0.98 - plant.cog_m[1].abs() / ly).max(0.0);
@@ -537,7 +566,30 @@ impl Controls<'_> {
                 }
             });
         let files = &mut *self.files;
+        if IN_BROWSER {
+            ui.horizontal(|ui| {
+                if ui
+                    .button("Open TOML…")
+                    .on_hover_text("a scenario file from this computer")
+                    .clicked()
+                {
+                    actions.push(Action::PickScenarioFile);
+                }
+                if ui
+                    .button("Copy link")
+                    .on_hover_text(
+                        "a link to this scenario with the settings as edited (set=… as the command line's --set)",
+                    )
+                    .clicked()
+                {
+                    actions.push(Action::CopyLink);
+                }
+            });
+        }
         ui.horizontal(|ui| {
+            if IN_BROWSER {
+                return;
+            }
             let label = ui.label("open");
             ui.add(
                 egui::TextEdit::singleline(&mut files.open_path)
@@ -553,7 +605,12 @@ impl Controls<'_> {
             let label = ui.label("save");
             ui.add(egui::TextEdit::singleline(&mut files.save_path).desired_width(150.0))
                 .labelled_by(label.id);
-            if ui.button("Save as TOML").clicked() {
+            let save = if IN_BROWSER {
+                "Save as TOML (download)"
+            } else {
+                "Save as TOML"
+            };
+            if ui.button(save).clicked() {
                 actions.push(Action::Save(files.save_path.trim().into()));
             }
         });
@@ -636,8 +693,8 @@ pub fn shortcuts(ctx: &egui::Context, scrubbing: bool) -> Vec<Action> {
         (egui::Key::ArrowRight, Action::Step),
         (egui::Key::R, Action::Reset),
         (egui::Key::F, Action::Reframe),
-        (egui::Key::F1, Action::ToggleHelp),
-        (egui::Key::F12, Action::Screenshot),
+        (HELP_KEY.0, Action::ToggleHelp),
+        (SCREENSHOT_KEY.0, Action::Screenshot),
         (egui::Key::Home, Action::ScrubTo(Some(0.0))),
         (egui::Key::OpenBracket, Action::ScrubStep(-1)),
         (egui::Key::CloseBracket, Action::ScrubStep(1)),
@@ -769,10 +826,10 @@ pub fn help(ctx: &egui::Context) -> Option<Action> {
                         "right-drag or shift-drag",
                         "pan (switches to the free camera)",
                     ),
-                    ("F12", "screenshot"),
+                    (SCREENSHOT_KEY.1, "screenshot"),
                     ("Home / End", "first recorded moment / back to the present"),
                     ("[ / ]", "one recorded moment back / forward"),
-                    ("F1", "this help"),
+                    (HELP_KEY.1, "this help"),
                 ] {
                     ui.label(k);
                     ui.label(what);

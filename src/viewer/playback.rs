@@ -2,7 +2,8 @@
 //! keeps pace with the wall clock without a frame waiting on the simulation.
 
 use super::session::Session;
-use std::time::{Duration, Instant};
+use std::time::Duration;
+use web_time::Instant;
 
 /// Playback speeds offered, as multiples of real time.
 pub const SPEED_RANGE: std::ops::RangeInclusive<f64> = 0.1..=10.0;

@@ -4,13 +4,11 @@
 
 use super::plots::PlotBuffers;
 use super::timeline::Timeline;
-use crate::output::atomic;
 use crate::render::camera::CameraRig;
 use crate::render::scene::{FrameScene, SceneOptions};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sim::{Divergence, Event, Gains, ParamError, PlantParams, Simulation, Snapshot};
 use crate::world::{Horizon, World};
-use std::path::Path;
 
 /// Why a scenario could not be opened in the viewer.
 #[derive(Debug, thiserror::Error)]
@@ -184,6 +182,25 @@ impl Session {
         }
     }
 
+    /// Opens a scenario from TOML `text` (a file named `name`, for messages and the slug); on failure the
+    /// status says why and nothing changes.
+    pub fn load_text(&mut self, name: &str, text: &str) {
+        let slug = std::path::Path::new(name).file_stem().map_or_else(
+            || "scenario".to_string(),
+            |s| s.to_string_lossy().into_owned(),
+        );
+        let opened = Scenario::from_toml(&slug, name, text, &[])
+            .map_err(LoadError::from)
+            .and_then(|s| Ok(Self::new(s)?));
+        match opened {
+            Ok(session) => {
+                *self = session;
+                self.status = format!("loaded {name}");
+            }
+            Err(e) => self.status = crate::error_text(&e),
+        }
+    }
+
     /// Adds or removes the second robot. Switched on, it is the scenario's `[compare]` (or adaptation off)
     /// with [`Session::compare_overrides`], starting from the robot's state now.
     pub fn set_compare(&mut self, on: bool) {
@@ -313,12 +330,14 @@ impl Session {
     }
 
     /// Writes [`Self::current_toml`] to `path` atomically; the status says what happened.
-    pub fn save(&mut self, path: &Path) {
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn save(&mut self, path: &std::path::Path) {
         let written = self
             .current_toml()
             .map_err(|e| e.to_string())
             .and_then(|text| {
-                atomic::write_bytes("save", path, text.as_bytes()).map_err(|e| e.to_string())
+                crate::output::atomic::write_bytes("save", path, text.as_bytes())
+                    .map_err(|e| e.to_string())
             });
         self.status = match written {
             Ok(()) => format!("saved {}", path.display()),

@@ -66,6 +66,8 @@ pub struct ViewerState {
         Option<crate::render::camera::Camera>,
     ),
     last_camera_t: Option<f64>,
+    /// The centre of the last scene's deck top, world m.
+    robot_world_m: Option<glam::Vec3>,
 }
 
 /// The longest simulated time the camera's smoothing catches up on in one frame, s.
@@ -101,6 +103,7 @@ impl ViewerState {
             sweep: None,
             labels: (Vec::new(), None),
             last_camera_t: None,
+            robot_world_m: None,
         })
     }
 
@@ -158,7 +161,8 @@ impl ViewerState {
             .unwrap_or_else(|| self.session.sim.time_s())
     }
 
-    /// Carries out `action`; [`Action::Screenshot`] and [`Action::Record`] are the window's and are ignored here.
+    /// Carries out `action`; [`Action::Screenshot`], [`Action::Record`], [`Action::PickScenarioFile`] and
+    /// [`Action::CopyLink`] (and in a browser [`Action::Save`]) are the window's and are ignored here.
     pub fn apply(&mut self, action: Action) {
         match action {
             Action::TogglePlay => match &mut self.scrub {
@@ -187,6 +191,13 @@ impl ViewerState {
                 self.files.save_path = format!("{}-edited.toml", self.session.scenario.slug);
                 self.playback.clear_debt();
             }
+            Action::LoadText { name, text } => {
+                self.scrub = None;
+                self.session.load_text(&name, &text);
+                self.files.save_path = format!("{}-edited.toml", self.session.scenario.slug);
+                self.playback.clear_debt();
+            }
+            #[cfg(not(target_arch = "wasm32"))]
             Action::Save(path) => self.session.save(&path),
             Action::Camera(preset) => self.camera.set_preset(preset),
             Action::Reframe => self.camera.reframe(),
@@ -236,7 +247,12 @@ impl ViewerState {
                     self.playback.clear_debt();
                 }
             }
-            Action::Screenshot | Action::Record(_) => {}
+            Action::Screenshot
+            | Action::Record(_)
+            | Action::PickScenarioFile
+            | Action::CopyLink => {}
+            #[cfg(target_arch = "wasm32")]
+            Action::Save(_) => {}
         }
     }
 
@@ -288,7 +304,31 @@ impl ViewerState {
             .session
             .frame(&mut self.camera, dt, &robot, second.as_ref());
         self.labels = (scene.labels.clone(), Some(scene.camera));
+        let plant = self.session.sim.model().params();
+        let pose = [robot.pose.x, robot.pose.y, robot.pose.z];
+        self.robot_world_m = Some(
+            crate::render::scene::world_from_body(plant.slope_rad, pose).transform_point3(
+                glam::Vec3::new(0.0, 0.0, crate::render::scene::deck_top_m(plant)),
+            ),
+        );
         scene
+    }
+
+    /// Where the last scene drew the centre of the robot's deck, egui points (window coordinates); `None`
+    /// before a scene, or off the scene's area.
+    pub fn robot_point(&self) -> Option<egui::Pos2> {
+        let (rect, camera, world) = (
+            self.scene_view.rect?,
+            self.labels.1.as_ref()?,
+            self.robot_world_m?,
+        );
+        let (w, h) = (rect.width().round() as u32, rect.height().round() as u32);
+        if w == 0 || h == 0 {
+            return None;
+        }
+        let (x, y) = camera.project_to_pixel(world, w, h)?;
+        let point = rect.min + egui::vec2(x, y);
+        rect.contains(point).then_some(point)
     }
 
     /// The control panel alone (what the UI tests drive); returns what the user asked for.

@@ -62,7 +62,7 @@ impl LoadedSweep {
         let metric = strings("metrics")
             .into_iter()
             .next()
-            .unwrap_or_else(|| crate::sweep::runner::DEFAULT_METRIC.to_string());
+            .unwrap_or_else(|| crate::sweep::DEFAULT_METRIC.to_string());
         if keys.is_empty() || keys.iter().any(|k| table.column(k).is_none()) {
             return Err(format!(
                 "open sweep {}: the manifest's keys are not columns of the table",

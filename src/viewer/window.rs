@@ -4,14 +4,16 @@
 use super::action::Action;
 use super::compositor::{Compositor, UiFrame, scene_pixels};
 use super::state::ViewerState;
-use crate::output::atomic;
 use crate::render::context::{BackendChoice, GpuContext};
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
+use web_time::Instant;
 use winit::application::ApplicationHandler;
 use winit::event::WindowEvent;
-use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop, OwnedDisplayHandle};
+#[cfg(not(target_arch = "wasm32"))]
+use winit::event_loop::OwnedDisplayHandle;
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
 use winit::window::{Window, WindowId};
 
 /// How the viewer is started.
@@ -44,6 +46,13 @@ pub enum ViewerError {
     /// No adapter that can present to the window.
     #[error("no graphics adapter for this window; without one, use `mecanum-mrac render`")]
     NoAdapter(#[source] crate::render::context::ContextError),
+    /// The browser gave the page no adapter on any API tried.
+    #[cfg(target_arch = "wasm32")]
+    #[error("this browser gave the page no graphics adapter (tried {tried})")]
+    NoBrowserAdapter {
+        /// Each API tried and what it answered.
+        tried: String,
+    },
     /// The adapter cannot present to this window.
     #[error(
         "no graphics adapter can present to this window; without one, use `mecanum-mrac render`"
@@ -71,6 +80,7 @@ pub enum ViewerError {
     #[error(transparent)]
     Output(#[from] crate::output::OutputError),
     /// A signal ended the viewer.
+    #[cfg(not(target_arch = "wasm32"))]
     #[error(transparent)]
     Interrupted(#[from] crate::interrupt::Interrupted),
 }
@@ -80,6 +90,7 @@ impl ViewerError {
     pub fn exit_code(&self) -> i32 {
         match self {
             Self::Output(e) if e.is_usage() => 2,
+            #[cfg(not(target_arch = "wasm32"))]
             Self::Interrupted(i) => i.exit_code(),
             _ => 1,
         }
@@ -94,11 +105,11 @@ enum Present {
     Draw(wgpu::util::TextureBlitter),
 }
 
-struct Gpu {
-    ctx: GpuContext,
+pub(crate) struct Gpu {
+    pub(crate) ctx: GpuContext,
     surface: wgpu::Surface<'static>,
     config: wgpu::SurfaceConfiguration,
-    compositor: Compositor,
+    pub(crate) compositor: Compositor,
     present: Present,
 }
 
@@ -129,7 +140,7 @@ impl Gpu {
     }
 }
 
-struct Running {
+pub(crate) struct Running {
     window: Arc<Window>,
     gpu: Gpu,
     egui_state: egui_winit::State,
@@ -145,7 +156,7 @@ struct PreparedFrame {
     cpu: Duration,
 }
 
-struct App {
+pub(crate) struct App {
     state: ViewerState,
     options: ViewerOptions,
     running: Option<Running>,
@@ -172,10 +183,15 @@ struct App {
     /// The UI asked to start (`Some(path)`) or stop (`None`) recording.
     record_to: Option<Option<PathBuf>>,
     /// The recording in progress: the video, when it started, and how many frames it has.
+    #[cfg(not(target_arch = "wasm32"))]
     recording: Option<(crate::output::video::VideoWriter, Instant, u64)>,
+    /// The page's side: the adapter being requested, files picked, the status it publishes.
+    #[cfg(target_arch = "wasm32")]
+    page: crate::web::page::Page,
     /// egui took an input event since the last [`App::prepare`] (the pending frame has not seen it).
     input_since_prepare: bool,
     egui_ctx: egui::Context,
+    #[cfg(not(target_arch = "wasm32"))]
     display: OwnedDisplayHandle,
 }
 
@@ -190,35 +206,67 @@ pub struct ViewerSummary {
     pub p90_frame: Option<Duration>,
 }
 
+impl App {
+    fn new(
+        state: ViewerState,
+        options: ViewerOptions,
+        #[cfg(not(target_arch = "wasm32"))] display: OwnedDisplayHandle,
+        #[cfg(target_arch = "wasm32")] page: crate::web::page::Page,
+    ) -> Self {
+        let egui_ctx = egui::Context::default();
+        super::style::apply_style(&egui_ctx);
+        Self {
+            state,
+            options,
+            running: None,
+            error: None,
+            frames: 0,
+            frame_times: Vec::new(),
+            frame_timing: std::env::var_os("MECANUM_FRAME_TIMING").is_some(),
+            last_prepare: None,
+            last_present: None,
+            pending: None,
+            last_scene: None,
+            repaint_at: None,
+            screenshot_requested: false,
+            record_to: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            recording: None,
+            #[cfg(target_arch = "wasm32")]
+            page,
+            input_since_prepare: false,
+            egui_ctx,
+            #[cfg(not(target_arch = "wasm32"))]
+            display,
+        }
+    }
+}
+
+/// Runs the viewer in the page's canvas: returns at once, the browser's event loop runs it.
+///
+/// # Errors
+/// [`ViewerError::NoDisplay`] when winit cannot start in this page.
+#[cfg(target_arch = "wasm32")]
+pub(crate) fn spawn(
+    state: ViewerState,
+    options: ViewerOptions,
+    page: crate::web::page::Page,
+) -> Result<(), ViewerError> {
+    use winit::platform::web::EventLoopExtWebSys;
+    let event_loop = EventLoop::new().map_err(ViewerError::NoDisplay)?;
+    event_loop.spawn_app(App::new(state, options, page));
+    Ok(())
+}
+
 /// Runs the viewer until the window closes (or `exit_after_frames`).
 ///
 /// # Errors
 /// [`ViewerError`] when there is no display or no adapter that can present, or a screenshot fails.
+#[cfg(not(target_arch = "wasm32"))]
 pub fn run(state: ViewerState, options: ViewerOptions) -> Result<ViewerSummary, ViewerError> {
     let event_loop = EventLoop::new().map_err(ViewerError::NoDisplay)?;
     let display = event_loop.owned_display_handle();
-    let egui_ctx = egui::Context::default();
-    super::style::apply_style(&egui_ctx);
-    let mut app = App {
-        state,
-        options,
-        running: None,
-        error: None,
-        frames: 0,
-        frame_times: Vec::new(),
-        frame_timing: std::env::var_os("MECANUM_FRAME_TIMING").is_some(),
-        last_prepare: None,
-        last_present: None,
-        pending: None,
-        last_scene: None,
-        repaint_at: None,
-        screenshot_requested: false,
-        record_to: None,
-        recording: None,
-        input_since_prepare: false,
-        egui_ctx,
-        display,
-    };
+    let mut app = App::new(state, options, display);
     event_loop
         .run_app(&mut app)
         .map_err(ViewerError::NoDisplay)?;
@@ -246,16 +294,25 @@ impl App {
         self.options.exit_after_frames.is_some() || self.state.running()
     }
 
-    fn init(&mut self, event_loop: &ActiveEventLoop) -> Result<Running, ViewerError> {
-        let (w, h) = self.options.size;
-        let attributes = Window::default_attributes()
-            .with_title("mecanum-mrac — MRAC on a slope")
-            .with_inner_size(winit::dpi::LogicalSize::new(w, h));
-        let window = Arc::new(
+    fn create_window(&self, event_loop: &ActiveEventLoop) -> Result<Arc<Window>, ViewerError> {
+        let attributes = Window::default_attributes().with_title("mecanum-mrac — MRAC on a slope");
+        #[cfg(not(target_arch = "wasm32"))]
+        let attributes = {
+            let (w, h) = self.options.size;
+            attributes.with_inner_size(winit::dpi::LogicalSize::new(w, h))
+        };
+        #[cfg(target_arch = "wasm32")]
+        let attributes = crate::web::page::window_attributes(attributes);
+        Ok(Arc::new(
             event_loop
                 .create_window(attributes)
                 .map_err(ViewerError::Window)?,
-        );
+        ))
+    }
+
+    #[cfg(not(target_arch = "wasm32"))]
+    fn init(&mut self, event_loop: &ActiveEventLoop) -> Result<Running, ViewerError> {
+        let window = self.create_window(event_loop)?;
         let display = self.display.clone();
         let ctx = GpuContext::new(self.options.backend, |backends| wgpu::InstanceDescriptor {
             backends,
@@ -266,6 +323,47 @@ impl App {
             .instance
             .create_surface(window.clone())
             .map_err(ViewerError::NoSurface)?;
+        self.running_on(window, ctx, surface)
+    }
+
+    /// The window made and its adapter asked for; the page finishes [`App::running_on`] when it answers.
+    #[cfg(target_arch = "wasm32")]
+    fn init(&mut self, event_loop: &ActiveEventLoop) -> Result<(), ViewerError> {
+        let window = self.create_window(event_loop)?;
+        self.page.request_gpu(window);
+        Ok(())
+    }
+
+    /// Takes the adapter the page was given, once it answers (an error is shown in the page).
+    #[cfg(target_arch = "wasm32")]
+    fn poll_gpu(&mut self, event_loop: &ActiveEventLoop) {
+        if self.running.is_some() || self.error.is_some() {
+            return;
+        }
+        let Some((window, answer)) = self.page.take_gpu() else {
+            return;
+        };
+        match answer.and_then(|(ctx, surface)| self.running_on(window, ctx, surface)) {
+            Ok(running) => {
+                self.page.started(&running.gpu.ctx);
+                running.window.request_redraw();
+                self.running = Some(running);
+            }
+            Err(e) => {
+                self.page.fatal(&e);
+                self.error = Some(e);
+                event_loop.exit();
+            }
+        }
+    }
+
+    /// The surface configured and the compositor made for `window`, drawing with `ctx`.
+    fn running_on(
+        &self,
+        window: Arc<Window>,
+        ctx: GpuContext,
+        surface: wgpu::Surface<'static>,
+    ) -> Result<Running, ViewerError> {
         let size = window.inner_size();
         let caps = surface.get_capabilities(&ctx.adapter);
         // A plain 8-bit format where offered: egui blends in gamma space, as its colours are designed for, and
@@ -316,10 +414,19 @@ impl App {
                 4
             },
         );
-        let mut compositor = Compositor::new(
+        // WebGL2 copies only between textures of the same encoding.
+        let webgl =
+            cfg!(target_arch = "wasm32") && ctx.adapter.get_info().backend == wgpu::Backend::Gl;
+        let scene_format = if webgl {
+            format
+        } else {
+            format.add_srgb_suffix()
+        };
+        let mut compositor = Compositor::with_scene_format(
             &ctx.device,
             &ctx.queue,
             format,
+            scene_format,
             msaa,
             self.egui_ctx.global_style().visuals.panel_fill,
         );
@@ -363,14 +470,34 @@ impl App {
         let input = running.egui_state.take_egui_input(&running.window);
         let state = &mut self.state;
         let mut actions = Vec::new();
+        #[cfg(target_arch = "wasm32")]
+        self.page.before_ui(&self.egui_ctx);
         let mut output = self.egui_ctx.run_ui(input, |ui| actions = state.ui(ui));
+        #[cfg(target_arch = "wasm32")]
+        self.page.after_ui(&output.platform_output);
+        // What the page answered since (a scenario file picked), after the UI's own.
+        #[cfg(target_arch = "wasm32")]
+        {
+            actions.extend(self.page.take_actions());
+            if let Some(note) = self.page.take_note() {
+                self.state.session.status = note;
+            }
+        }
         for action in actions {
             match action {
                 Action::Screenshot => self.screenshot_requested = true,
                 Action::Record(path) => self.record_to = Some(path),
+                #[cfg(target_arch = "wasm32")]
+                Action::PickScenarioFile => self.page.pick_scenario_file(),
+                #[cfg(target_arch = "wasm32")]
+                Action::CopyLink => self.page.copy_link(&mut self.state.session),
+                #[cfg(target_arch = "wasm32")]
+                Action::Save(path) => self.page.download_scenario(&mut self.state.session, &path),
                 other => self.state.apply(other),
             }
         }
+        #[cfg(target_arch = "wasm32")]
+        self.page.publish(&self.state);
         running
             .egui_state
             .handle_platform_output(&running.window, std::mem::take(&mut output.platform_output));
@@ -529,6 +656,8 @@ impl App {
         if let Some(previous) = self.last_present.replace(presented) {
             self.frame_times.push(presented - previous);
         }
+        #[cfg(target_arch = "wasm32")]
+        self.page.presented(&self.frame_times);
         if timing {
             let ms = |d: Duration| d.as_secs_f64() * 1e3;
             log::info!(
@@ -546,6 +675,39 @@ impl App {
                 if stats.full { " (full)" } else { "" },
             );
         }
+        #[cfg(not(target_arch = "wasm32"))]
+        self.save_outputs(last);
+        #[cfg(target_arch = "wasm32")]
+        if std::mem::take(&mut self.screenshot_requested) {
+            let name = format!("mecanum-mrac-t{:.3}s.png", self.state.session.sim.time_s());
+            let gpu = &mut running.gpu;
+            self.page.download_window(gpu, name);
+        }
+        #[cfg(target_arch = "wasm32")]
+        if self.record_to.take().is_some() {
+            self.state.session.status =
+                "recording a video needs the desktop viewer (it pipes frames to ffmpeg); Screenshot works here"
+                    .to_string();
+        }
+        if last {
+            #[cfg(not(target_arch = "wasm32"))]
+            if let Some((writer, _, _)) = self.recording.take()
+                && let Err(e) = writer.finish()
+            {
+                self.state.session.status = e.to_string();
+            }
+            event_loop.exit();
+        }
+    }
+
+    /// The screenshot asked for (or `--screenshot` on the last frame) written, the recording started,
+    /// stopped or given this frame.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn save_outputs(&mut self, last: bool) {
+        let Some(running) = self.running.as_mut() else {
+            return;
+        };
+        let gpu = &mut running.gpu;
         let shot_path = if last {
             self.options.screenshot.clone()
         } else if std::mem::take(&mut self.screenshot_requested) {
@@ -610,21 +772,15 @@ impl App {
             }
         }
         self.state.recording = self.recording.is_some();
-        if last {
-            if let Some((writer, _, _)) = self.recording.take()
-                && let Err(e) = writer.finish()
-            {
-                self.state.session.status = e.to_string();
-            }
-            event_loop.exit();
-        }
     }
 }
 
 /// Frames per second of a recording of the window.
+#[cfg(not(target_arch = "wasm32"))]
 const RECORD_FPS: f64 = 30.0;
 
 /// The window image as RGB8 (the pixels the window showed), with its size.
+#[cfg(not(target_arch = "wasm32"))]
 fn read_window(gpu: &mut Gpu) -> Result<(Vec<u8>, (u32, u32)), ViewerError> {
     let Some(window) = gpu.compositor.window_image() else {
         return Err(ViewerError::NothingDrawn);
@@ -641,10 +797,15 @@ fn read_window(gpu: &mut Gpu) -> Result<(Vec<u8>, (u32, u32)), ViewerError> {
 }
 
 /// Reads the window image back (the pixels the window showed) and writes it as a PNG.
+#[cfg(not(target_arch = "wasm32"))]
 fn screenshot(gpu: &mut Gpu, path: &std::path::Path) -> Result<(), ViewerError> {
     let (rgb, (w, h)) = read_window(gpu)?;
     let png = crate::output::png::encode_rgb(&rgb, w, h)?;
-    Ok(atomic::write_bytes("--screenshot", path, &png)?)
+    Ok(crate::output::atomic::write_bytes(
+        "--screenshot",
+        path,
+        &png,
+    )?)
 }
 
 impl ApplicationHandler for App {
@@ -652,6 +813,7 @@ impl ApplicationHandler for App {
         if self.running.is_some() {
             return;
         }
+        #[cfg(not(target_arch = "wasm32"))]
         match self.init(event_loop) {
             Ok(running) => {
                 running.window.request_redraw();
@@ -662,9 +824,17 @@ impl ApplicationHandler for App {
                 event_loop.exit();
             }
         }
+        #[cfg(target_arch = "wasm32")]
+        if let Err(e) = self.init(event_loop) {
+            self.page.fatal(&e);
+            self.error = Some(e);
+            event_loop.exit();
+        }
     }
 
     fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        #[cfg(target_arch = "wasm32")]
+        self.poll_gpu(event_loop);
         let Some(running) = self.running.as_mut() else {
             return;
         };
@@ -698,11 +868,14 @@ impl ApplicationHandler for App {
     /// (or for a timed `--exit-after-frames` run), when egui asked for it, or on input (see `window_event`).
     /// Sleeping wakes every [`IDLE_POLL`] to notice a Ctrl-C.
     fn about_to_wait(&mut self, event_loop: &ActiveEventLoop) {
+        #[cfg(not(target_arch = "wasm32"))]
         if let Err(e) = crate::interrupt::check() {
             self.error = Some(e.into());
             event_loop.exit();
             return;
         }
+        #[cfg(target_arch = "wasm32")]
+        self.poll_gpu(event_loop);
         let Some(running) = &self.running else {
             return;
         };

@@ -1,0 +1,163 @@
+//! The few things the viewer does to the page itself: its canvas, its messages, downloads, the file picker,
+//! the address bar and the clipboard (web-sys, no framework).
+
+use wasm_bindgen::JsCast;
+use wasm_bindgen::closure::Closure;
+
+fn document() -> Option<web_sys::Document> {
+    web_sys::window()?.document()
+}
+
+/// Milliseconds since the page started loading (`performance.now()`).
+pub fn now_ms() -> f64 {
+    web_sys::window()
+        .and_then(|w| w.performance())
+        .map_or(0.0, |p| p.now())
+}
+
+/// The page's canvas for the viewer, if `index.html` has it.
+pub fn canvas() -> Option<web_sys::HtmlCanvasElement> {
+    document()?
+        .get_element_by_id(super::page::CANVAS_ID)?
+        .dyn_into()
+        .ok()
+}
+
+/// Shows `text` in the loading notice, or (`None`) hides it.
+pub fn set_loading(text: Option<&str>) {
+    let Some(element) = document().and_then(|d| d.get_element_by_id("loading")) else {
+        return;
+    };
+    match text {
+        Some(text) => {
+            element.set_text_content(Some(text));
+            let _ = element.class_list().remove_1("hidden");
+        }
+        None => {
+            let _ = element.class_list().add_1("hidden");
+        }
+    }
+}
+
+/// Adds a message to the page's message list (`#messages`): `fatal` ones cover the canvas.
+pub fn add_message(text: &str, fatal: bool) {
+    let Some(document) = document() else {
+        return;
+    };
+    let Some(list) = document.get_element_by_id("messages") else {
+        return;
+    };
+    let Ok(item) = document.create_element("div") else {
+        return;
+    };
+    item.set_class_name(if fatal { "message fatal" } else { "message" });
+    item.set_attribute("role", "alert").ok();
+    // As text, never as HTML: a message can quote what a link carried.
+    let Ok(span) = document.create_element("span") else {
+        return;
+    };
+    span.set_class_name("text");
+    span.set_text_content(Some(text));
+    let _ = item.append_child(&span);
+    if !fatal && let Ok(close) = document.create_element("button") {
+        close.set_text_content(Some("×"));
+        close.set_attribute("aria-label", "dismiss").ok();
+        close
+            .set_attribute("onclick", "this.parentElement.remove()")
+            .ok();
+        let _ = item.prepend_with_node_1(&close);
+    }
+    let _ = list.append_child(&item);
+    let _ = list.class_list().remove_1("hidden");
+}
+
+/// Offers `bytes` as a download named `name`.
+///
+/// # Errors
+/// The page refused to make the file (a message for the status line).
+pub fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
+    let fail = |what: &str| format!("cannot download {name}: {what}");
+    let document = document().ok_or_else(|| fail("no document"))?;
+    let array = js_sys::Uint8Array::from(bytes);
+    let parts = js_sys::Array::of1(&array);
+    let options = web_sys::BlobPropertyBag::new();
+    options.set_type(mime);
+    let blob = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options)
+        .map_err(|_| fail("the browser refused the file"))?;
+    let url =
+        web_sys::Url::create_object_url_with_blob(&blob).map_err(|_| fail("no object URL"))?;
+    let anchor: web_sys::HtmlAnchorElement = document
+        .create_element("a")
+        .map_err(|_| fail("no link element"))?
+        .dyn_into()
+        .map_err(|_| fail("no link element"))?;
+    anchor.set_href(&url);
+    anchor.set_download(name);
+    anchor.click();
+    // The click has started the download; the URL is not needed after it.
+    let _ = web_sys::Url::revoke_object_url(&url);
+    Ok(())
+}
+
+/// Shows the browser's file picker for `accept`; `done` gets the picked file's name and text (or why not).
+///
+/// # Errors
+/// The page could not make the picker.
+pub fn pick_text_file(
+    accept: &str,
+    done: impl FnOnce(Result<(String, String), String>) + 'static,
+) -> Result<(), String> {
+    let document = document().ok_or("no document for the file picker")?;
+    let input: web_sys::HtmlInputElement = document
+        .create_element("input")
+        .map_err(|_| "cannot make a file picker")?
+        .dyn_into()
+        .map_err(|_| "cannot make a file picker")?;
+    input.set_type("file");
+    input.set_accept(accept);
+    let picked = input.clone();
+    let mut done = Some(done);
+    let on_change = Closure::<dyn FnMut()>::new(move || {
+        let Some(done) = done.take() else {
+            return;
+        };
+        let Some(file) = picked.files().and_then(|files| files.get(0)) else {
+            return;
+        };
+        let name = file.name();
+        let text = file.text();
+        wasm_bindgen_futures::spawn_local(async move {
+            let read = wasm_bindgen_futures::JsFuture::from(text).await;
+            done(match read.ok().and_then(|v| v.as_string()) {
+                Some(text) => Ok((name, text)),
+                None => Err(format!("cannot read {name} as text")),
+            });
+        });
+    });
+    input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
+    // The picker lives until the page goes; one small closure per pick.
+    on_change.forget();
+    input.click();
+    Ok(())
+}
+
+/// Puts this page with `query` into the address bar and on the clipboard; the link.
+///
+/// # Errors
+/// The page has no location.
+pub fn share_link(query: &str) -> Result<String, String> {
+    let window = web_sys::window().ok_or("no window for the link")?;
+    let location = window.location();
+    let base = format!(
+        "{}{}",
+        location.origin().map_err(|_| "no origin for the link")?,
+        location.pathname().map_err(|_| "no path for the link")?
+    );
+    let url = format!("{base}?{query}");
+    if let Ok(history) = window.history() {
+        let _ = history.replace_state_with_url(&wasm_bindgen::JsValue::NULL, "", Some(&url));
+    }
+    // The clipboard may be refused (an insecure origin); the address bar and the status line have it too.
+    let _ = window.navigator().clipboard().write_text(&url);
+    Ok(url)
+}

@@ -1,0 +1,335 @@
+//! The viewer's side of the page: the canvas it draws in, the adapter it asks for (WebGPU, then WebGL2), the
+//! messages it shows in the page, downloads, the file picker, links and the status it publishes.
+
+use super::dom;
+use super::status;
+use crate::render::context::GpuContext;
+use crate::viewer::action::Action;
+use crate::viewer::session::Session;
+use crate::viewer::state::ViewerState;
+use crate::viewer::window::{Gpu, ViewerError};
+use std::cell::RefCell;
+use std::rc::Rc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use winit::window::Window;
+
+/// The id of the canvas in `index.html` the viewer draws in.
+pub const CANVAS_ID: &str = "mecanum-canvas";
+
+/// Which graphics API the page asks the browser for (`backend=` in the link).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BackendPreference {
+    /// WebGPU where the browser has it, WebGL2 otherwise.
+    #[default]
+    Auto,
+    /// WebGPU only.
+    WebGpu,
+    /// WebGL2 only.
+    WebGl2,
+}
+
+impl BackendPreference {
+    /// Reads `backend=`'s value.
+    ///
+    /// # Errors
+    /// The message for the page, naming the value and the valid ones.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        match text {
+            "auto" => Ok(Self::Auto),
+            "webgpu" => Ok(Self::WebGpu),
+            "webgl2" => Ok(Self::WebGl2),
+            other => Err(format!(
+                "link: backend={other}: expected webgpu, webgl2 or auto"
+            )),
+        }
+    }
+
+    fn candidates(self) -> &'static [wgpu::Backends] {
+        match self {
+            Self::Auto => &[wgpu::Backends::BROWSER_WEBGPU, wgpu::Backends::GL],
+            Self::WebGpu => &[wgpu::Backends::BROWSER_WEBGPU],
+            Self::WebGl2 => &[wgpu::Backends::GL],
+        }
+    }
+}
+
+/// The adapter's answer, with the window it is for.
+type GpuAnswer = (
+    Arc<Window>,
+    Result<(GpuContext, wgpu::Surface<'static>), ViewerError>,
+);
+
+/// What the viewer shares with the page's callbacks (the adapter request, the file picker, readbacks).
+#[derive(Default)]
+pub struct Page {
+    backend: BackendPreference,
+    requested: bool,
+    gpu: Rc<RefCell<Option<GpuAnswer>>>,
+    inbox: Rc<RefCell<Vec<Action>>>,
+    // Shared with wgpu's map callback, which must be Send.
+    note: Arc<Mutex<Option<String>>>,
+    screenshot_in_flight: Arc<AtomicBool>,
+    presented: u64,
+}
+
+impl Page {
+    /// A page asking for `backend`.
+    pub fn new(backend: BackendPreference) -> Self {
+        Self {
+            backend,
+            ..Self::default()
+        }
+    }
+
+    /// Asks the browser for an adapter that can draw into `window`'s canvas; [`Page::take_gpu`] has the
+    /// answer once it comes (the window is asked to redraw then).
+    pub fn request_gpu(&mut self, window: Arc<Window>) {
+        if std::mem::replace(&mut self.requested, true) {
+            return;
+        }
+        let slot = self.gpu.clone();
+        let backend = self.backend;
+        wasm_bindgen_futures::spawn_local(async move {
+            let answer = adapter_for(&window, backend).await;
+            window.request_redraw();
+            *slot.borrow_mut() = Some((window, answer));
+        });
+    }
+
+    /// The adapter's answer, once.
+    pub fn take_gpu(&mut self) -> Option<GpuAnswer> {
+        self.gpu.borrow_mut().take()
+    }
+
+    /// The viewer runs on `ctx`: the page's loading message goes and the status names the backend.
+    pub fn started(&mut self, ctx: &GpuContext) {
+        let backend = match ctx.adapter.get_info().backend {
+            wgpu::Backend::BrowserWebGpu => "webgpu",
+            _ => "webgl2",
+        };
+        log::info!("drawing with {} ({backend})", ctx.adapter_description());
+        status::update(|s| s.backend = backend.to_string());
+        dom::set_loading(None);
+    }
+
+    /// The viewer cannot run: the page says why, and what would work.
+    pub fn fatal(&mut self, error: &ViewerError) {
+        let mut text = crate::error_text(error);
+        if matches!(
+            error,
+            ViewerError::NoBrowserAdapter { .. }
+                | ViewerError::NoAdapter(_)
+                | ViewerError::NoSurface(_)
+        ) {
+            text.push_str(NO_ADAPTER_HELP);
+        }
+        dom::set_loading(None);
+        super::show_error(&text, true);
+    }
+
+    /// What the page answered since the last call (a picked scenario file), as actions.
+    pub fn take_actions(&mut self) -> Vec<Action> {
+        std::mem::take(&mut *self.inbox.borrow_mut())
+    }
+
+    /// A message for the viewer's status line from a callback (a download that failed), once.
+    pub fn take_note(&mut self) -> Option<String> {
+        note_slot(&self.note).take()
+    }
+
+    /// Opens the browser's file picker for a scenario; the file's text comes back as [`Action::LoadText`].
+    pub fn pick_scenario_file(&mut self) {
+        let inbox = self.inbox.clone();
+        let note = self.note.clone();
+        if let Err(e) = dom::pick_text_file(".toml,text/plain", move |picked| match picked {
+            Ok((name, text)) => inbox.borrow_mut().push(Action::LoadText { name, text }),
+            Err(e) => *note_slot(&note) = Some(e),
+        }) {
+            *note_slot(&self.note) = Some(e);
+        }
+    }
+
+    /// The current settings as a scenario file, downloaded under `path`'s file name.
+    pub fn download_scenario(&mut self, session: &mut Session, path: &std::path::Path) {
+        let name = path.file_name().map_or_else(
+            || "scenario.toml".to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        session.status = match session.current_toml() {
+            Ok(text) => match dom::download(&name, "application/toml", text.as_bytes()) {
+                Ok(()) => format!("downloaded {name}"),
+                Err(e) => e,
+            },
+            Err(e) => format!("cannot write the settings as TOML: {e}"),
+        };
+    }
+
+    /// A link to the current settings: put on the clipboard, into the address bar and the status line.
+    pub fn copy_link(&mut self, session: &mut Session) {
+        let edited = session
+            .scenario
+            .edited_file(session.sim.model().params(), session.sim.controller());
+        session.status = match crate::viewer::link::link_query(&session.scenario.slug, &edited) {
+            Ok(query) => match dom::share_link(&query) {
+                Ok(url) => format!("link copied: {url}"),
+                Err(e) => e,
+            },
+            Err(e) => e,
+        };
+    }
+
+    /// Reads the window image back and downloads it as a PNG named `name` (one at a time: the readback
+    /// buffer is the window image's).
+    pub(crate) fn download_window(&mut self, gpu: &mut Gpu, name: String) {
+        if self.screenshot_in_flight.load(Ordering::Relaxed) {
+            return;
+        }
+        let Some(image) = gpu.compositor.window_image() else {
+            *note_slot(&self.note) = Some(ViewerError::NothingDrawn.to_string());
+            return;
+        };
+        let mut encoder = gpu
+            .ctx
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("screenshot readback"),
+            });
+        image.record_copy(&mut encoder);
+        gpu.ctx.queue.submit([encoder.finish()]);
+        let (w, h) = image.size();
+        self.screenshot_in_flight.store(true, Ordering::Relaxed);
+        let (busy, note) = (self.screenshot_in_flight.clone(), self.note.clone());
+        image.read_rgb_then(move |rgb| {
+            busy.store(false, Ordering::Relaxed);
+            let saved = rgb
+                .map_err(|e| crate::error_text(&e))
+                .and_then(|rgb: Vec<u8>| {
+                    crate::output::png::encode_rgb(&rgb, w, h).map_err(|e| crate::error_text(&e))
+                })
+                .and_then(|png: Vec<u8>| dom::download(&name, "image/png", &png));
+            *note_slot(&note) = Some(match saved {
+                Ok(()) => format!("downloaded {name}"),
+                Err(e) => e,
+            });
+        });
+        // WebGL2 maps at the next poll; WebGPU on its own once the GPU is done.
+        let _ = gpu.ctx.device.poll(wgpu::PollType::Poll);
+    }
+
+    /// Before a frame's UI runs: egui describes its widgets once a script asked for them.
+    pub fn before_ui(&mut self, ctx: &egui::Context) {
+        if status::widgets_wanted() {
+            ctx.enable_accesskit();
+        }
+    }
+
+    /// After it ran: the widgets it described.
+    pub fn after_ui(&mut self, output: &egui::PlatformOutput) {
+        if let Some(update) = &output.accesskit_update {
+            status::set_widgets(update);
+        }
+    }
+
+    /// The status `window.mecanumStatus()` returns, from this frame's state.
+    pub fn publish(&mut self, state: &ViewerState) {
+        let sim = &state.session.sim;
+        let snapshot = sim.snapshot();
+        status::update(|s| {
+            s.t_s = sim.time_s();
+            s.slope_rad = sim.model().params().slope_rad;
+            s.theta_hat = snapshot.theta_hat.iter().copied().collect();
+            s.scenario = state.session.scenario.slug.clone();
+            s.status_line = state.session.status.clone();
+            s.playing = state.running();
+            s.robot_px = state.robot_point().map(|p| [p.x, p.y]);
+        });
+    }
+
+    /// A frame was presented; `frame_times` are the intervals between presents so far.
+    pub fn presented(&mut self, frame_times: &[std::time::Duration]) {
+        self.presented += 1;
+        let frames = self.presented;
+        let first = (frames == 1).then(dom::now_ms);
+        // The median of the last 120 intervals.
+        let recent = &frame_times[frame_times.len().saturating_sub(120)..];
+        let mut ms: Vec<f64> = recent.iter().map(|d| d.as_secs_f64() * 1e3).collect();
+        ms.sort_by(f64::total_cmp);
+        let median = ms.get(ms.len() / 2).copied();
+        status::update(|s| {
+            s.frames = frames;
+            if let Some(t) = first {
+                s.first_frame_ms = Some(t);
+            }
+            s.frame_ms_median = median;
+        });
+    }
+}
+
+fn note_slot(note: &Mutex<Option<String>>) -> std::sync::MutexGuard<'_, Option<String>> {
+    note.lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+}
+
+/// What the page adds under "no adapter".
+const NO_ADAPTER_HELP: &str = "\n\nThis viewer needs WebGPU or WebGL2 with hardware acceleration on. It \
+    works in current Chrome, Edge, Firefox and Safari (WebGPU in Chrome and Edge 113 or newer, WebGL2 \
+    everywhere else). If graphics acceleration is switched off (chrome://settings/system, about:support), \
+    switch it on; headless Chromium needs --use-angle=swiftshader --enable-unsafe-swiftshader for WebGL2 or \
+    --enable-unsafe-webgpu --enable-features=Vulkan for WebGPU. Without a browser, `mecanum-mrac render` \
+    draws the same frames on the command line.";
+
+/// The first of `backend`'s candidates that gives an adapter able to draw into `window`'s canvas. A canvas
+/// takes one kind of context for good, so WebGPU's adapter is asked for before the canvas is touched.
+async fn adapter_for(
+    window: &Arc<Window>,
+    backend: BackendPreference,
+) -> Result<(GpuContext, wgpu::Surface<'static>), ViewerError> {
+    let mut tried = Vec::new();
+    for &backends in backend.candidates() {
+        let name = if backends == wgpu::Backends::BROWSER_WEBGPU {
+            "WebGPU"
+        } else {
+            "WebGL2"
+        };
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends,
+            ..wgpu::InstanceDescriptor::new_without_display_handle()
+        });
+        // wgpu's check asks the browser for an adapter, without the canvas.
+        if backends == wgpu::Backends::BROWSER_WEBGPU
+            && !wgpu::util::is_browser_webgpu_supported().await
+        {
+            tried.push(format!("{name}: the browser offers no adapter"));
+            continue;
+        }
+        let surface = match instance.create_surface(window.clone()) {
+            Ok(surface) => surface,
+            Err(e) => {
+                tried.push(format!("{name}: {e}"));
+                continue;
+            }
+        };
+        match GpuContext::request(instance, Some(&surface)).await {
+            Ok(Some(ctx)) => return Ok((ctx, surface)),
+            Ok(None) => tried.push(format!("{name}: no adapter")),
+            Err(e) => tried.push(format!("{name}: {}", crate::error_text(&e))),
+        }
+    }
+    Err(ViewerError::NoBrowserAdapter {
+        tried: tried.join("; "),
+    })
+}
+
+/// The window attributes that put the viewer in the page's canvas, leaving the browser its shortcuts.
+pub fn window_attributes(
+    attributes: winit::window::WindowAttributes,
+) -> winit::window::WindowAttributes {
+    use winit::platform::web::WindowAttributesExtWebSys;
+    attributes
+        .with_canvas(dom::canvas())
+        // The page keeps Ctrl+R, Ctrl+L, F5, F12 and the rest: index.html takes only the viewer's own
+        // unmodified keys from the browser, and the context menu over the canvas.
+        .with_prevent_default(false)
+        .with_focusable(true)
+}

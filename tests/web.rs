@@ -1,0 +1,383 @@
+//! The web viewer in a real browser: the site `web/build.sh` built (at `MECANUM_WEB_SITE`, default
+//! `target/web-site`) served on 127.0.0.1 from this test, Debian's Chromium driven headless by
+//! `web/tests/drive.mjs` (playwright-core) on WebGL2 (SwiftShader) and on WebGPU, and judged here from what it
+//! saw. A missing site, Node.js, playwright-core or Chromium fails these tests; nothing is skipped.
+
+mod common;
+
+use mecanum_mrac::viewer::link;
+use serde_json::Value;
+use std::io::{BufRead, BufReader, Write};
+use std::net::{TcpListener, TcpStream};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The built site; its absence fails with the command that builds it.
+fn site() -> PathBuf {
+    let dir = std::env::var_os("MECANUM_WEB_SITE")
+        .map_or_else(|| repo().join("target/web-site"), PathBuf::from);
+    assert!(
+        dir.join("index.html").is_file() && dir.join("mecanum_mrac_bg.wasm").is_file(),
+        "no web site at {} (index.html and mecanum_mrac_bg.wasm): build it with `bash web/build.sh {}`",
+        dir.display(),
+        dir.display()
+    );
+    dir
+}
+
+/// Serves `root` on 127.0.0.1 (a port of the system's choosing) for the rest of the test process.
+fn serve(root: PathBuf) -> String {
+    let listener = TcpListener::bind("127.0.0.1:0").expect("bind 127.0.0.1");
+    let port = listener.local_addr().expect("address").port();
+    std::thread::spawn(move || {
+        for stream in listener.incoming().flatten() {
+            let root = root.clone();
+            std::thread::spawn(move || {
+                // A browser that hangs up mid-answer is nothing to report.
+                let _ = answer(&root, stream);
+            });
+        }
+    });
+    format!("http://127.0.0.1:{port}/")
+}
+
+fn answer(root: &Path, mut stream: TcpStream) -> std::io::Result<()> {
+    let mut reader = BufReader::new(stream.try_clone()?);
+    let mut request = String::new();
+    reader.read_line(&mut request)?;
+    // The headers, up to the empty line.
+    let mut line = String::new();
+    while reader.read_line(&mut line)? > 2 {
+        line.clear();
+    }
+    let target = request.split_whitespace().nth(1).unwrap_or("/");
+    let path = target.split(['?', '#']).next().unwrap_or("/");
+    let name = if path == "/" {
+        "index.html"
+    } else {
+        path.trim_start_matches('/')
+    };
+    let file = root.join(name);
+    let body = (!name.contains(".."))
+        .then(|| std::fs::read(&file).ok())
+        .flatten();
+    let (status, mime, body) = match body {
+        Some(body) => {
+            let mime = match file.extension().and_then(|e| e.to_str()) {
+                Some("html") => "text/html; charset=utf-8",
+                Some("js") => "text/javascript",
+                Some("wasm") => "application/wasm",
+                Some("css") => "text/css",
+                _ => "application/octet-stream",
+            };
+            ("200 OK", mime, body)
+        }
+        None => ("404 Not Found", "text/plain", b"not found".to_vec()),
+    };
+    write!(
+        stream,
+        "HTTP/1.1 {status}\r\nContent-Type: {mime}\r\nContent-Length: {}\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n",
+        body.len()
+    )?;
+    stream.write_all(&body)?;
+    stream.flush()
+}
+
+/// What the browser saw on one backend: the report and the folder with its screenshots and downloads.
+struct Run {
+    report: Value,
+    dir: PathBuf,
+}
+
+impl Run {
+    fn step(&self, name: &str) -> &Value {
+        let step = &self.report["steps"][name];
+        assert!(
+            !step.is_null(),
+            "{} run has no step `{name}`: {}\nconsole:\n{}",
+            self.report["backend"],
+            self.report["failure"],
+            self.console()
+        );
+        step
+    }
+
+    fn console(&self) -> String {
+        self.report["console"]
+            .as_array()
+            .map(|lines| {
+                lines
+                    .iter()
+                    .filter_map(Value::as_str)
+                    .take(40)
+                    .collect::<Vec<_>>()
+                    .join("\n")
+            })
+            .unwrap_or_default()
+    }
+}
+
+fn drive(backend: &str) -> Run {
+    let base = serve(site());
+    let dir = std::env::temp_dir().join(format!("mecanum-web-{backend}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let script = repo().join("web/tests/drive.mjs");
+    assert!(
+        repo()
+            .join("web/tests/node_modules/playwright-core")
+            .is_dir(),
+        "playwright-core is not installed: run `npm ci --prefix web/tests`"
+    );
+    let output = Command::new("node")
+        .arg(&script)
+        .arg(&base)
+        .arg(backend)
+        .arg(&dir)
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run node (install Debian's nodejs): {e}"));
+    assert!(
+        output.status.success(),
+        "drive.mjs {backend} exited {:?}: {}",
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let text = std::fs::read_to_string(dir.join("report.json")).expect("report.json");
+    let report: Value = serde_json::from_str(&text).expect("report is JSON");
+    Run { report, dir }
+}
+
+fn run(backend: &str) -> &'static Run {
+    static WEBGL2: OnceLock<Run> = OnceLock::new();
+    static WEBGPU: OnceLock<Run> = OnceLock::new();
+    match backend {
+        "webgl2" => WEBGL2.get_or_init(|| drive(backend)),
+        "webgpu" => WEBGPU.get_or_init(|| drive(backend)),
+        other => panic!("no backend {other}"),
+    }
+}
+
+fn f(value: &Value) -> f64 {
+    value
+        .as_f64()
+        .unwrap_or_else(|| panic!("not a number: {value}"))
+}
+
+fn errors(status: &Value) -> Vec<String> {
+    status["errors"]
+        .as_array()
+        .map(|list| {
+            list.iter()
+                .filter_map(|e| e.as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// A deck-coloured pixel: the chassis's blue-grey, lit or shaded, not the grey plane or the pale sky.
+fn deck_like([r, g, b]: [u8; 3]) -> bool {
+    let (r, g, b) = (i32::from(r), i32::from(g), i32::from(b));
+    b > r + 25 && b >= g && (40..=170).contains(&b)
+}
+
+fn loads_and_draws(backend: &str) {
+    let run = run(backend);
+    let load = run.step("load");
+    let later = &load["later"];
+    assert_eq!(later["backend"], backend, "{}", run.console());
+    assert!(
+        errors(later).is_empty(),
+        "the page shows errors: {:?}",
+        errors(later)
+    );
+    assert_eq!(later["scenario"], "circle-slope");
+    let image = image::open(run.dir.join("load.png"))
+        .expect("screenshot")
+        .to_rgb8();
+    let dpr = f(&load["dpr"]);
+    let [x, y] = [f(&later["robot_px"][0]), f(&later["robot_px"][1])].map(|v| v * dpr);
+    // The canvas is not one colour.
+    let colours: std::collections::HashSet<[u8; 3]> = image.pixels().map(|p| p.0).collect();
+    assert!(
+        colours.len() > 500,
+        "only {} colours in the page",
+        colours.len()
+    );
+    // The robot's colours are where the camera puts the robot: deck pixels gather around it.
+    let (mut near, mut sum, mut count) = (0, [0.0_f64; 2], 0);
+    for (px, py, p) in image.enumerate_pixels() {
+        if !deck_like(p.0) {
+            continue;
+        }
+        let (dx, dy) = (f64::from(px) - x, f64::from(py) - y);
+        if dx.hypot(dy) < 40.0 * dpr {
+            near += 1;
+        }
+        // The left panel has blue-grey widgets of its own; only the scene counts.
+        if f64::from(px) > 400.0 * dpr && f64::from(py) < 460.0 * dpr {
+            sum = [sum[0] + f64::from(px), sum[1] + f64::from(py)];
+            count += 1;
+        }
+    }
+    assert!(
+        near >= 150,
+        "{near} deck-coloured pixels within 40 px of the robot at ({x:.0}, {y:.0})"
+    );
+    let centre = [sum[0] / f64::from(count), sum[1] / f64::from(count)];
+    assert!(
+        (centre[0] - x).hypot(centre[1] - y) < 60.0 * dpr,
+        "the scene's deck-coloured pixels centre on {centre:?}, the robot is at ({x:.0}, {y:.0})"
+    );
+}
+
+fn time_advances(backend: &str) {
+    let load = run(backend).step("load");
+    let (first, later) = (&load["first"], &load["later"]);
+    assert!(f(&first["frames"]) >= 3.0);
+    // 1.5 s of wall time at speed ×1.
+    assert!(
+        f(&later["t_s"]) > f(&first["t_s"]) + 0.5,
+        "t went from {} to {}",
+        first["t_s"],
+        later["t_s"]
+    );
+    assert!(f(&later["frames"]) > f(&first["frames"]));
+}
+
+fn slider_changes_the_slope(backend: &str) {
+    let step = run(backend).step("slider");
+    assert!(
+        !step["slider"].is_null(),
+        "no slider labelled `slope α (°)` among the widgets"
+    );
+    let circle = common::scenario("circle-slope", &[]);
+    assert_eq!(
+        f(&step["before"]["slope_rad"]),
+        circle.config.plant.slope_rad
+    );
+    let after = f(&step["after"]["slope_rad"]);
+    assert!(
+        after > circle.config.plant.slope_rad + 0.05,
+        "dragging the slider right left α at {after} rad"
+    );
+    // The plant has the slider's value (degrees on the slider, radians inside).
+    let shown_deg = f(&step["slider_after"]["value"]);
+    assert!(
+        (shown_deg.to_radians() - after).abs() < 1e-9,
+        "slider {shown_deg}° vs plant {after} rad"
+    );
+}
+
+fn copy_link_reopens_the_settings(backend: &str) {
+    let run = run(backend);
+    let step = run.step("copy_link");
+    let slope = f(&run.step("slider")["after"]["slope_rad"]);
+    let url = step["url"].as_str().expect("url");
+    let query = url.split_once('?').map_or("", |(_, q)| q);
+    let (scenario, errors) = link::scenario_from_link(&link::parse_query(query));
+    assert!(errors.is_empty(), "{url}: {errors:?}");
+    assert_eq!(scenario.slug, "circle-slope", "{url}");
+    assert_eq!(scenario.config.plant.slope_rad, slope, "{url}");
+    assert!(
+        step["status"]["status"]
+            .as_str()
+            .unwrap_or("")
+            .starts_with("link copied: ")
+    );
+}
+
+fn link_with_set_applies(backend: &str) {
+    let status = &run(backend).step("link")["status"];
+    assert!(errors(status).is_empty(), "{:?}", errors(status));
+    assert_eq!(status["scenario"], "circle-slope");
+    assert_eq!(f(&status["slope_rad"]), 0.25);
+    assert!(f(&status["frames"]) >= 1.0, "nothing drawn: {status}");
+}
+
+/// What the command line prints after `error: ` for `--set` on circle-slope.
+fn cli_message(set: &str) -> String {
+    let output = common::bin()
+        .args(["simulate", "-s", "circle-slope", "--set", set, "--out", "-"])
+        .output()
+        .expect("run the command line");
+    assert_eq!(output.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    stderr
+        .trim()
+        .strip_prefix("error: ")
+        .unwrap_or_else(|| panic!("unexpected stderr: {stderr}"))
+        .to_string()
+}
+
+fn invalid_set_is_shown(backend: &str) {
+    let step = run(backend).step("invalid");
+    let expected = [
+        cli_message("terrain.slope=5"),
+        cli_message("terrain.slop=0.1"),
+    ];
+    assert_eq!(errors(&step["status"]), expected);
+    let shown: Vec<&str> = step["messages"]
+        .as_array()
+        .expect("messages")
+        .iter()
+        .filter_map(Value::as_str)
+        .collect();
+    assert_eq!(
+        shown,
+        expected.iter().map(String::as_str).collect::<Vec<_>>()
+    );
+    // The viewer still opens, on the scenario as it is.
+    assert_eq!(
+        f(&step["status"]["slope_rad"]),
+        common::scenario("circle-slope", &[]).config.plant.slope_rad
+    );
+}
+
+fn screenshot_downloads_a_png(backend: &str) {
+    let run = run(backend);
+    let step = run.step("download");
+    let name = step["name"].as_str().expect("name");
+    assert!(
+        name.starts_with("mecanum-mrac-t") && name.ends_with(".png"),
+        "{name}"
+    );
+    let png = image::open(run.dir.join("download.png"))
+        .expect("the download is a PNG")
+        .to_rgb8();
+    let dpr = f(&run.step("load")["dpr"]);
+    assert_eq!(
+        png.dimensions(),
+        ((1280.0 * dpr) as u32, (800.0 * dpr) as u32)
+    );
+    let colours: std::collections::HashSet<[u8; 3]> = png.pixels().map(|p| p.0).collect();
+    assert!(
+        colours.len() > 500,
+        "only {} colours in the screenshot",
+        colours.len()
+    );
+}
+
+macro_rules! on_both {
+    ($($name:ident),+) => {
+        mod webgl2 {
+            $(#[test] fn $name() { super::$name("webgl2") })+
+        }
+        mod webgpu {
+            $(#[test] fn $name() { super::$name("webgpu") })+
+        }
+    };
+}
+
+on_both!(
+    loads_and_draws,
+    time_advances,
+    slider_changes_the_slope,
+    copy_link_reopens_the_settings,
+    link_with_set_applies,
+    invalid_set_is_shown,
+    screenshot_downloads_a_png
+);

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# Builds the browser viewer as a static site into OUT_DIR (index.html, the JS glue, the .wasm):
+#   bash web/build.sh OUT_DIR
+# With rustup it uses the wasm32-unknown-unknown target (`rustup target add wasm32-unknown-unknown`);
+# without that target it uses Debian's Rust for the web (`apt-get install rustc-web cargo-web rust-web-src
+# lld-16`), building the standard library from source. wasm-bindgen-cli, at exactly the wasm-bindgen version
+# in Cargo.lock, comes from PATH or is installed once into target/web-tools.
+set -euo pipefail
+
+usage() { echo "usage: bash web/build.sh OUT_DIR" >&2; exit 2; }
+[ $# -eq 1 ] || usage
+out=$1
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$root"
+target=wasm32-unknown-unknown
+profile=web
+wasm_dir="$root/target/web/$target/$profile"
+
+bindgen_version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
+[ -n "$bindgen_version" ] || { echo "error: no wasm-bindgen in Cargo.lock" >&2; exit 1; }
+
+# The compiler: rustup's with the wasm target, else Debian's web toolchain.
+if command -v rustup >/dev/null 2>&1 && rustup target list --installed 2>/dev/null | grep -qx "$target"; then
+    echo "building with rustup's $target target" >&2
+    build=(cargo rustc)
+    build_std=()
+elif [ -x /usr/bin/cargo ] && [ -x /usr/bin/rustc ] && [ -d /usr/lib/rustlib/src/rust/library ] \
+    && command -v wasm-ld-16 >/dev/null 2>&1; then
+    echo "building with Debian's web toolchain ($(/usr/bin/rustc --version)), std from source" >&2
+    export RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1
+    export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER=wasm-ld-16
+    build=(/usr/bin/cargo rustc)
+    build_std=(-Zbuild-std=std,panic_abort)
+else
+    cat >&2 <<MSG
+error: no Rust toolchain for $target. Either
+  rustup target add $target
+or (Debian, where rustup cannot download the target)
+  apt-get install -y rustc-web cargo-web rust-web-src lld-16
+MSG
+    exit 1
+fi
+
+# wasm-bindgen-cli at the lock's version: the JS glue must match the crate exactly.
+bindgen=""
+if command -v wasm-bindgen >/dev/null 2>&1 && [ "$(wasm-bindgen --version)" = "wasm-bindgen $bindgen_version" ]; then
+    bindgen=$(command -v wasm-bindgen)
+else
+    tools="$root/target/web-tools"
+    bindgen="$tools/bin/wasm-bindgen"
+    if ! [ -x "$bindgen" ] || [ "$("$bindgen" --version)" != "wasm-bindgen $bindgen_version" ]; then
+        echo "installing wasm-bindgen-cli $bindgen_version into $tools (once)" >&2
+        cargo install --quiet wasm-bindgen-cli --version "$bindgen_version" --root "$tools"
+    fi
+fi
+
+CARGO_TARGET_DIR="$root/target/web" "${build[@]}" --lib --crate-type cdylib --target "$target" \
+    --profile "$profile" --locked "${build_std[@]}"
+
+# Everything is written beside OUT_DIR first and moved into place whole: a failed build leaves OUT_DIR as it was.
+mkdir -p "$(dirname "$out")"
+staging=$(mktemp -d "$(dirname "$out")/.web-build.XXXXXX")
+trap 'rm -rf "$staging"' EXIT
+"$bindgen" --target web --no-typescript --out-dir "$staging" "$wasm_dir/mecanum_mrac.wasm"
+cp web/index.html web/style.css "$staging/"
+rm -rf "$out"
+mv "$staging" "$out"
+trap - EXIT
+chmod 755 "$out"
+raw=$(stat -c %s "$out/mecanum_mrac_bg.wasm")
+gz=$(gzip -9 -c "$out/mecanum_mrac_bg.wasm" | wc -c)
+echo "wrote $out (mecanum_mrac_bg.wasm: $raw bytes, $gz gzipped)"

@@ -1,0 +1,154 @@
+// Drives the system Chromium (headless, over the DevTools protocol, with playwright-core) through the web
+// viewer for tests/web.rs, and writes what it saw: `node drive.mjs BASE_URL webgl2|webgpu OUT_DIR`.
+// It asserts nothing itself: OUT_DIR/report.json holds the page's status at each step, the widgets it used,
+// the page's messages and console, and the screenshots and downloads beside it; tests/web.rs judges them.
+import { chromium } from "playwright-core";
+import { writeFileSync, mkdirSync } from "node:fs";
+import { join } from "node:path";
+
+const [base, backend, out] = process.argv.slice(2);
+if (!base || !["webgl2", "webgpu"].includes(backend) || !out) {
+  console.error("usage: node drive.mjs BASE_URL webgl2|webgpu OUT_DIR");
+  process.exit(2);
+}
+mkdirSync(out, { recursive: true });
+
+// The flags that give headless Chromium each API on a machine without a GPU (the README's Web section).
+const apiFlags = {
+  webgl2: ["--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
+  // Without --use-vulkan=swiftshader the GPU process has no Vulkan for the canvas's swap chain, and the
+  // device is lost at the first frame presented.
+  webgpu: ["--enable-unsafe-webgpu", "--enable-features=Vulkan", "--use-vulkan=swiftshader",
+    "--use-angle=swiftshader", "--enable-unsafe-swiftshader"],
+};
+const browser = await chromium.launch({
+  executablePath: process.env.CHROMIUM || "/usr/bin/chromium",
+  headless: true,
+  args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking",
+    "--disable-component-update", "--disable-sync", ...apiFlags[backend]],
+});
+const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+const report = { backend, steps: {}, console: [] };
+const save = () => writeFileSync(join(out, "report.json"), JSON.stringify(report, null, 1));
+const status = async (page) => JSON.parse(await page.evaluate(() => window.mecanumStatus()));
+const widgets = async (page) => JSON.parse(await page.evaluate(() => window.mecanumWidgets()));
+// Polls the status until `ok` holds (or the time is up: the last status is returned either way).
+async function until(page, ok, timeoutMs = 90000) {
+  const deadline = Date.now() + timeoutMs;
+  let s = await status(page);
+  while (!ok(s) && Date.now() < deadline) {
+    await page.waitForTimeout(100);
+    s = await status(page);
+  }
+  return s;
+}
+async function widget(page, role, label, timeoutMs = 30000) {
+  const deadline = Date.now() + timeoutMs;
+  for (;;) {
+    const found = (await widgets(page)).find((w) => w.role === role && w.label === label);
+    if (found || Date.now() > deadline) return found ?? null;
+    await page.waitForTimeout(100);
+  }
+}
+// The widget, scrolled into view with the mouse wheel over its panel if it is outside the viewport.
+async function reveal(page, role, label) {
+  const height = page.viewportSize().height;
+  for (let i = 0; i < 40; i++) {
+    const w = await widget(page, role, label);
+    if (!w) return null;
+    const [x0, y0, x1, y1] = w.rect;
+    if (y0 >= 0 && y1 <= height) return w;
+    await page.mouse.move((x0 + x1) / 2, height / 2);
+    await page.mouse.wheel(0, y1 > height ? 200 : -200);
+    await page.waitForTimeout(150);
+  }
+  return null;
+}
+async function open(query) {
+  const page = await context.newPage();
+  page.on("console", (m) => report.console.push(`${m.type()}: ${m.text()}`));
+  page.on("pageerror", (e) => report.console.push(`pageerror: ${e.message}`));
+  const started = Date.now();
+  await page.goto(`${base}${query}`);
+  return { page, started };
+}
+const messages = (page) => page.$$eval("#messages .message .text", (items) => items.map((i) => i.textContent));
+
+try {
+  const query = `?scenario=circle-slope&backend=${backend}`;
+  // The page loads and draws, and time advances.
+  {
+    const { page, started } = await open(query);
+    const first = await until(page, (s) => s.frames >= 3 || s.errors.length > 0, 60000);
+    const loadedMs = Date.now() - started;
+    await page.waitForTimeout(1500);
+    const later = await status(page);
+    await page.screenshot({ path: join(out, "load.png") });
+    const dpr = await page.evaluate(() => window.devicePixelRatio);
+    report.steps.load = { first, later, loaded_ms: loadedMs, dpr, messages: await messages(page) };
+    save();
+
+    // The α slider dragged with the mouse.
+    const slider = await reveal(page, "Slider", "slope α (°)");
+    const before = await status(page);
+    if (slider) {
+      const [x0, y0, x1, y1] = slider.rect;
+      const y = (y0 + y1) / 2;
+      await page.mouse.move(x0 + 0.5 * (x1 - x0), y);
+      await page.mouse.down();
+      await page.mouse.move(x0 + 0.7 * (x1 - x0), y, { steps: 8 });
+      await page.mouse.move(x0 + 0.9 * (x1 - x0), y, { steps: 8 });
+      await page.mouse.up();
+    }
+    // Two frames after the button is let go.
+    const released = (await status(page)).frames;
+    const after = await until(page, (s) => s.frames >= released + 2, 10000);
+    const sliderAfter = await widget(page, "Slider", "slope α (°)");
+    report.steps.slider = { slider, before, after, slider_after: sliderAfter };
+    save();
+
+    // "Copy link" writes the changed slope into the address bar.
+    const copy = await reveal(page, "Button", "Copy link");
+    if (copy) {
+      const [x0, y0, x1, y1] = copy.rect;
+      await page.mouse.click((x0 + x1) / 2, (y0 + y1) / 2);
+      await until(page, (s) => s.status.startsWith("link copied"), 10000);
+    }
+    report.steps.copy_link = { button: copy, url: page.url(), status: await status(page) };
+    save();
+
+    // A screenshot with the viewer's own key, as a download.
+    await page.locator("#mecanum-canvas").focus();
+    const download = page.waitForEvent("download", { timeout: 30000 });
+    await page.keyboard.press("s");
+    const file = await download;
+    await file.saveAs(join(out, "download.png"));
+    report.steps.download = { name: file.suggestedFilename(), status: await status(page) };
+    const timing = await until(page, (s) => s.frames >= 120, 60000);
+    report.steps.timing = { status: timing };
+    save();
+    await page.close();
+  }
+  // A link with set= applies it.
+  {
+    const { page } = await open(`${query}&set=terrain.slope=0.25&set=controller.k=[120,120,120]`);
+    const s = await until(page, (s) => s.frames >= 1 || s.errors.length > 0);
+    report.steps.link = { status: s, messages: await messages(page) };
+    save();
+    await page.close();
+  }
+  // An invalid set= is shown in the page and listed in errors.
+  {
+    const { page } = await open(`${query}&set=terrain.slope=5&set=terrain.slop=0.1`);
+    const s = await until(page, (s) => s.frames >= 1);
+    await page.screenshot({ path: join(out, "invalid.png") });
+    report.steps.invalid = { status: s, messages: await messages(page) };
+    save();
+    await page.close();
+  }
+} catch (e) {
+  report.failure = String(e && e.stack ? e.stack : e);
+} finally {
+  save();
+  await browser.close();
+}
