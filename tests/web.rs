@@ -361,6 +361,25 @@ fn screenshot_downloads_a_png(backend: &str) {
     );
 }
 
+/// A browser without WebGPU, on a link that asks for it: the page says so, never a blank canvas.
+#[test]
+fn no_adapter_is_explained_in_the_page() {
+    let step = run("webgl2").step("no_adapter");
+    let shown = errors(&step["status"]);
+    assert_eq!(shown.len(), 1, "{shown:?}");
+    assert!(
+        shown[0].starts_with("this browser gave the page no graphics adapter (tried WebGPU:"),
+        "{}",
+        shown[0]
+    );
+    for what in ["WebGL2", "--enable-unsafe-webgpu", "backend="] {
+        assert!(shown[0].contains(what), "no `{what}` in: {}", shown[0]);
+    }
+    assert_eq!(step["messages"][0].as_str(), Some(shown[0].as_str()));
+    assert_eq!(step["visible"], true, "the message is not visible");
+    assert_eq!(f(&step["status"]["frames"]), 0.0);
+}
+
 macro_rules! on_both {
     ($($name:ident),+) => {
         mod webgl2 {

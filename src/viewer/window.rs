@@ -365,6 +365,12 @@ impl App {
         surface: wgpu::Surface<'static>,
     ) -> Result<Running, ViewerError> {
         let size = window.inner_size();
+        log::debug!(
+            "window {}x{} px at scale {}",
+            size.width,
+            size.height,
+            window.scale_factor()
+        );
         let caps = surface.get_capabilities(&ctx.adapter);
         // A plain 8-bit format where offered: egui blends in gamma space, as its colours are designed for, and
         // the scene texture arrives already encoded.
@@ -842,6 +848,7 @@ impl ApplicationHandler for App {
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => {
+                log::debug!("resized to {}x{} px", size.width, size.height);
                 // The pending frame was laid out for the old size.
                 self.input_since_prepare = true;
                 running.gpu.config.width = size.width;

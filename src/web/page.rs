@@ -108,7 +108,14 @@ impl Page {
             wgpu::Backend::BrowserWebGpu => "webgpu",
             _ => "webgl2",
         };
-        log::info!("drawing with {} ({backend})", ctx.adapter_description());
+        let info = ctx.adapter.get_info();
+        log::info!(
+            "drawing with {} ({backend}; {:?}, vendor {:#x}, driver {:?})",
+            ctx.adapter_description(),
+            info.device_type,
+            info.vendor,
+            info.driver
+        );
         status::update(|s| s.backend = backend.to_string());
         dom::set_loading(None);
     }
@@ -123,6 +130,9 @@ impl Page {
                 | ViewerError::NoSurface(_)
         ) {
             text.push_str(NO_ADAPTER_HELP);
+            if self.backend != BackendPreference::Auto {
+                text.push_str(" This link asks for one API only (backend=); without it the page tries WebGPU, then WebGL2.");
+            }
         }
         dom::set_loading(None);
         super::show_error(&text, true);
@@ -275,8 +285,8 @@ fn note_slot(note: &Mutex<Option<String>>) -> std::sync::MutexGuard<'_, Option<S
 const NO_ADAPTER_HELP: &str = "\n\nThis viewer needs WebGPU or WebGL2 with hardware acceleration on. It \
     works in current Chrome, Edge, Firefox and Safari (WebGPU in Chrome and Edge 113 or newer, WebGL2 \
     everywhere else). If graphics acceleration is switched off (chrome://settings/system, about:support), \
-    switch it on; headless Chromium needs --use-angle=swiftshader --enable-unsafe-swiftshader for WebGL2 or \
-    --enable-unsafe-webgpu --enable-features=Vulkan for WebGPU. Without a browser, `mecanum-mrac render` \
+    switch it on; headless Chromium needs --use-angle=swiftshader --enable-unsafe-swiftshader for WebGL2, and \
+    --enable-unsafe-webgpu --enable-features=Vulkan --use-vulkan=swiftshader as well for WebGPU. Without a browser, `mecanum-mrac render` \
     draws the same frames on the command line.";
 
 /// The first of `backend`'s candidates that gives an adapter able to draw into `window`'s canvas. A canvas

@@ -3,6 +3,10 @@
 // It asserts nothing itself: OUT_DIR/report.json holds the page's status at each step, the widgets it used,
 // the page's messages and console, and the screenshots and downloads beside it; tests/web.rs judges them.
 import { chromium } from "playwright-core";
+
+const headlessEnv = { ...process.env };
+delete headlessEnv.DISPLAY;
+delete headlessEnv.WAYLAND_DISPLAY;
 import { writeFileSync, mkdirSync } from "node:fs";
 import { join } from "node:path";
 
@@ -26,8 +30,16 @@ const browser = await chromium.launch({
   headless: true,
   args: ["--no-sandbox", "--disable-quic", "--no-first-run", "--disable-background-networking",
     "--disable-component-update", "--disable-sync", ...apiFlags[backend]],
+  // Headless needs no display; with one (Xvfb under the test suite) Chromium may try X11's GL and lose WebGL2.
+  env: headlessEnv,
 });
-const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, acceptDownloads: true });
+// MECANUM_WEB_DPR=2 emulates a HiDPI screen. Headless Chromium 156 does not emulate it consistently (the
+// canvas's devicePixelContentBoxSize stays at CSS size while devicePixelRatio is 2), so the tests run at 1.
+const context = await browser.newContext({
+  viewport: { width: 1280, height: 800 },
+  deviceScaleFactor: Number(process.env.MECANUM_WEB_DPR || 1),
+  acceptDownloads: true,
+});
 const report = { backend, steps: {}, console: [] };
 const save = () => writeFileSync(join(out, "report.json"), JSON.stringify(report, null, 1));
 const status = async (page) => JSON.parse(await page.evaluate(() => window.mecanumStatus()));
@@ -143,6 +155,22 @@ try {
     const s = await until(page, (s) => s.frames >= 1);
     await page.screenshot({ path: join(out, "invalid.png") });
     report.steps.invalid = { status: s, messages: await messages(page) };
+    save();
+    await page.close();
+  }
+  // Without WebGPU (this browser's flags give WebGL2 only), a link that asks for WebGPU explains in the page.
+  if (backend === "webgl2") {
+    const { page } = await open("?scenario=circle-slope&backend=webgpu");
+    const s = await until(page, (s) => s.errors.length > 0 || s.frames > 0, 60000);
+    await page.waitForTimeout(300);
+    const fatal = page.locator("#messages .message.fatal");
+    report.steps.no_adapter = {
+      status: s,
+      messages: await messages(page),
+      visible: (await fatal.count()) === 1 && (await fatal.isVisible()),
+      box: await fatal.first().boundingBox().catch(() => null),
+    };
+    await page.screenshot({ path: join(out, "no-adapter.png") });
     save();
     await page.close();
   }
