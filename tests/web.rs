@@ -122,7 +122,13 @@ impl Run {
     }
 }
 
+/// One browser at a time: two at once on two cores slow each other's frames into the driver's timeouts.
+static ONE_BROWSER: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn drive(backend: &str) -> Run {
+    let _turn = ONE_BROWSER
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let base = serve(site());
     let dir = std::env::temp_dir().join(format!("mecanum-web-{backend}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -133,11 +139,16 @@ fn drive(backend: &str) -> Run {
             .is_dir(),
         "playwright-core is not installed: run `npm ci --prefix web/tests`"
     );
+    // The file "Open TOML…" is given: circle-slope with another slope, under a name of its own.
+    std::fs::create_dir_all(&dir).expect("out dir");
+    let pick = dir.join("picked-robot.toml");
+    std::fs::write(&pick, PICKED_TOML).expect("scenario to pick");
     let output = Command::new("node")
         .arg(&script)
         .arg(&base)
         .arg(backend)
         .arg(&dir)
+        .arg(&pick)
         .output()
         .unwrap_or_else(|e| panic!("cannot run node (install Debian's nodejs): {e}"));
     assert!(
@@ -150,6 +161,9 @@ fn drive(backend: &str) -> Run {
     let report: Value = serde_json::from_str(&text).expect("report is JSON");
     Run { report, dir }
 }
+
+/// The scenario the tests open through the file picker.
+const PICKED_TOML: &str = "name = \"picked robot\"\n[terrain]\nslope = 0.3\n[robot]\nmass = 30.0\n";
 
 fn run(backend: &str) -> &'static Run {
     static WEBGL2: OnceLock<Run> = OnceLock::new();
@@ -380,6 +394,30 @@ fn no_adapter_is_explained_in_the_page() {
     assert_eq!(f(&step["status"]["frames"]), 0.0);
 }
 
+fn save_downloads_the_edited_scenario(backend: &str) {
+    let run = run(backend);
+    let step = run.step("save");
+    assert_eq!(step["name"], "circle-slope-edited.toml");
+    assert_eq!(
+        step["status"]["status"],
+        "downloaded circle-slope-edited.toml"
+    );
+    let text = std::fs::read_to_string(run.dir.join("saved.toml")).expect("saved.toml");
+    let saved = mecanum_mrac::scenario::Scenario::from_toml("saved", "saved.toml", &text, &[])
+        .unwrap_or_else(|e| panic!("the download is not a valid scenario: {e}\n{text}"));
+    // The slope the slider set (the last edit before saving).
+    let slope = f(&run.step("slider")["after"]["slope_rad"]);
+    assert_eq!(saved.config.plant.slope_rad, slope);
+}
+
+fn open_reads_the_picked_file(backend: &str) {
+    let step = run(backend).step("open");
+    let status = &step["status"];
+    assert_eq!(status["status"], "loaded picked-robot.toml");
+    assert_eq!(status["scenario"], "picked-robot");
+    assert_eq!(f(&status["slope_rad"]), 0.3);
+}
+
 macro_rules! on_both {
     ($($name:ident),+) => {
         mod webgl2 {
@@ -398,5 +436,7 @@ on_both!(
     copy_link_reopens_the_settings,
     link_with_set_applies,
     invalid_set_is_shown,
-    screenshot_downloads_a_png
+    screenshot_downloads_a_png,
+    save_downloads_the_edited_scenario,
+    open_reads_the_picked_file
 );

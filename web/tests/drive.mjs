@@ -2,6 +2,7 @@
 // viewer for tests/web.rs, and writes what it saw: `node drive.mjs BASE_URL webgl2|webgpu OUT_DIR`.
 // It asserts nothing itself: OUT_DIR/report.json holds the page's status at each step, the widgets it used,
 // the page's messages and console, and the screenshots and downloads beside it; tests/web.rs judges them.
+// A fourth argument names a scenario file to open through the page's file picker.
 import { chromium } from "playwright-core";
 
 const headlessEnv = { ...process.env };
@@ -10,9 +11,9 @@ delete headlessEnv.WAYLAND_DISPLAY;
 import { writeFileSync, mkdirSync } from "node:fs";
 import { join } from "node:path";
 
-const [base, backend, out] = process.argv.slice(2);
+const [base, backend, out, pick] = process.argv.slice(2);
 if (!base || !["webgl2", "webgpu"].includes(backend) || !out) {
-  console.error("usage: node drive.mjs BASE_URL webgl2|webgpu OUT_DIR");
+  console.error("usage: node drive.mjs BASE_URL webgl2|webgpu OUT_DIR [SCENARIO.toml]");
   process.exit(2);
 }
 mkdirSync(out, { recursive: true });
@@ -62,17 +63,28 @@ async function widget(page, role, label, timeoutMs = 30000) {
     await page.waitForTimeout(100);
   }
 }
-// The widget, scrolled into view with the mouse wheel over its panel if it is outside the viewport.
+// Waits until `n` more frames have been presented: widgets read after that describe the page as it is now.
+async function settled(page, n = 2) {
+  const frames = (await status(page)).frames;
+  await until(page, (s) => s.frames >= frames + n || s.errors.length > 0, 10000);
+}
+// The widget, scrolled into view with the mouse wheel over its panel if it is outside the viewport, and
+// returned once two readings a few frames apart agree on where it is.
 async function reveal(page, role, label) {
   const height = page.viewportSize().height;
   for (let i = 0; i < 40; i++) {
+    await settled(page);
     const w = await widget(page, role, label);
     if (!w) return null;
     const [x0, y0, x1, y1] = w.rect;
-    if (y0 >= 0 && y1 <= height) return w;
+    if (y0 >= 0 && y1 <= height) {
+      await settled(page);
+      const again = await widget(page, role, label);
+      if (again && again.rect.every((v, k) => v === w.rect[k])) return again;
+      continue;
+    }
     await page.mouse.move((x0 + x1) / 2, height / 2);
     await page.mouse.wheel(0, y1 > height ? 200 : -200);
-    await page.waitForTimeout(150);
   }
   return null;
 }
@@ -125,17 +137,45 @@ try {
       const [x0, y0, x1, y1] = copy.rect;
       await page.mouse.click((x0 + x1) / 2, (y0 + y1) / 2);
       await until(page, (s) => s.status.startsWith("link copied"), 10000);
+      await settled(page);
     }
     report.steps.copy_link = { button: copy, url: page.url(), status: await status(page) };
     save();
 
-    // A screenshot with the viewer's own key, as a download.
+    // A screenshot with the viewer's own key, as a download (Escape first: a text field with the keyboard
+    // takes letters as text, not as shortcuts).
     await page.locator("#mecanum-canvas").focus();
+    await page.keyboard.press("Escape");
+    await settled(page);
     const download = page.waitForEvent("download", { timeout: 30000 });
     await page.keyboard.press("s");
     const file = await download;
     await file.saveAs(join(out, "download.png"));
     report.steps.download = { name: file.suggestedFilename(), status: await status(page) };
+    save();
+
+    // "Save as TOML (download)" downloads the settings as edited.
+    const saveButton = await reveal(page, "Button", "Save as TOML (download)");
+    if (saveButton) {
+      const [x0, y0, x1, y1] = saveButton.rect;
+      const saved = page.waitForEvent("download", { timeout: 30000 });
+      await page.mouse.click((x0 + x1) / 2, (y0 + y1) / 2);
+      const toml = await saved;
+      await toml.saveAs(join(out, "saved.toml"));
+      report.steps.save = { button: saveButton, name: toml.suggestedFilename(), status: await status(page) };
+    }
+    save();
+
+    // "Open TOML…" through the browser's file picker, given the file the test wrote.
+    const openButton = pick ? await reveal(page, "Button", "Open TOML…") : null;
+    if (openButton) {
+      const [x0, y0, x1, y1] = openButton.rect;
+      const chooser = page.waitForEvent("filechooser", { timeout: 30000 });
+      await page.mouse.click((x0 + x1) / 2, (y0 + y1) / 2);
+      await (await chooser).setFiles(pick);
+      const opened = await until(page, (s) => s.status.startsWith("loaded") || s.status.includes("picked"), 10000);
+      report.steps.open = { button: openButton, status: opened };
+    }
     const timing = await until(page, (s) => s.frames >= 120, 60000);
     report.steps.timing = { status: timing };
     save();
