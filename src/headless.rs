@@ -438,7 +438,12 @@ pub fn render(
     if let Some(video) = &options.video {
         crate::output::video::VideoFormat::of("--video", video)?;
         crate::output::video::check_ffmpeg("--video")?;
-        atomic::check_target("--video", video)?;
+        if let crate::output::target::Target::Replace(path) =
+            atomic::check_target("--video", video)?
+        {
+            // What a killed render left beside the video (its temporary file) goes now.
+            atomic::remove_stale_temporaries(&crate::output::target::parent_dir(&path))?;
+        }
     }
     let mut frame_renderer =
         FrameRenderer::new(options.backend, options.size, options.msaa, options.hud)?;

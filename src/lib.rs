@@ -14,12 +14,14 @@
 //! - [`palette`]: the colours of axes, wheels and parameters in every plot.
 //! - [`polyline`]: line simplification for the 3D ribbons and the live plots.
 //! - [`sweep`]: many runs over a grid of parameter values, in parallel or in shards.
+//! - [`input`]: input files read with a bound (scenarios, manifests, sweep tables).
 //! - [`interrupt`]: Ctrl-C, SIGTERM and SIGHUP end a run cleanly.
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod figures;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod headless;
+pub mod input;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod interrupt;
 pub mod metrics;

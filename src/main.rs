@@ -13,9 +13,11 @@ use mecanum_mrac::run::{self, RunSummary, Sampling};
 use mecanum_mrac::scenario::compare::Comparison;
 use mecanum_mrac::scenario::{Scenario, ScenarioError, builtin};
 use mecanum_mrac::sim::ParamError;
-use mecanum_mrac::sim::params::format_list;
+use mecanum_mrac::sim::params::{format_list, seconds};
 use mecanum_mrac::sweep::plan::Plan;
-use mecanum_mrac::sweep::runner::{RunError, SweepOptions, merge as sweep_merge, run_sweep};
+use mecanum_mrac::sweep::runner::{
+    RunError, SweepOptions, max_jobs, merge as sweep_merge, run_sweep,
+};
 use mecanum_mrac::sweep::spec::Vary;
 use mecanum_mrac::viewer::window::ViewerError;
 use std::io::Write;
@@ -142,8 +144,8 @@ struct RenderArgs {
     #[arg(long)]
     overwrite: bool,
     /// Force arrow scale, newtons per metre of arrow (27: paper-slope's largest steady force is 0.5 m).
-    #[arg(long, default_value_t = mecanum_mrac::render::scene::DEFAULT_FORCE_SCALE_N_PER_M, allow_negative_numbers = true)]
-    force_scale: f32,
+    #[arg(long, default_value_t = f64::from(mecanum_mrac::render::scene::DEFAULT_FORCE_SCALE_N_PER_M), allow_negative_numbers = true)]
+    force_scale: f64,
     /// Also draw the downhill gravity component m·g·sin α at the CoG.
     #[arg(long)]
     gravity_arrow: bool,
@@ -341,12 +343,13 @@ fn message(error: &anyhow::Error) -> String {
     mecanum_mrac::error_text(error.as_ref())
 }
 
-/// True when the error is standard output's reader going away (`simulate --out - | head`).
+/// True when the error is standard output's reader going away (`simulate --out - | head`); a pipe to another
+/// program (ffmpeg) breaking is an error with a message.
 fn broken_pipe(error: &anyhow::Error) -> bool {
     error.chain().any(|cause| {
         cause
-            .downcast_ref::<std::io::Error>()
-            .is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe)
+            .downcast_ref::<OutputError>()
+            .is_some_and(OutputError::is_closed_stdout)
     })
 }
 
@@ -433,17 +436,43 @@ fn load(args: &ScenarioArgs) -> Result<Scenario, Failure> {
     Ok(scenario)
 }
 
-fn diverged(summary: &RunSummary, what: &str) -> Result<(), Failure> {
-    match &summary.divergence {
-        None => Ok(()),
-        Some(d) => Err(Failure {
-            code: EXIT_DIVERGED,
-            error: anyhow::anyhow!(
-                "{d}; {what} up to t = {} s were written",
-                summary.metrics.end_time_s
-            ),
-        }),
+/// Exit 3 when either robot diverged (the first robot's divergence is named when both did): what was
+/// computed up to then is written.
+fn diverged(
+    summary: &RunSummary,
+    compared: Option<(&Comparison, &RunSummary)>,
+    what: &str,
+) -> Result<(), Failure> {
+    let failure = |text: String| Failure {
+        code: EXIT_DIVERGED,
+        error: anyhow::anyhow!(text),
+    };
+    if let Some(d) = &summary.divergence {
+        return Err(failure(format!(
+            "{d}; {what} up to t = {} s were written",
+            seconds(summary.metrics.end_time_s)
+        )));
     }
+    if let Some((c, s)) = compared
+        && let Some(d) = &s.divergence
+    {
+        return Err(failure(format!(
+            "the second robot ({}): {d}; its {what} up to t = {} s were written",
+            c.label,
+            seconds(s.metrics.end_time_s)
+        )));
+    }
+    Ok(())
+}
+
+/// The sampling of the second robot, which may have its own sim.dt.
+fn compare_sampling(sample_hz: f64, comparison: &Comparison) -> Result<Sampling, Failure> {
+    Sampling::from_hz(sample_hz, comparison.scenario.config.dt_s).map_err(|e| {
+        invalid(format!(
+            "{e} (the second robot's sim.dt = {} s, set by --compare-set or the scenario's [compare])",
+            comparison.scenario.config.dt_s
+        ))
+    })
 }
 
 fn metrics_json(
@@ -492,6 +521,10 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
     let scenario = load(&args.scenario)?;
     let sampling = Sampling::from_hz(args.sample_hz, scenario.config.dt_s)?;
     let comparison = args.compare.resolve(&scenario)?;
+    let compare_sampling = comparison
+        .as_ref()
+        .map(|c| compare_sampling(args.sample_hz, c))
+        .transpose()?;
     let compare_out = match (&comparison, &args.compare_out) {
         (Some(_), Some(path)) => Some(path),
         (Some(_), None) => {
@@ -539,15 +572,12 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
         .map(|path| AtomicFile::create("--compare-out", path))
         .transpose()?;
     let summary = simulate_into(&scenario, sampling, &mut csv_file)?;
-    let compared = match (&comparison, compare_file.as_mut()) {
-        (Some(c), Some(file)) => Some((c, simulate_into(&c.scenario, sampling, file)?)),
+    let compared = match (&comparison, compare_file.as_mut(), compare_sampling) {
+        (Some(c), Some(file), Some(sampling)) => {
+            Some((c, simulate_into(&c.scenario, sampling, file)?))
+        }
         _ => None,
     };
-    if let Some((c, s)) = &compared
-        && let Some(d) = &s.divergence
-    {
-        log::warn!("the second robot ({}) {d}", c.label);
-    }
     let mut files = vec![csv_file];
     if let Some(mut file) = metrics_file.take() {
         let compare = compared.as_ref().map(|(c, s)| (*c, s));
@@ -557,7 +587,8 @@ fn simulate(args: &SimulateArgs) -> Result<(), Failure> {
     files.extend(compare_file);
     interrupt::check()?;
     atomic::commit_all(files)?;
-    diverged(&summary, "samples and metrics")
+    let compared = compared.as_ref().map(|(c, s)| (*c, s));
+    diverged(&summary, compared, "samples and metrics")
 }
 
 fn collect(scenario: &Scenario, sampling: Sampling) -> Result<(Series, RunSummary), Failure> {
@@ -575,11 +606,15 @@ fn figures_command(args: &FiguresArgs) -> Result<(), Failure> {
     let sampling = Sampling::from_hz(args.sample_hz, scenario.config.dt_s)?;
     let comparison = args.compare.resolve(&scenario)?;
     let extra = extra_panels(&args.panels)?;
+    let compare_sampling = comparison
+        .as_ref()
+        .map(|c| compare_sampling(args.sample_hz, c))
+        .transpose()?;
     let dir = OutputDir::claim("--out", &args.out, Contents::Any)?;
     let (mrac, summary) = collect(&scenario, sampling)?;
-    let baseline = match &comparison {
-        Some(c) => Some((collect(&c.scenario, sampling)?.0, c.label.as_str())),
-        None => None,
+    let baseline = match (&comparison, compare_sampling) {
+        (Some(c), Some(sampling)) => Some((c, collect(&c.scenario, sampling)?)),
+        _ => None,
     };
     let png = dir.join(&format!("{}.png", scenario.slug));
     let svg = dir.join(&format!("{}.svg", scenario.slug));
@@ -588,25 +623,22 @@ fn figures_command(args: &FiguresArgs) -> Result<(), Failure> {
         &FigureInput {
             title: &scenario.file.name,
             mrac: &mrac,
-            baseline: baseline.as_ref().map(|(series, label)| (series, *label)),
+            baseline: baseline
+                .as_ref()
+                .map(|(c, (series, _))| (series, c.label.as_str())),
             extra,
         },
         &png,
         &svg,
     )?;
     eprintln!("wrote {} and {}", display(&png), display(&svg));
-    diverged(&summary, "figures")
+    let compared = baseline.as_ref().map(|(c, (_, s))| (*c, s));
+    diverged(&summary, compared, "figures")
 }
 
 fn sweep_failure(error: RunError) -> Failure {
-    let code = match &error {
-        RunError::Sweep(_) => EXIT_INVALID_INPUT,
-        RunError::Output(e) if e.is_usage() => EXIT_INVALID_INPUT,
-        RunError::Interrupted(i) => u8::try_from(i.exit_code()).unwrap_or(EXIT_FAILURE),
-        _ => EXIT_FAILURE,
-    };
     Failure {
-        code,
+        code: u8::try_from(error.exit_code()).unwrap_or(EXIT_FAILURE),
         error: error.into(),
     }
 }
@@ -631,10 +663,14 @@ fn sweep_command(args: &SweepArgs) -> Result<(), Failure> {
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| sweep_failure(e.into()))?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
-    if args.jobs == Some(0) {
-        return Err(invalid(
-            "--jobs 0: must be at least 1 (leave it out for one per core)".into(),
-        ));
+    if let Some(jobs) = args.jobs
+        && !(1..=max_jobs()).contains(&jobs)
+    {
+        return Err(invalid(format!(
+            "--jobs {jobs}: must be between 1 and {} (4 × the cores this process may use; leave it out for one \
+             per core)",
+            max_jobs()
+        )));
     }
     let random = args.random.map(|n| (n, args.seed));
     let plan = Plan::new(
@@ -671,7 +707,8 @@ fn sweep_command(args: &SweepArgs) -> Result<(), Failure> {
     bar.finish_and_clear();
     let rate = summary.computed as f64 / summary.wall_s.max(1e-9);
     eprintln!(
-        "swept {} points ({} resumed) in {:.2} s ({rate:.1} points/s) into {}",
+        "swept {} points ({} computed, {} resumed) in {:.2} s ({rate:.1} points/s) into {}",
+        summary.computed + summary.resumed,
         summary.computed,
         summary.resumed,
         summary.wall_s,
@@ -722,11 +759,18 @@ fn render_command(args: &RenderArgs) -> Result<(), Failure> {
         "4" => 4,
         other => return Err(ParamError::new("--msaa", other, "must be 1 or 4").into()),
     };
-    if !(args.force_scale.is_finite() && args.force_scale > 0.0) {
-        return Err(invalid(format!(
-            "--force-scale {}: must be a positive number of N per m",
-            args.force_scale
-        )));
+    // Checked as typed (f64), before the renderer's f32 could turn 1e-300 into 0 or 1e300 into inf.
+    if !(FORCE_SCALE_RANGE.contains(&args.force_scale)) {
+        return Err(ParamError::new(
+            "--force-scale",
+            args.force_scale,
+            format!(
+                "must be between {} and {} N per m of arrow",
+                FORCE_SCALE_RANGE.start(),
+                FORCE_SCALE_RANGE.end()
+            ),
+        )
+        .into());
     }
     let options = RenderOptions {
         out_dir: args.out.clone(),
@@ -741,7 +785,7 @@ fn render_command(args: &RenderArgs) -> Result<(), Failure> {
         backend,
         overwrite: args.overwrite,
         scene: SceneOptions {
-            force_scale_n_per_m: args.force_scale,
+            force_scale_n_per_m: args.force_scale as f32,
             show_gravity: args.gravity_arrow,
             ..SceneOptions::default()
         },
@@ -791,6 +835,9 @@ fn render_command(args: &RenderArgs) -> Result<(), Failure> {
         }),
     }
 }
+
+/// `--force-scale`, N per m of arrow: from a 1 cm arrow per 10 kN … to 1 m per 0.01 N.
+const FORCE_SCALE_RANGE: std::ops::RangeInclusive<f64> = 0.01..=1e6;
 
 /// The latest `--start-at` accepted, s (an hour of simulated time takes under a second to reach).
 const MAX_START_AT_S: f64 = 3600.0;

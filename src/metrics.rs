@@ -44,7 +44,8 @@ pub struct WheelMetrics {
     pub peak_time_s: f64,
     /// Peak |u_i| (commanded, before saturation), N.
     pub peak_abs_command_n: f64,
-    /// Seconds spent saturated (steps with |u_i| > μ·N_i, times dt).
+    /// Seconds spent saturated: the steps that begin in a state with |u_i| > μ·N_i, times dt (the run's last
+    /// state begins no step, so this is at most the run's length).
     pub saturated_s: f64,
     /// Friction limit μ·N_i at the end of the run, N.
     pub limit_n: f64,
@@ -96,7 +97,8 @@ pub struct FeasibilityMetrics {
     pub peak_rho: f64,
     /// When it was reached (first occurrence), s.
     pub peak_rho_time_s: f64,
-    /// Seconds with ρ > 1 (steps times dt): no wheel forces within friction give the commanded wrench.
+    /// Seconds with ρ > 1 (the steps that begin with ρ > 1, times dt; at most the run's length): no wheel
+    /// forces within friction give the commanded wrench.
     pub infeasible_s: f64,
 }
 
@@ -157,6 +159,9 @@ pub struct MetricsAccumulator {
     peak_applied: [(f64, f64); 4],
     peak_command: [f64; 4],
     saturated_steps: [u64; 4],
+    /// Which wheels the latest state saturates (it begins a step only once another state follows it).
+    latest_saturated: [bool; 4],
+    latest_infeasible: bool,
     max_phi_error: (f64, f64),
     lyapunov_initial: f64,
     max_increase: (f64, f64),
@@ -180,6 +185,8 @@ impl MetricsAccumulator {
             peak_applied: [(0.0, 0.0); 4],
             peak_command: [0.0; 4],
             saturated_steps: [0; 4],
+            latest_saturated: [false; 4],
+            latest_infeasible: false,
             max_phi_error: (0.0, 0.0),
             lyapunov_initial: f64::NAN,
             max_increase: (f64::NEG_INFINITY, 0.0),
@@ -220,10 +227,12 @@ impl MetricsAccumulator {
                 self.peak_applied[i] = (applied, t);
             }
             self.peak_command[i] = self.peak_command[i].max(s.command_n[i].abs());
-            if s.is_saturated(i) {
+            // The previous state began the step that ends here.
+            if self.latest_saturated[i] {
                 self.saturated_steps[i] += 1;
-                saturated = true;
             }
+            self.latest_saturated[i] = s.is_saturated(i);
+            saturated |= self.latest_saturated[i];
         }
         match &self.last {
             None => self.lyapunov_initial = s.lyapunov,
@@ -241,9 +250,10 @@ impl MetricsAccumulator {
         if s.rho > self.peak_rho.0 {
             self.peak_rho = (s.rho, t);
         }
-        if s.rho > 1.0 {
+        if self.latest_infeasible {
             self.infeasible_steps += 1;
         }
+        self.latest_infeasible = s.rho > 1.0;
         if t >= INFORMATION_WINDOW_S - 0.5 * self.dt_s {
             self.info_min = Some(self.info_min.map_or(s.info_min, |m| m.min(s.info_min)));
         }

@@ -56,7 +56,7 @@ fn unknown_field_names_the_nearest_valid_one() {
 fn wrong_type_names_the_field_and_the_expected_type() {
     let d = tmp();
     let o = simulate(d.path(), &["--set", "robot.mass=heavy"]);
-    assert_invalid(d.path(), &o, &["robot.mass", "heavy", "f64"]);
+    assert_invalid(d.path(), &o, &["robot.mass", "heavy", "expected a number"]);
     let o = simulate(d.path(), &["--set", "controller.gamma=[1,2,3]"]);
     assert_invalid(d.path(), &o, &["controller.gamma", "length 3", "7"]);
 }

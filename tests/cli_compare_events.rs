@@ -286,6 +286,23 @@ fn bad_events_are_refused_naming_the_event() {
             "[[events]]\nat = 2.0\nlabel = \"typo\"\nimpulse = [1.0, 0.0, 0.0]\nimpuls = 3\n",
             &["impuls", "impulse"],
         ),
+        (
+            "[[events]]\nat = 2.0\nlabel = \"all of it\"\npayload = { mass = 20.0, from = [0.0, 0.0], to = [0.1, 0.0] }\n",
+            &["events[0]", "payload.mass = 20", "the robot's mass 20 kg"],
+        ),
+        (
+            "[[events]]\nat = 2.0\nlabel = \"overboard\"\npayload = { mass = 5.0, from = [0.0, 0.0], to = [0.5, 0.0] }\n",
+            &[
+                "events[0]",
+                "payload.to = [0.5, 0.0]",
+                "robot.half_width = 0.4 m",
+            ],
+        ),
+        (
+            "[[events]]\nat = 2.0\nlabel = \"both\"\nset = { \"robot.cog\" = [0.1, 0.0] }\n\
+             payload = { mass = 5.0, from = [0.0, 0.0], to = [0.1, 0.0] }\n",
+            &["events[0]", "\"both\"", "give one or the other"],
+        ),
     ];
     for (events, needles) in cases {
         let stderr = refused_events(events);

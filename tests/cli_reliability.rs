@@ -842,7 +842,7 @@ fn messages_are_printed_once_and_blame_what_the_user_changed() {
     );
     let long = sim(&format!("robot.mass={}", "x".repeat(5000)));
     assert!(
-        long.len() < 400 && long.contains("expected f64"),
+        long.len() < 400 && long.contains("expected a number"),
         "a long value is cut, the rest of the message kept: {long}"
     );
 }

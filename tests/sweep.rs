@@ -1,7 +1,7 @@
 //! `sweep` and `sweep-merge`: a row equals what `simulate --metrics` gives for that point; the table is the
-//! same bytes whatever `--jobs`; shards merge into exactly the single-machine files; `--resume` skips the points
-//! already done; bad input exits 2 before any simulation; the cluster examples in `docs/cluster/` split the
-//! points exactly once each.
+//! same bytes whatever `--jobs`; shards merge into exactly the single-machine files; bad input exits 2 before
+//! any simulation; the cluster examples in `docs/cluster/` split the points exactly once each. (Resuming,
+//! merging damaged shards and running shards at once: `tests/sweep_faults.rs`.)
 
 mod common;
 
@@ -128,44 +128,6 @@ fn jobs_do_not_change_a_byte_and_shards_merge_into_the_same_files() {
         .expect("runs");
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("different sweep"));
-}
-
-#[test]
-fn resume_keeps_the_points_done_and_a_partial_sweep_is_not_overwritten() {
-    let d = tempfile::tempdir().expect("dir");
-    ok(sweep(d.path(), &[]));
-    let full = String::from_utf8(read(&d.path().join("sweep.csv"))).expect("utf-8");
-    // Rebuild the partial file of a sweep killed after points 0 and 4, with a marker in point 4's row.
-    let mut lines = full.lines();
-    let header = lines.next().expect("header");
-    let rows: Vec<&str> = lines.collect();
-    let manifest: serde_json::Value =
-        serde_json::from_slice(&read(&d.path().join("manifest.json"))).expect("manifest");
-    let hash = manifest["spec_hash"].as_str().expect("hash");
-    let marked = rows[4].replacen(",false,", ",false,resumed-marker", 1);
-    let partial = format!("# sweep spec {hash}\n{header}\n{}\n{marked}\n", rows[0]);
-    let partial_path = d.path().join("sweep.csv.inprogress");
-    std::fs::write(&partial_path, &partial).expect("write");
-    let refused = sweep(d.path(), &[]);
-    assert_eq!(refused.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&refused.stderr).contains("--resume"));
-    let out = ok(sweep(d.path(), &["--resume"]));
-    assert!(
-        String::from_utf8_lossy(&out.stderr).contains("swept 7 points (2 resumed)"),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let resumed = String::from_utf8(read(&d.path().join("sweep.csv"))).expect("utf-8");
-    assert!(
-        resumed.contains("resumed-marker"),
-        "point 4 was not recomputed"
-    );
-    assert_eq!(
-        resumed.replace("resumed-marker", ""),
-        full,
-        "everything else as a fresh sweep"
-    );
-    assert!(!partial_path.exists());
 }
 
 #[test]

@@ -44,6 +44,17 @@ fn payload_shift_moves_the_load_and_theta6_relearns() {
         before.theta[5].abs() < 1e-12,
         "θ6 = m·x_g·sin α is 0 before"
     );
+    // The payload model: 10 kg sliding from c to (0.3, -0.4) m adds 10 · (0.3² + 0.4²) = 2.5 kg·m² about c.
+    assert!(
+        (before.theta[1] - 3.46).abs() < 1e-12,
+        "I_z before: {}",
+        before.theta[1]
+    );
+    assert!(
+        (after.theta[1] - 5.96).abs() < 1e-9,
+        "I_z after: {}",
+        after.theta[1]
+    );
     assert!(
         (after.theta[5] - 20.0 * 0.15 * 10_f64.to_radians().sin()).abs() < 1e-9,
         "θ6 after the shift: {}",

@@ -149,6 +149,14 @@ impl AtomicFile {
         }
     }
 
+    /// The open temporary file, when the output is a regular file (for handing to another process).
+    pub fn temporary_file(&self) -> Option<&File> {
+        match &self.sink {
+            Some(Sink::Temporary { writer, .. }) => Some(writer.get_ref()),
+            _ => None,
+        }
+    }
+
     /// The device or FIFO written in place, when the output is one.
     pub fn in_place_path(&self) -> Option<PathBuf> {
         match &self.sink {
@@ -295,6 +303,36 @@ pub fn remove_stale_temporaries(dir: &Path) -> Result<usize, OutputError> {
             continue;
         };
         if pid != std::process::id() && !process_runs(pid) {
+            std::fs::remove_file(entry.path()).map_err(|e| OutputError::io(&entry.path(), e))?;
+            removed += 1;
+        }
+    }
+    Ok(removed)
+}
+
+/// Removes the temporary files of the outputs `names` in `dir` that are not this process's, whoever left them:
+/// for a run that holds the only right to write those names (a shard under its lock), any other is stale,
+/// even one whose process id is alive on another machine of a shared file system. Returns how many.
+///
+/// # Errors
+/// The directory cannot be listed, or a stale file cannot be removed.
+pub fn remove_temporaries_of(dir: &Path, names: &[&str]) -> Result<usize, OutputError> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(entries) => entries,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(0),
+        Err(e) => return Err(OutputError::io(dir, e)),
+    };
+    let mut removed = 0;
+    for entry in entries {
+        let entry = entry.map_err(|e| OutputError::io(dir, e))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        let Some(pid) = temporary_owner(&name) else {
+            continue;
+        };
+        let of_ours = names
+            .iter()
+            .any(|n| name.starts_with(&format!(".{n}{TEMP_MARKER}")));
+        if of_ours && pid != std::process::id() {
             std::fs::remove_file(entry.path()).map_err(|e| OutputError::io(&entry.path(), e))?;
             removed += 1;
         }

@@ -20,6 +20,24 @@ pub enum Contents {
     },
 }
 
+/// Creates `path` with its missing parents, unless it exists.
+fn create(label: &str, path: &Path) -> Result<(), OutputError> {
+    match std::fs::metadata(path) {
+        Ok(_) => Ok(()),
+        Err(_) => std::fs::create_dir_all(path).map_err(|e| {
+            if e.kind() == ErrorKind::NotADirectory || e.kind() == ErrorKind::AlreadyExists {
+                OutputError::unusable(
+                    label,
+                    path,
+                    "a part of this path is a file, not a directory",
+                )
+            } else {
+                OutputError::io(path, e)
+            }
+        }),
+    }
+}
+
 /// A locked output directory; the lock is released when this is dropped (or the process ends, however).
 #[derive(Debug)]
 pub struct OutputDir {
@@ -27,37 +45,64 @@ pub struct OutputDir {
     _lock: File,
 }
 
+/// How a run holds its output directory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Hold {
+    /// Alone: every other claim is refused (render, figures, a whole sweep, a merge).
+    Exclusive,
+    /// Beside other shared holders, refused beside an exclusive one (the shards of one sweep, which lock the
+    /// files they write themselves).
+    Shared,
+}
+
 impl OutputDir {
-    /// Creates (with missing parents), locks and checks the directory `path` named by option `label`.
+    /// Creates (with missing parents), locks and checks the directory `path` named by option `label`, and
+    /// removes the temporary files killed runs left in it.
     ///
     /// # Errors
     /// [`OutputError::Unusable`] when the path or one of its parents is not a directory,
     /// [`OutputError::Locked`] when another process holds it, [`OutputError::NotEmpty`] per `contents`,
     /// [`OutputError::Io`] when it cannot be created, opened or listed.
     pub fn claim(label: &str, path: &Path, contents: Contents) -> Result<Self, OutputError> {
-        match std::fs::metadata(path) {
-            Ok(meta) if !meta.is_dir() => {
-                return Err(OutputError::unusable(
-                    label,
-                    path,
-                    "is a file, not a directory; give a directory (it is created if missing)",
-                ));
-            }
-            Ok(_) => {}
-            Err(_) => std::fs::create_dir_all(path).map_err(|e| {
-                if e.kind() == ErrorKind::NotADirectory || e.kind() == ErrorKind::AlreadyExists {
-                    OutputError::unusable(
-                        label,
-                        path,
-                        "a part of this path is a file, not a directory",
-                    )
-                } else {
-                    OutputError::io(path, e)
-                }
-            })?,
+        create(label, path)?;
+        Self::hold(label, path, contents, Hold::Exclusive)
+    }
+
+    /// As [`OutputDir::claim`] for a directory that must exist already (what `sweep-merge` reads).
+    ///
+    /// # Errors
+    /// As [`OutputDir::claim`], and [`OutputError::Unusable`] when it does not exist.
+    pub fn claim_existing(label: &str, path: &Path) -> Result<Self, OutputError> {
+        if std::fs::metadata(path).is_err() {
+            return Err(OutputError::unusable(label, path, "no such directory"));
+        }
+        Self::hold(label, path, Contents::Any, Hold::Exclusive)
+    }
+
+    /// Creates and holds `path` beside other shared holders (but no exclusive one). Temporary files are not
+    /// removed: the holder removes those of the files it writes, which only it may write.
+    ///
+    /// # Errors
+    /// As [`OutputDir::claim`].
+    pub fn claim_shared(label: &str, path: &Path) -> Result<Self, OutputError> {
+        create(label, path)?;
+        Self::hold(label, path, Contents::Any, Hold::Shared)
+    }
+
+    fn hold(label: &str, path: &Path, contents: Contents, hold: Hold) -> Result<Self, OutputError> {
+        if !std::fs::metadata(path).is_ok_and(|m| m.is_dir()) {
+            return Err(OutputError::unusable(
+                label,
+                path,
+                "is a file, not a directory; give a directory (it is created if missing)",
+            ));
         }
         let lock = File::open(path).map_err(|e| OutputError::io(path, e))?;
-        match lock.try_lock() {
+        let locked = match hold {
+            Hold::Exclusive => lock.try_lock(),
+            Hold::Shared => lock.try_lock_shared(),
+        };
+        match locked {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => {
                 return Err(OutputError::Locked {
@@ -65,9 +110,16 @@ impl OutputDir {
                     path: path.to_path_buf(),
                 });
             }
+            // A file system that cannot lock a directory (NFS emulates flock with byte-range locks, which a
+            // directory cannot take): a shard goes on, protected by its own files' locks.
+            Err(std::fs::TryLockError::Error(e)) if hold == Hold::Shared => {
+                log::debug!("{}: no shared lock on the directory ({e})", path.display());
+            }
             Err(std::fs::TryLockError::Error(e)) => return Err(OutputError::io(path, e)),
         }
-        atomic::remove_stale_temporaries(path)?;
+        if hold == Hold::Exclusive {
+            atomic::remove_stale_temporaries(path)?;
+        }
         if let Contents::EmptyUnless { overwrite: false } = contents {
             let mut entries = std::fs::read_dir(path).map_err(|e| OutputError::io(path, e))?;
             if entries.next().is_some() {
@@ -107,6 +159,34 @@ mod tests {
         assert!(matches!(second, OutputError::Locked { .. }), "{second}");
         drop(first);
         OutputDir::claim("--out", &out, Contents::Any).expect("free again");
+    }
+
+    #[test]
+    fn shared_claims_coexist_and_refuse_an_exclusive_one_and_the_reverse() {
+        let dir = tempfile::tempdir().expect("dir");
+        let out = dir.path().join("shards");
+        let a = OutputDir::claim_shared("--out", &out).expect("a");
+        let b = OutputDir::claim_shared("--out", &out).expect("b beside a");
+        let err = OutputDir::claim("--out", &out, Contents::Any).expect_err("beside shards");
+        assert!(matches!(err, OutputError::Locked { .. }), "{err}");
+        drop((a, b));
+        let whole = OutputDir::claim("--out", &out, Contents::Any).expect("alone now");
+        let err = OutputDir::claim_shared("--out", &out).expect_err("beside a whole sweep");
+        assert!(matches!(err, OutputError::Locked { .. }), "{err}");
+        drop(whole);
+    }
+
+    #[test]
+    fn claim_existing_does_not_create_the_directory() {
+        let dir = tempfile::tempdir().expect("dir");
+        let absent = dir.path().join("absent");
+        let err = OutputDir::claim_existing("DIR", &absent).expect_err("missing");
+        assert!(
+            err.is_usage() && err.to_string().contains("no such directory"),
+            "{err}"
+        );
+        assert!(!absent.exists());
+        OutputDir::claim_existing("DIR", dir.path()).expect("exists");
     }
 
     #[test]

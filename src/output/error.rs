@@ -46,6 +46,16 @@ pub enum OutputError {
         /// The directory.
         path: PathBuf,
     },
+    /// A file this run must read (a shard's table, a partial sweep) is missing, unreadable or not what this
+    /// tool writes.
+    #[error("cannot read `{}`: {source}", path.display())]
+    Read {
+        /// The path.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: crate::input::InputError,
+    },
     /// A file-system operation failed: disk full, permission denied, read-only file system, ...
     #[error("cannot write `{}`: {source}", path.display())]
     Io {
@@ -58,7 +68,27 @@ pub enum OutputError {
 }
 
 impl OutputError {
-    /// True when the user named something unusable (exit status 2) rather than an operation failing (1).
+    /// True when this is a write to standard output whose reader went away (`| head`).
+    pub fn is_closed_stdout(&self) -> bool {
+        match self {
+            Self::Io { path, source } => {
+                source.kind() == std::io::ErrorKind::BrokenPipe
+                    && (path.as_os_str() == "-" || path == Path::new("/dev/stdout"))
+            }
+            _ => false,
+        }
+    }
+
+    /// An [`OutputError::Read`] for `path`.
+    pub fn read(path: &Path, source: crate::input::InputError) -> Self {
+        Self::Read {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+
+    /// True when the user named something unusable, or an input that is missing or not this tool's (exit
+    /// status 2, found before any work), rather than an operation failing (1).
     pub fn is_usage(&self) -> bool {
         !matches!(self, Self::Io { .. })
     }

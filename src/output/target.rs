@@ -46,6 +46,14 @@ pub fn resolve(label: &str, path: &Path) -> Result<Target, OutputError> {
             "is empty; give a file name",
         ));
     }
+    let text = path.as_os_str().as_encoded_bytes();
+    if text.ends_with(b"/") || path.file_name().is_none() {
+        return Err(OutputError::unusable(
+            label,
+            path,
+            "names a directory (it ends with `/`, `.` or `..`); give a file name",
+        ));
+    }
     let mut current = path.to_path_buf();
     for _ in 0..MAX_LINKS {
         let meta = match std::fs::symlink_metadata(&current) {

@@ -2,8 +2,7 @@
 //! none) and the command line's `--compare-set` on top. Both robots start from the same state on the same
 //! reference, and the scenario's events hit both.
 
-use super::{Scenario, ScenarioError, apply_override_as, set_path};
-use crate::scenario::schema::ScenarioFile;
+use super::{Scenario, ScenarioError, Setting, apply_setting, build, set_path};
 use toml::{Table, Value};
 
 /// A second robot to draw and measure beside the first.
@@ -43,29 +42,32 @@ impl Scenario {
                 source: Box::new(source),
             }
         }
+        let mut set_by_override = Vec::new();
         for (key, value) in set {
-            set_path(&mut table, "`compare.set`", &key, value).map_err(wrap("compare.set"))?;
+            let key =
+                set_path(&mut table, "`compare.set`", &key, value).map_err(wrap("compare.set"))?;
+            set_by_override.push((key, "`compare.set`".to_string()));
         }
         for argument in extra {
-            apply_override_as(&mut table, "--compare-set", argument)
-                .map_err(wrap("--compare-set"))?;
+            let setting = Setting::from_option("--compare-set", argument);
+            let key = apply_setting(&mut table, &setting).map_err(wrap("--compare-set"))?;
+            set_by_override.push((key, setting.origin));
         }
+        // A failure blames the last setting that touched the field; a failure of the file itself cannot
+        // happen (it loaded), so it is the second robot's settings, however they reached it.
         let origin = if extra.is_empty() {
             "compare.set"
         } else {
             "--compare-set"
         };
-        let file: ScenarioFile = serde_path_to_error::deserialize(Value::Table(table))
-            .map_err(|e| ScenarioError::Type {
-                origin: format!("`{origin}`"),
-                field: e.path().to_string(),
-                message: crate::sim::params::clip_message(
-                    e.inner().to_string().lines().next().unwrap_or_default(),
-                ),
-            })
-            .map_err(wrap(origin))?;
-        let scenario =
-            Scenario::from_file(&format!("{}-compare", self.slug), file).map_err(wrap(origin))?;
+        let scenario = build(
+            &format!("{}-compare", self.slug),
+            &format!("`{origin}`"),
+            table,
+            &[],
+            &set_by_override,
+        )
+        .map_err(wrap(origin))?;
         let label = if extra.is_empty() {
             label
         } else {

@@ -2,9 +2,9 @@
 //! scenario as it stands after the events before it, and the result must be a valid scenario, so a payload
 //! that would lift a wheel or an inertia below m·|cog|² is refused naming the event.
 
-use super::schema::{EVENT_FIELDS, ScenarioFile};
+use super::schema::{EVENT_FIELDS, PayloadSection, ScenarioFile};
 use super::{ScenarioError, WHOLE_STEP_TOLERANCE, set_path, to_config};
-use crate::sim::params::{clip, clip_message, format_list, number};
+use crate::sim::params::{clip, format_list, number};
 use crate::sim::{ControllerChange, Event, ParamError, PlantChange};
 use nalgebra::{SVector, Vector3};
 use toml::{Table, Value};
@@ -41,16 +41,19 @@ pub(super) fn resolve(file: &ScenarioFile, duration_s: f64) -> Result<Vec<Event>
         let step =
             check_time(section.at, previous_s, duration_s, dt).map_err(|e| wrap(e.into()))?;
         previous_s = section.at;
-        let set = section.set.clone().unwrap_or_default();
-        if set.is_empty() && section.impulse.is_none() {
+        let mut set = section.set.clone().unwrap_or_default();
+        if set.is_empty() && section.impulse.is_none() && section.payload.is_none() {
             return Err(wrap(
                 ParamError::new(
                     "set",
                     "{}",
-                    "an event must change something: give `set`, `impulse` or both",
+                    "an event must change something: give `set`, `impulse`, `payload` or several",
                 )
                 .into(),
             ));
+        }
+        if let Some(payload) = &section.payload {
+            payload_sets(&table, payload, &mut set).map_err(|e| wrap(e.into()))?;
         }
         for (key, value) in &set {
             if !EVENT_FIELDS.contains(&key.as_str()) {
@@ -74,7 +77,9 @@ pub(super) fn resolve(file: &ScenarioFile, duration_s: f64) -> Result<Vec<Event>
                 wrap(ScenarioError::Type {
                     origin: "the event's `set`".to_string(),
                     field: e.path().to_string(),
-                    message: clip_message(e.inner().to_string().lines().next().unwrap_or_default()),
+                    message: super::serde_message(
+                        e.inner().to_string().lines().next().unwrap_or_default(),
+                    ),
                 })
             })?;
         // A check that fails on a field the event did not set blames the one it did (inertia ← mass).
@@ -131,6 +136,80 @@ pub(super) fn resolve(file: &ScenarioFile, duration_s: f64) -> Result<Vec<Event>
         });
     }
     Ok(events)
+}
+
+/// Adds the CoG and the inertia a sliding payload gives (from the scenario as it stands before the event) to
+/// the event's `set`.
+fn payload_sets(
+    table: &Table,
+    payload: &PayloadSection,
+    set: &mut Table,
+) -> Result<(), ParamError> {
+    for key in ["robot.mass", "robot.cog", "robot.inertia"] {
+        if set.contains_key(key) {
+            return Err(ParamError::new(
+                "payload",
+                format!("with set {key}"),
+                "a payload's move sets robot.cog and robot.inertia itself; give one or the other",
+            ));
+        }
+    }
+    let before: ScenarioFile = serde_path_to_error::deserialize(Value::Table(table.clone()))
+        .map_err(|e| {
+            ParamError::new(
+                "payload",
+                e.to_string(),
+                "the scenario before it is invalid",
+            )
+        })?;
+    let plant = to_config(&before)?.plant;
+    let numbers = [
+        payload.mass,
+        payload.from[0],
+        payload.from[1],
+        payload.to[0],
+        payload.to[1],
+    ];
+    if !numbers.iter().all(|v| v.is_finite()) {
+        return Err(ParamError::new(
+            "payload",
+            format_list(&numbers),
+            "mass, from and to must be finite numbers (kg, m, m)",
+        ));
+    }
+    if !(payload.mass > 0.0 && payload.mass < plant.mass_kg) {
+        return Err(ParamError::new(
+            "payload.mass",
+            payload.mass,
+            format!(
+                "must lie between 0 and the robot's mass {} kg, of which the payload is a part",
+                number(plant.mass_kg)
+            ),
+        ));
+    }
+    let (lx, ly) = (plant.half_width_m, plant.half_length_m);
+    for (name, p) in [("payload.from", payload.from), ("payload.to", payload.to)] {
+        if p[0].abs() > lx || p[1].abs() > ly {
+            return Err(ParamError::new(
+                name,
+                format_list(&p),
+                format!(
+                    "must lie on the robot: |x| ≤ robot.half_width = {} m, |y| ≤ robot.half_length = {} m",
+                    number(lx),
+                    number(ly)
+                ),
+            ));
+        }
+    }
+    let change = crate::sim::payload_moved(&plant, payload.mass, payload.from, payload.to);
+    if let (Some([x, y]), Some(inertia)) = (change.cog_m, change.inertia_kg_m2) {
+        set.insert(
+            "robot.cog".to_string(),
+            Value::Array(vec![Value::Float(x), Value::Float(y)]),
+        );
+        set.insert("robot.inertia".to_string(), Value::Float(inertia));
+    }
+    Ok(())
 }
 
 /// The step of an event at `at_s`: within the run, not before `previous_s`, on a whole step.

@@ -25,13 +25,13 @@ use toml::{Table, Value};
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
     /// The scenario is neither a built-in name nor a readable file.
-    #[error("cannot read scenario `{path}`: {source} (built-in scenarios: {builtins})", builtins = builtin_names())]
+    #[error("cannot read scenario `{}`: {source} (built-in scenarios: {builtins})", path.display(), builtins = builtin_names())]
     Read {
         /// The path as given.
         path: PathBuf,
-        /// The I/O error.
+        /// Why.
         #[source]
-        source: std::io::Error,
+        source: crate::input::InputError,
     },
     /// The text is not valid TOML.
     #[error("{origin} is not valid TOML: {message}")]
@@ -63,11 +63,11 @@ pub enum ScenarioError {
         /// What serde said.
         message: String,
     },
-    /// A `--set` argument without `key=value` shape.
-    #[error("--set {argument}: expected KEY=VALUE with a dotted key such as terrain.slope=0.2")]
+    /// A `--set` (or `--compare-set`, …) argument without `key=value` shape.
+    #[error("{origin}: expected KEY=VALUE with a dotted key such as terrain.slope=0.2")]
     SetSyntax {
-        /// The argument as given.
-        argument: String,
+        /// The option and argument as given, quoted.
+        origin: String,
     },
     /// A value out of range.
     #[error(transparent)]
@@ -107,6 +107,74 @@ fn builtin_names() -> String {
         .join(", ")
 }
 
+/// A scenario's text and names, before parsing: a built-in's, or a file's (read once, at most
+/// [`crate::input::SCENARIO_LIMIT_BYTES`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Source {
+    /// Short name for file names: the built-in key or the file's stem.
+    pub slug: String,
+    /// What messages call it: the built-in key or the path as given.
+    pub origin: String,
+    /// The TOML text.
+    pub text: String,
+}
+
+impl Source {
+    /// The built-in named `spec`, else the file at that path.
+    ///
+    /// # Errors
+    /// [`ScenarioError::Read`]: not a built-in, and the file is missing, a directory, too large or not UTF-8.
+    pub fn find(spec: &str) -> Result<Self, ScenarioError> {
+        if let Some(b) = builtin::find(spec) {
+            return Ok(Self {
+                slug: b.key.to_string(),
+                origin: b.key.to_string(),
+                text: b.toml.to_string(),
+            });
+        }
+        let path = Path::new(spec);
+        let text =
+            crate::input::read_text(path, crate::input::SCENARIO_LIMIT_BYTES, "scenario file")
+                .map_err(|source| ScenarioError::Read {
+                    path: path.to_path_buf(),
+                    source,
+                })?;
+        let slug = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scenario".to_string());
+        Ok(Self {
+            slug,
+            origin: spec.to_string(),
+            text,
+        })
+    }
+}
+
+/// One `KEY=VALUE` override (a TOML value) and what messages call it: the option as the user wrote it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Setting {
+    /// `KEY=VALUE`.
+    pub text: String,
+    /// Where it came from, quoted as messages show it: `` `--set terrain.slope=0.2` ``.
+    pub origin: String,
+}
+
+impl Setting {
+    /// A `--set` argument.
+    pub fn set(argument: &str) -> Self {
+        Self::from_option("--set", argument)
+    }
+
+    /// An argument of option `flag` (`--compare-set`, a link's `set=`).
+    pub fn from_option(flag: &str, argument: &str) -> Self {
+        Self {
+            text: argument.to_string(),
+            origin: format!("`{flag} {}`", clip(argument)),
+        }
+    }
+}
+
 /// A loaded, validated scenario.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scenario {
@@ -137,25 +205,11 @@ impl Scenario {
     /// Unreadable file, invalid TOML, unknown fields (with the nearest valid one), wrong types, out-of-range
     /// values, or a malformed override.
     pub fn load(spec: &str, overrides: &[String]) -> Result<Self, ScenarioError> {
-        let (slug, origin, text) = match builtin::find(spec) {
-            Some(b) => (b.key.to_string(), b.key.to_string(), b.toml.to_string()),
-            None => {
-                let path = Path::new(spec);
-                let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
-                    path: path.to_path_buf(),
-                    source,
-                })?;
-                let slug = path
-                    .file_stem()
-                    .map(|s| s.to_string_lossy().into_owned())
-                    .unwrap_or_else(|| "scenario".to_string());
-                (slug, spec.to_string(), text)
-            }
-        };
-        Self::from_toml(&slug, &origin, &text, overrides)
+        let source = Source::find(spec)?;
+        Self::from_toml(&source.slug, &source.origin, &source.text, overrides)
     }
 
-    /// Builds a scenario from TOML text (see [`Scenario::load`]).
+    /// Builds a scenario from TOML text (see [`Scenario::load`]); `overrides` are `--set` arguments.
     ///
     /// # Errors
     /// As [`Scenario::load`], except reading.
@@ -164,6 +218,20 @@ impl Scenario {
         origin: &str,
         text: &str,
         overrides: &[String],
+    ) -> Result<Self, ScenarioError> {
+        let settings: Vec<Setting> = overrides.iter().map(|o| Setting::set(o)).collect();
+        Self::from_toml_with(slug, origin, text, &settings)
+    }
+
+    /// As [`Scenario::from_toml`], with each override naming the option it came from in messages.
+    ///
+    /// # Errors
+    /// As [`Scenario::load`], except reading.
+    pub fn from_toml_with(
+        slug: &str,
+        origin: &str,
+        text: &str,
+        overrides: &[Setting],
     ) -> Result<Self, ScenarioError> {
         let file_origin = format!("scenario `{origin}`");
         let user = parse_table(&file_origin, text)?;
@@ -175,45 +243,11 @@ impl Scenario {
         merged.remove("description");
         merge(&mut merged, user, "");
         let mut set_by_override = Vec::new();
-        for argument in overrides {
-            set_by_override.push((apply_override(&mut merged, argument)?, argument.as_str()));
+        for setting in overrides {
+            let key = apply_setting(&mut merged, setting)?;
+            set_by_override.push((key, setting.origin.clone()));
         }
-        let origin_of = |field: &str| {
-            set_by_override
-                .iter()
-                .rev()
-                .find(|(key, _)| covers(key, field) || covers(field, key))
-                .map_or_else(
-                    || file_origin.clone(),
-                    |(_, argument)| format!("`--set {}`", clip(argument)),
-                )
-        };
-        check_choices(&merged)?;
-        let file: ScenarioFile = serde_path_to_error::deserialize(Value::Table(merged.clone()))
-            .map_err(|e| {
-                let field = match e.path().to_string() {
-                    root if root == "." => String::new(),
-                    path => path,
-                };
-                ScenarioError::Type {
-                    origin: origin_of(&field),
-                    // toml appends its own "in `key`" context on a second line; the field is already named.
-                    message: clip_message(e.inner().to_string().lines().next().unwrap_or_default()),
-                    field,
-                }
-            })?;
-        Self::from_file(slug, file).map_err(|e| match e {
-            ScenarioError::Param(p) => {
-                let overridden: Vec<&str> = set_by_override
-                    .iter()
-                    .rev()
-                    .map(|(key, _)| key.as_str())
-                    .collect();
-                let in_file: Vec<&str> = set_in_file.iter().map(String::as_str).collect();
-                ScenarioError::Param(blame(p, &merged, &overridden, &in_file))
-            }
-            other => other,
-        })
+        build(slug, &file_origin, merged, &set_in_file, &set_by_override)
     }
 
     /// Validates a typed scenario file.
@@ -264,6 +298,78 @@ impl Scenario {
         }
         warnings
     }
+}
+
+/// Checks and types a merged table. `set_in_file` and `set_by_override` (key and where it came from, in
+/// order) decide what a message blames: a type error names the override that set the field, and a range
+/// error on a field that depends on others names the one the user changed.
+fn build(
+    slug: &str,
+    file_origin: &str,
+    merged: Table,
+    set_in_file: &[String],
+    set_by_override: &[(String, String)],
+) -> Result<Scenario, ScenarioError> {
+    let origin_of = |field: &str| {
+        set_by_override
+            .iter()
+            .rev()
+            .find(|(key, _)| covers(key, field) || covers(field, key))
+            .map_or_else(|| file_origin.to_string(), |(_, origin)| origin.clone())
+    };
+    check_choices(&merged)?;
+    let file: ScenarioFile = serde_path_to_error::deserialize(Value::Table(merged.clone()))
+        .map_err(|e| {
+            let field = match e.path().to_string() {
+                root if root == "." => String::new(),
+                path => path,
+            };
+            ScenarioError::Type {
+                origin: origin_of(&field),
+                // toml appends its own "in `key`" context on a second line; the field is already named.
+                message: serde_message(e.inner().to_string().lines().next().unwrap_or_default()),
+                field,
+            }
+        })?;
+    Scenario::from_file(slug, file).map_err(|e| match e {
+        ScenarioError::Param(p) => {
+            let overridden: Vec<&str> = set_by_override
+                .iter()
+                .rev()
+                .map(|(key, _)| key.as_str())
+                .collect();
+            let in_file: Vec<&str> = set_in_file.iter().map(String::as_str).collect();
+            ScenarioError::Param(blame(p, &merged, &overridden, &in_file))
+        }
+        other => other,
+    })
+}
+
+/// A serde message in the words of a scenario file: tables, lists and numbers instead of the schema's Rust
+/// type names.
+pub(crate) fn serde_message(message: &str) -> String {
+    let mut text = message.to_string();
+    if let Some(at) = text.find("expected struct ") {
+        let end = text[at + 16..]
+            .find(|c: char| !c.is_alphanumeric() && c != '_')
+            .map_or(text.len(), |n| at + 16 + n);
+        text.replace_range(at..end, "expected a table");
+    }
+    for (from, to) in [
+        (
+            "expected fewer elements in array",
+            "the list has too many elements",
+        ),
+        ("expected f64", "expected a number"),
+        ("expected f32", "expected a number"),
+        ("expected u64", "expected a whole number"),
+        ("expected usize", "expected a whole number"),
+        ("expected a sequence", "expected a list"),
+        ("expected a map", "expected a table"),
+    ] {
+        text = text.replace(from, to);
+    }
+    clip_message(&text)
 }
 
 fn parse_table(origin: &str, text: &str) -> Result<Table, ScenarioError> {
@@ -348,31 +454,21 @@ fn parse_override_value(text: &str) -> Value {
     }
 }
 
-/// Applies one `--set KEY=VALUE`; returns the key.
-fn apply_override(merged: &mut Table, argument: &str) -> Result<String, ScenarioError> {
-    apply_override_as(merged, "--set", argument)
-}
-
-/// As [`apply_override`], for an argument of option `flag`.
-fn apply_override_as(
-    merged: &mut Table,
-    flag: &str,
-    argument: &str,
-) -> Result<String, ScenarioError> {
-    let origin = format!("`{flag} {}`", clip(argument));
-    let Some((key, value_text)) = argument.split_once('=') else {
+/// Applies one override; returns the key.
+fn apply_setting(merged: &mut Table, setting: &Setting) -> Result<String, ScenarioError> {
+    let Some((key, value_text)) = setting.text.split_once('=') else {
         return Err(ScenarioError::SetSyntax {
-            argument: clip(argument),
+            origin: setting.origin.clone(),
         });
     };
     let key = key.trim();
     if key.is_empty() {
         return Err(ScenarioError::SetSyntax {
-            argument: clip(argument),
+            origin: setting.origin.clone(),
         });
     }
     let value = parse_override_value(value_text.trim());
-    set_path(merged, &origin, key, value)
+    set_path(merged, &setting.origin, key, value)
 }
 
 /// Sets the field at dotted path `key` of `merged` to `value`, checking the path against the schema; returns

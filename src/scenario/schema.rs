@@ -62,6 +62,22 @@ pub struct EventSection {
     /// A push: (p_x, p_y) N·s along body x and y and L_z N·m·s about the vertical, added to the momentum.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub impulse: Option<[f64; 3]>,
+    /// A payload that slides: the CoG and the inertia about c follow (`crate::sim::payload_moved`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub payload: Option<PayloadSection>,
+}
+
+/// `payload = { mass = 10.0, from = [0.0, 0.0], to = [0.3, -0.4] }`: a point mass, part of the robot's mass,
+/// that moves from `from` to `to` (body frame, m, about the centre c).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PayloadSection {
+    /// The payload's mass, kg: more than 0, less than the robot's.
+    pub mass: f64,
+    /// Where it was, m.
+    pub from: [f64; 2],
+    /// Where it goes, m.
+    pub to: [f64; 2],
 }
 
 /// The fields an event may set: the plant's changeable parameters and the controller's gains and switches.

@@ -43,6 +43,29 @@ impl PlantChange {
     }
 }
 
+/// The payload model: a point mass `payload_kg`, part of the robot's mass, that slides from `from_m` to `to_m`
+/// (body frame, about the centre c). The total mass stays; the CoG moves by payload/m·(to − from); the
+/// inertia about c changes by payload·(|to|² − |from|²) (the point mass's own inertia about c, before and
+/// after). Not validated: the plant it gives is checked like any other.
+pub fn payload_moved(
+    plant: &PlantParams,
+    payload_kg: f64,
+    from_m: [f64; 2],
+    to_m: [f64; 2],
+) -> PlantChange {
+    let share = payload_kg / plant.mass_kg;
+    let [x, y] = plant.cog_m;
+    let squared = |p: [f64; 2]| p[0] * p[0] + p[1] * p[1];
+    PlantChange {
+        cog_m: Some([
+            x + share * (to_m[0] - from_m[0]),
+            y + share * (to_m[1] - from_m[1]),
+        ]),
+        inertia_kg_m2: Some(plant.inertia_kg_m2 + payload_kg * (squared(to_m) - squared(from_m))),
+        ..PlantChange::default()
+    }
+}
+
 /// New values for some of the controller's gains and switches; `None` keeps the current one.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ControllerChange {

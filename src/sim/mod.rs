@@ -16,7 +16,7 @@ pub mod simulation;
 
 pub use adaptation::AdaptationLaw;
 pub use allocation::AllocationMethod;
-pub use events::{ControllerChange, Event, PlantChange};
+pub use events::{ControllerChange, Event, PlantChange, payload_moved};
 pub use params::{
     ControllerConfig, CoriolisModel, Gains, ParamError, PlantParams, RegressorVariant,
 };

@@ -138,6 +138,21 @@ pub fn number(value: f64) -> String {
     }
 }
 
+/// A simulated time as a message shows it: to the nanosecond, without the round-off of summing steps
+/// (`1.001`, not `1.0010000000000001`).
+pub fn seconds(t_s: f64) -> String {
+    if !t_s.is_finite() {
+        return number(t_s);
+    }
+    let text = format!("{t_s:.9}");
+    let text = text.trim_end_matches('0').trim_end_matches('.');
+    if text == "-0" {
+        "0".to_string()
+    } else {
+        text.to_string()
+    }
+}
+
 /// Formats a slice of numbers the way a scenario file writes them: `[0.1, 0.2]`.
 pub fn format_list(values: &[f64]) -> String {
     let parts: Vec<String> = values
@@ -561,5 +576,25 @@ impl ControllerConfig {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn seconds_drop_the_round_off_of_summed_steps() {
+        assert_eq!(
+            1001.0 * 0.001_f64,
+            1.0010000000000001,
+            "the round-off shown"
+        );
+        assert_eq!(seconds(1001.0 * 0.001), "1.001");
+        assert_eq!(seconds(40.0), "40");
+        assert_eq!(seconds(0.0), "0");
+        assert_eq!(seconds(-0.0), "0");
+        assert_eq!(seconds(2.5e-7), "0.00000025");
+        assert_eq!(seconds(f64::INFINITY), "inf");
     }
 }

@@ -41,7 +41,7 @@ pub struct SimulationConfig {
 
 /// The run stopped because the state became non-finite or left the plausible range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("the simulation diverged at t = {t_s} s: {quantity} = {value} (limit ±{limit:e})")]
+#[error("the simulation diverged at t = {} s: {quantity} = {} (limit ±{limit:e})", super::params::seconds(*t_s), super::params::number(*value))]
 pub struct Divergence {
     /// Simulated time of the first bad state, s.
     pub t_s: f64,

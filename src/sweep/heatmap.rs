@@ -54,8 +54,13 @@ fn cell(table: &Table, row: &[String], metric: usize) -> Cell {
 /// Draws the picture into PNG and SVG bytes.
 ///
 /// # Errors
-/// The font or the drawing backend fails.
+/// The font or the drawing backend fails; a table with rows of the wrong length or no keys.
 pub fn draw(input: &HeatmapInput<'_>) -> Result<(Vec<u8>, String), FigureError> {
+    // The callers check their tables row by row; a ragged one or one without keys is refused, not indexed.
+    let columns = input.table.header.len();
+    if input.keys.is_empty() || input.table.rows.iter().any(|r| r.len() != columns) {
+        return Err(FigureError::Empty);
+    }
     register_font()?;
     let (w, h) = SIZE_PX;
     let mut pixels = vec![0_u8; w as usize * h as usize * 3];

@@ -3,22 +3,38 @@
 //!
 //! - [`spec`]: one `--vary KEY=SPEC`.
 //! - [`plan`]: the points and the overrides that make each one a scenario.
-//! - [`table`]: rows as CSV, and back.
+//! - [`table`]: rows as CSV, and back; [`manifest`]: what a sweep was.
+//! - [`partial`]: the file of points done so far, which `--resume` trusts row by row.
 //! - [`heatmap`]: the picture of one metric over the first two keys.
 //! - [`runner`]: the parallel run into a directory, resuming, and merging shards.
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod heatmap;
+pub mod manifest;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod partial;
 pub mod plan;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod runner;
 pub mod spec;
 pub mod table;
+pub mod verify;
 
 use crate::run::{self, Sampling};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sim::ParamError;
 use plan::Plan;
+
+/// 64-bit FNV-1a: the spec hash, and the checks that tell a row or a table is as this tool wrote it (against
+/// cuts, edits and mix-ups, not against forgery).
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
 
 /// The metric drawn when none is named.
 pub const DEFAULT_METRIC: &str = "settle_time_s.y_5cm";

@@ -3,13 +3,16 @@
 //! would run.
 
 use super::SweepError;
+use super::manifest::{RandomSpec, SweepManifest, SweepSpec};
 use super::spec::{Element, Vary};
-use crate::scenario::{Scenario, ScenarioError, builtin, schema};
+use crate::scenario::{Scenario, ScenarioError, Setting, Source, schema};
 use std::collections::BTreeMap;
 use toml::Value;
 
 /// Points a sweep may have without `--yes`.
 pub const MAX_POINTS_UNASKED: u64 = 1_000_000;
+/// Points a sweep may have at all: its table is held in memory to be written in grid order.
+pub const MAX_POINTS: u64 = 10_000_000;
 
 /// What to sweep.
 #[derive(Debug, Clone)]
@@ -52,6 +55,37 @@ fn lookup(table: &toml::Table, path: &str) -> Option<Value> {
     Some(value.clone())
 }
 
+/// Refuses two `--vary` that set the same value: the same key twice, or a whole vector beside one of its
+/// elements, or `[*]` beside any other key on that field.
+fn check_overlaps(varies: &[Vary]) -> Result<(), SweepError> {
+    for (j, later) in varies.iter().enumerate() {
+        for earlier in &varies[..j] {
+            if earlier.field != later.field {
+                continue;
+            }
+            let overlap = match (earlier.element, later.element) {
+                (Element::One(a), Element::One(b)) => a == b,
+                _ => true,
+            };
+            if overlap {
+                let why = if earlier.key == later.key {
+                    "is given twice; give each key once".to_string()
+                } else {
+                    format!(
+                        "sets a value that --vary {} also sets; give each element once",
+                        earlier.key
+                    )
+                };
+                return Err(SweepError::Key {
+                    key: later.key.clone(),
+                    why,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// splitmix64: a fixed, portable sequence, so `--random N --seed S` draws the same points everywhere.
 fn splitmix(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -73,18 +107,23 @@ impl Plan {
         random: Option<(u64, u64)>,
         yes: bool,
     ) -> Result<Self, SweepError> {
-        let base_scenario = Scenario::load(scenario, sets)?;
-        let (slug, origin, text) = match builtin::find(scenario) {
-            Some(b) => (b.key.to_string(), b.key.to_string(), b.toml.to_string()),
-            None => (
-                base_scenario.slug.clone(),
-                scenario.to_string(),
-                std::fs::read_to_string(scenario).map_err(|source| ScenarioError::Read {
-                    path: scenario.into(),
-                    source,
-                })?,
-            ),
-        };
+        Self::with_source(scenario, Source::find(scenario)?, sets, varies, random, yes)
+    }
+
+    /// As [`Plan::new`], with the scenario's text already read.
+    ///
+    /// # Errors
+    /// As [`Plan::new`].
+    pub fn with_source(
+        scenario: &str,
+        source: Source,
+        sets: &[String],
+        varies: Vec<Vary>,
+        random: Option<(u64, u64)>,
+        yes: bool,
+    ) -> Result<Self, SweepError> {
+        let Source { slug, origin, text } = source;
+        let base_scenario = Scenario::from_toml(&slug, &origin, &text, sets)?;
         if varies.is_empty() {
             return Err(SweepError::Usage(
                 "give at least one --vary KEY=SPEC".to_string(),
@@ -145,21 +184,42 @@ impl Plan {
                 base.insert(v.field.clone(), value);
             }
         }
+        check_overlaps(&varies)?;
         let points = match random {
-            Some((n, _)) => n,
+            Some((n, _)) => u128::from(n),
             None => varies
                 .iter()
-                .try_fold(1_u64, |acc, v| acc.checked_mul(v.values.len() as u64))
-                .unwrap_or(u64::MAX),
+                .try_fold(1_u128, |acc, v| acc.checked_mul(v.values.len() as u128))
+                .unwrap_or(u128::MAX),
+        };
+        let count_text = || {
+            if points == u128::MAX {
+                let product: f64 = varies.iter().map(|v| v.values.len() as f64).product();
+                format!("about {product:e}")
+            } else {
+                points.to_string()
+            }
         };
         if points == 0 {
-            return Err(SweepError::Usage("--random needs N ≥ 1".to_string()));
+            return Err(SweepError::Usage(
+                "--random 0: N must be at least 1".to_string(),
+            ));
         }
-        if points > MAX_POINTS_UNASKED && !yes {
+        if points > u128::from(MAX_POINTS) {
             return Err(SweepError::Usage(format!(
-                "the sweep has {points} points, more than {MAX_POINTS_UNASKED}; add --yes to run it anyway"
+                "the sweep has {} points; at most {MAX_POINTS} can be run, even with --yes (the table is held \
+                 in memory): split it into several sweeps",
+                count_text()
             )));
         }
+        if points > u128::from(MAX_POINTS_UNASKED) && !yes {
+            return Err(SweepError::Usage(format!(
+                "the sweep has {} points, more than {MAX_POINTS_UNASKED}; add --yes to run it anyway (at most \
+                 {MAX_POINTS})",
+                count_text()
+            )));
+        }
+        let points = points as u64;
         Ok(Self {
             scenario: scenario.to_string(),
             sets: sets.to_vec(),
@@ -215,8 +275,22 @@ impl Plan {
     /// # Errors
     /// The point is not a valid scenario (its message names the field).
     pub fn scenario(&self, index: u64) -> Result<Scenario, ScenarioError> {
-        let overrides = self.overrides(&self.values(index));
-        Scenario::from_toml(&self.slug, &self.origin, &self.text, &overrides)
+        let mut settings: Vec<Setting> = self.sets.iter().map(|s| Setting::set(s)).collect();
+        for text in point_overrides(&self.base, &self.varies, &self.values(index)) {
+            // Messages quote the --vary the user typed for this field, not the override it became.
+            let field = text.split_once('=').map_or(text.as_str(), |(k, _)| k);
+            let typed: Vec<String> = self
+                .varies
+                .iter()
+                .filter(|v| v.field == field)
+                .map(|v| format!("--vary {}={}", v.key, v.spec))
+                .collect();
+            settings.push(Setting {
+                origin: format!("`{}`", typed.join("`, `")),
+                text,
+            });
+        }
+        Scenario::from_toml_with(&self.slug, &self.origin, &self.text, &settings)
     }
 
     /// The point's values as text, `key = value` joined by commas, for messages.
@@ -230,29 +304,53 @@ impl Plan {
         parts.join(", ")
     }
 
-    /// What identifies this sweep: the base scenario text, its overrides, the keys and specs, the sampling and
-    /// the crate version, as JSON (the manifest's `spec`).
-    pub fn spec_json(&self) -> serde_json::Value {
-        serde_json::json!({
-            "scenario": self.scenario,
-            "scenario_toml": self.text,
-            "set": self.sets,
-            "vary": self.varies.iter().map(|v| format!("{}={}", v.key, v.spec)).collect::<Vec<_>>(),
-            "random": self.random.map(|(n, seed)| serde_json::json!({"n": n, "seed": seed})),
-            "points": self.points,
-            "crate_version": env!("CARGO_PKG_VERSION"),
-        })
+    /// What identifies this sweep (the manifest's `spec`).
+    pub fn spec(&self) -> SweepSpec {
+        SweepSpec {
+            scenario: self.scenario.clone(),
+            scenario_toml: self.text.clone(),
+            set: self.sets.clone(),
+            vary: self
+                .varies
+                .iter()
+                .map(|v| format!("{}={}", v.key, v.spec))
+                .collect(),
+            random: self.random.map(|(n, seed)| RandomSpec { n, seed }),
+            points: self.points,
+            crate_version: env!("CARGO_PKG_VERSION").to_string(),
+        }
     }
 
-    /// A 64-bit FNV-1a hash of [`Plan::spec_json`], hex: shards of one sweep carry the same one.
+    /// [`SweepSpec::hash`] of [`Plan::spec`]: shards of one sweep carry the same one.
     pub fn spec_hash(&self) -> String {
-        let text = self.spec_json().to_string();
-        let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-        for b in text.bytes() {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-        format!("{h:016x}")
+        self.spec().hash()
+    }
+
+    /// The plan a manifest describes, from the scenario text it recorded (a file edited since changes
+    /// nothing).
+    ///
+    /// # Errors
+    /// The spec does not parse or describes an invalid sweep.
+    pub fn from_manifest(manifest: &SweepManifest) -> Result<Self, SweepError> {
+        let spec = &manifest.spec;
+        let varies = spec
+            .vary
+            .iter()
+            .map(|v| Vary::parse(v))
+            .collect::<Result<Vec<_>, _>>()?;
+        let source = Source {
+            slug: manifest.name.clone(),
+            origin: spec.scenario.clone(),
+            text: spec.scenario_toml.clone(),
+        };
+        Self::with_source(
+            &spec.scenario,
+            source,
+            &spec.set,
+            varies,
+            spec.random.map(|r| (r.n, r.seed)),
+            true,
+        )
     }
 }
 

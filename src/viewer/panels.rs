@@ -9,14 +9,18 @@ use super::session::Session;
 use super::timeline::Timeline;
 use crate::render::camera::{CameraPreset, CameraRig};
 use crate::scenario::builtin;
-use crate::sim::{AdaptationLaw, AllocationMethod, Event, PlantChange, RegressorVariant};
+use crate::sim::{
+    AdaptationLaw, AllocationMethod, Event, PlantChange, RegressorVariant, payload_moved,
+};
 use nalgebra::Vector3;
 
 /// The settings of the live-event buttons.
 #[derive(Debug, Clone, PartialEq)]
 pub struct EventSettings {
-    /// How far "shift payload" moves the CoG, body frame (m).
-    pub shift_m: [f64; 2],
+    /// The payload "shift payload" slides: its mass (kg, part of the robot's) …
+    pub payload_kg: f64,
+    /// … and how far it slides, body frame (m); the CoG and the inertia follow (`sim::payload_moved`).
+    pub payload_move_m: [f64; 2],
     /// The size of "push", N·s.
     pub push_n_s: f64,
     /// Its direction in the body frame, degrees from +x (right) towards +y (forward).
@@ -28,7 +32,8 @@ pub struct EventSettings {
 impl Default for EventSettings {
     fn default() -> Self {
         Self {
-            shift_m: [0.1, -0.15],
+            payload_kg: 10.0,
+            payload_move_m: [0.2, -0.3],
             push_n_s: 20.0,
             push_direction_deg: 0.0,
             ice_friction: 0.3,
@@ -228,29 +233,48 @@ impl Controls<'_> {
         let plant = self.session.sim.model().params();
         ui.horizontal(|ui| {
             if ui.button("shift payload").clicked() {
-                let [x, y] = plant.cog_m;
+                // The payload sits at c while the CoG is the scenario's; where it is now follows from the CoG.
+                let loaded = self.session.scenario.config.plant.cog_m;
+                let share = plant.mass_kg / settings.payload_kg;
+                let from = [
+                    share * (plant.cog_m[0] - loaded[0]),
+                    share * (plant.cog_m[1] - loaded[1]),
+                ];
+                let to = [
+                    from[0] + settings.payload_move_m[0],
+                    from[1] + settings.payload_move_m[1],
+                ];
                 actions.push(Action::Fire(Box::new(Event {
                     label: "payload shift".into(),
-                    plant: PlantChange {
-                        cog_m: Some([x + settings.shift_m[0], y + settings.shift_m[1]]),
-                        ..PlantChange::default()
-                    },
+                    plant: payload_moved(plant, settings.payload_kg, from, to),
                     ..Event::default()
                 })));
             }
             ui.add(
-                egui::DragValue::new(&mut settings.shift_m[0])
+                egui::DragValue::new(&mut settings.payload_kg)
+                    .speed(0.5)
+                    .range(0.5..=(plant.mass_kg - 0.5).max(0.5))
+                    .suffix(" kg"),
+            )
+            .on_hover_text("the payload's mass, part of the robot's m");
+            ui.add(
+                egui::DragValue::new(&mut settings.payload_move_m[0])
                     .speed(0.01)
-                    .range(-0.5..=0.5)
-                    .prefix("Δx_g "),
+                    .range(-1.0..=1.0)
+                    .prefix("Δx "),
             );
             ui.add(
-                egui::DragValue::new(&mut settings.shift_m[1])
+                egui::DragValue::new(&mut settings.payload_move_m[1])
                     .speed(0.01)
-                    .range(-0.5..=0.5)
-                    .prefix("Δy_g "),
+                    .range(-1.0..=1.0)
+                    .prefix("Δy "),
             );
-        });
+        })
+        .response
+        .on_hover_text(
+            "slides a point-mass payload by (Δx, Δy) m: the CoG moves by payload/m of that and the inertia \
+             about c follows",
+        );
         ui.horizontal(|ui| {
             if ui.button("push").clicked() {
                 let a = settings.push_direction_deg.to_radians();

@@ -31,18 +31,37 @@ pub struct ViewerOptions {
     pub msaa: Option<u32>,
 }
 
+/// What winit says went wrong, without the source location it prefixes (`os error at FILE:LINE: `), which
+/// names a file on the machine that built this program.
+fn winit_reason(error: &dyn std::fmt::Display) -> String {
+    let text = error.to_string();
+    match text.split_once("os error at ") {
+        Some((before, after)) => {
+            let reason = after
+                .split_once(": ")
+                .map_or(after, |(_location, reason)| reason);
+            format!("{before}{reason}")
+        }
+        None => text,
+    }
+    .trim_end_matches('.')
+    .to_string()
+}
+
 /// Why the viewer could not run.
 #[derive(Debug, thiserror::Error)]
 pub enum ViewerError {
     /// No display or window system.
     #[error(
-        "cannot open a window. Is there a display (DISPLAY or WAYLAND_DISPLAY)? Without one, use \
+        "cannot open a window ({0}). Is there a display (DISPLAY or WAYLAND_DISPLAY)? Without one, use \
          `mecanum-mrac render` for headless frames"
     )]
-    NoDisplay(#[source] winit::error::EventLoopError),
+    NoDisplay(String),
     /// The window system refused a window.
-    #[error("cannot open a window; without one, use `mecanum-mrac render` for headless frames")]
-    Window(#[source] winit::error::OsError),
+    #[error(
+        "cannot open a window ({0}); without one, use `mecanum-mrac render` for headless frames"
+    )]
+    Window(String),
     /// No adapter that can present to the window.
     #[error("no graphics adapter for this window; without one, use `mecanum-mrac render`")]
     NoAdapter(#[source] crate::render::context::ContextError),
@@ -253,7 +272,7 @@ pub(crate) fn spawn(
     page: crate::web::page::Page,
 ) -> Result<(), ViewerError> {
     use winit::platform::web::EventLoopExtWebSys;
-    let event_loop = EventLoop::new().map_err(ViewerError::NoDisplay)?;
+    let event_loop = EventLoop::new().map_err(|e| ViewerError::NoDisplay(winit_reason(&e)))?;
     event_loop.spawn_app(App::new(state, options, page));
     Ok(())
 }
@@ -264,12 +283,12 @@ pub(crate) fn spawn(
 /// [`ViewerError`] when there is no display or no adapter that can present, or a screenshot fails.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn run(state: ViewerState, options: ViewerOptions) -> Result<ViewerSummary, ViewerError> {
-    let event_loop = EventLoop::new().map_err(ViewerError::NoDisplay)?;
+    let event_loop = EventLoop::new().map_err(|e| ViewerError::NoDisplay(winit_reason(&e)))?;
     let display = event_loop.owned_display_handle();
     let mut app = App::new(state, options, display);
     event_loop
         .run_app(&mut app)
-        .map_err(ViewerError::NoDisplay)?;
+        .map_err(|e| ViewerError::NoDisplay(winit_reason(&e)))?;
     if let Some(e) = app.error {
         return Err(e);
     }
@@ -306,7 +325,7 @@ impl App {
         Ok(Arc::new(
             event_loop
                 .create_window(attributes)
-                .map_err(ViewerError::Window)?,
+                .map_err(|e| ViewerError::Window(winit_reason(&e)))?,
         ))
     }
 
