@@ -4,8 +4,12 @@
 
 use super::action::Action;
 use crate::sweep::spec::Vary;
+use crate::sweep::manifest::SweepManifest;
 use crate::sweep::table::Table;
 use std::path::Path;
+
+/// Most bytes of a sweep table the viewer opens (10⁶ points of about 1 KiB each).
+const TABLE_LIMIT_BYTES: u64 = 1 << 30;
 
 /// A sweep loaded into the viewer.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,7 +33,7 @@ impl LoadedSweep {
         } else {
             path.to_path_buf()
         };
-        let text = std::fs::read_to_string(&csv)
+        let text = crate::input::read_text(&csv, TABLE_LIMIT_BYTES, "sweep table")
             .map_err(|e| format!("open sweep {}: {e}", csv.display()))?;
         let table = Table::parse(&text);
         if table.header.first().map(String::as_str) != Some("point") {
@@ -38,28 +42,32 @@ impl LoadedSweep {
                 csv.display()
             ));
         }
+        if let Some(row) = table.rows.iter().position(|r| r.len() != table.header.len()) {
+            return Err(format!(
+                "open sweep {}: row {} has {} cells, the table has {} columns (cut or edited?)",
+                csv.display(),
+                row + 1,
+                table.rows[row].len(),
+                table.header.len()
+            ));
+        }
         let manifest_path = csv.with_file_name("manifest.json");
-        let manifest: serde_json::Value = std::fs::read_to_string(&manifest_path)
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok())
-            .ok_or_else(|| {
-                format!(
-                    "open sweep: {} is missing or unreadable (it names the keys and the metric)",
-                    manifest_path.display()
-                )
-            })?;
-        let strings = |key: &str| -> Vec<String> {
-            manifest[key]
-                .as_array()
-                .map(|a| {
-                    a.iter()
-                        .filter_map(|v| v.as_str().map(String::from))
-                        .collect()
-                })
-                .unwrap_or_default()
-        };
-        let keys = strings("keys");
-        let metric = strings("metrics")
+        let manifest: SweepManifest = crate::input::read_text(
+            &manifest_path,
+            crate::input::MANIFEST_LIMIT_BYTES,
+            "sweep manifest",
+        )
+        .map_err(|e| e.to_string())
+        .and_then(|t| serde_json::from_str(&t).map_err(|e| e.to_string()))
+        .map_err(|e| {
+            format!(
+                "open sweep: {} is missing or not a sweep manifest ({e}; it names the keys and the metric)",
+                manifest_path.display()
+            )
+        })?;
+        let keys = manifest.keys;
+        let metric = manifest
+            .metrics
             .into_iter()
             .next()
             .unwrap_or_else(|| crate::sweep::DEFAULT_METRIC.to_string());
