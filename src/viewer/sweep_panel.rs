@@ -3,8 +3,8 @@
 //! to the comparison robot).
 
 use super::action::Action;
-use crate::sweep::spec::Vary;
 use crate::sweep::manifest::SweepManifest;
+use crate::sweep::spec::Vary;
 use crate::sweep::table::Table;
 use std::path::Path;
 
@@ -42,7 +42,11 @@ impl LoadedSweep {
                 csv.display()
             ));
         }
-        if let Some(row) = table.rows.iter().position(|r| r.len() != table.header.len()) {
+        if let Some(row) = table
+            .rows
+            .iter()
+            .position(|r| r.len() != table.header.len())
+        {
             return Err(format!(
                 "open sweep {}: row {} has {} cells, the table has {} columns (cut or edited?)",
                 csv.display(),
