@@ -6,6 +6,7 @@
 
 use crate::output::atomic::AtomicFile;
 use crate::palette;
+use crate::plot_spec::{self, PlotSpec, Quantity, Role};
 use crate::sim::Snapshot;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -68,6 +69,7 @@ pub struct Series {
     limits: [Vec<f64>; 4],
     theta_hat: [Vec<f64>; 7],
     theta: [Vec<f64>; 7],
+    lyapunov: Vec<f64>,
     rho: Vec<f64>,
     info_min: Vec<f64>,
 }
@@ -89,6 +91,7 @@ impl Series {
             self.theta_hat[i].push(s.theta_hat[i]);
             self.theta[i].push(s.theta[i]);
         }
+        self.lyapunov.push(s.lyapunov);
         self.rho.push(s.rho);
         self.info_min.push(s.info_min);
     }
@@ -101,6 +104,24 @@ impl Series {
     /// Whether there are no samples.
     pub fn is_empty(&self) -> bool {
         self.t.is_empty()
+    }
+
+    /// The values of `q` at every sample.
+    fn column(&self, q: Quantity) -> std::borrow::Cow<'_, [f64]> {
+        use std::borrow::Cow;
+        match q {
+            Quantity::Pose(i) => Cow::Borrowed(&self.pose[i]),
+            Quantity::Desired(i) => Cow::Borrowed(&self.desired[i]),
+            Quantity::Error(i) => Cow::Borrowed(&self.error[i]),
+            Quantity::Applied(i) => Cow::Borrowed(&self.applied[i]),
+            Quantity::Limit(i) => Cow::Borrowed(&self.limits[i]),
+            Quantity::NegativeLimit(i) => Cow::Owned(self.limits[i].iter().map(|v| -v).collect()),
+            Quantity::ThetaHat(j) => Cow::Borrowed(&self.theta_hat[j]),
+            Quantity::Theta(j) => Cow::Borrowed(&self.theta[j]),
+            Quantity::Lyapunov => Cow::Borrowed(&self.lyapunov),
+            Quantity::Rho => Cow::Borrowed(&self.rho),
+            Quantity::InfoMin => Cow::Borrowed(&self.info_min),
+        }
     }
 }
 
@@ -121,26 +142,6 @@ const fn rgb([r, g, b]: palette::Srgb8) -> RGBColor {
     RGBColor(r, g, b)
 }
 
-const AXIS_COLORS: [RGBColor; 3] = [
-    rgb(palette::AXES[0]),
-    rgb(palette::AXES[1]),
-    rgb(palette::AXES[2]),
-];
-const WHEEL_COLORS: [RGBColor; 4] = [
-    rgb(palette::WHEELS[0]),
-    rgb(palette::WHEELS[1]),
-    rgb(palette::WHEELS[2]),
-    rgb(palette::WHEELS[3]),
-];
-const THETA_COLORS: [RGBColor; 7] = [
-    rgb(palette::PARAMETERS[0]),
-    rgb(palette::PARAMETERS[1]),
-    rgb(palette::PARAMETERS[2]),
-    rgb(palette::PARAMETERS[3]),
-    rgb(palette::PARAMETERS[4]),
-    rgb(palette::PARAMETERS[5]),
-    rgb(palette::PARAMETERS[6]),
-];
 const BASELINE_COLOR: RGBColor = rgb(palette::BASELINE);
 
 pub(crate) fn register_font() -> Result<(), FigureError> {
@@ -192,10 +193,24 @@ pub fn write_figure(
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-#[expect(
-    clippy::needless_range_loop,
-    reason = "series, colours and labels are parallel arrays indexed by axis, wheel or parameter"
-)]
+/// The figure's panels: the paper's six ((a)–(c) each pose component, (d) the errors, (e) the wheel forces,
+/// (f) the estimates), then ρ and λ_min when asked; each is a [`plot_spec`] definition the live plots share.
+fn panel_specs(extra: ExtraPanels) -> Vec<PlotSpec> {
+    let mut specs: Vec<PlotSpec> = (0..3).map(plot_spec::pose_axis).collect();
+    specs.extend([
+        plot_spec::errors(),
+        plot_spec::forces(),
+        plot_spec::estimates(),
+    ]);
+    if extra.feasibility {
+        specs.push(plot_spec::feasibility());
+    }
+    if extra.information {
+        specs.push(plot_spec::information());
+    }
+    specs
+}
+
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     input: &FigureInput<'_>,
@@ -212,146 +227,77 @@ fn draw<DB: DrawingBackend>(
         (30, 20),
         (FONT, 34).into_font().color(&BLACK),
     ))?;
-    let panels = body.split_evenly((if input.extra.any() { 4 } else { 3 }, 2));
-    let m = input.mrac;
-    let b = input.baseline.map(|(series, _)| series);
-    let b_label = input.baseline.map_or("", |(_, label)| label);
-    // (a), (b), (c): pose and reference.
-    let labels = [
-        ("(a) x(t)", "x (m)"),
-        ("(b) y(t)", "y (m)"),
-        ("(c) φ(t)", "φ (rad)"),
-    ];
-    let names = ["x", "y", "φ"];
-    for axis in 0..3 {
+    let areas = body.split_evenly((if input.extra.any() { 4 } else { 3 }, 2));
+    for (index, (spec, area)) in panel_specs(input.extra).iter().zip(&areas).enumerate() {
+        let columns: Vec<std::borrow::Cow<'_, [f64]>> = spec
+            .series
+            .iter()
+            .map(|s| input.mrac.column(s.quantity))
+            .collect();
+        let baseline: Option<Vec<std::borrow::Cow<'_, [f64]>>> = input
+            .baseline
+            .map(|(b, _)| spec.series.iter().map(|s| b.column(s.quantity)).collect());
         let mut curves = Vec::new();
-        if let Some(b) = b {
-            curves.push(Curve::solid(
-                &b.t,
-                &b.pose[axis],
-                BASELINE_COLOR,
-                b_label.to_string(),
-            ));
+        // The second robot first (under the first robot's curves), one dashed paler curve per value.
+        if let (Some(b), Some((series, _))) = (&baseline, input.baseline) {
+            for (s, column) in spec.series.iter().zip(b) {
+                if s.role == Role::Value {
+                    curves.push(Curve::dashed(&series.t, column, blend(rgb(s.colour))));
+                }
+            }
         }
-        curves.push(Curve::solid(
-            &m.t,
-            &m.pose[axis],
-            AXIS_COLORS[axis],
-            format!("{}-actual", names[axis]),
-        ));
-        curves.push(Curve::dashed(
-            &m.t,
-            &m.desired[axis],
-            BLACK,
-            format!("{}-desired", names[axis]),
-        ));
-        panel(&panels[axis], labels[axis].0, labels[axis].1, &curves, &[])?;
-    }
-    // (d) errors.
-    let mut curves = b.map_or_else(Vec::new, |b| {
-        baseline_curves(&b.t, &b.error, &AXIS_COLORS, b_label)
-    });
-    for i in 0..3 {
-        let label = ["x − x_d (m)", "y − y_d (m)", "φ − φ_d (rad)"][i].to_string();
-        curves.push(Curve::solid(&m.t, &m.error[i], AXIS_COLORS[i], label));
-    }
-    panel(
-        &panels[3],
-        "(d) tracking errors (±5 cm dashed)",
-        "error (m, rad)",
-        &curves,
-        &[-0.05, 0.05],
-    )?;
-    // (e) applied wheel forces with limits.
-    let mut curves = b.map_or_else(Vec::new, |b| {
-        baseline_curves(&b.t, &b.applied, &WHEEL_COLORS, b_label)
-    });
-    for i in 0..4 {
-        curves.push(Curve::solid(
-            &m.t,
-            &m.applied[i],
-            WHEEL_COLORS[i],
-            format!("wheel {}", i + 1),
-        ));
-    }
-    let negated: Vec<Vec<f64>> = (0..4)
-        .map(|i| m.limits[i].iter().map(|v| -v).collect())
-        .collect();
-    for i in 0..4 {
-        let label = if i == 0 {
-            "±μ·N_i".to_string()
-        } else {
-            String::new()
-        };
-        curves.push(Curve::dotted(
-            &m.t,
-            &m.limits[i],
-            blend(WHEEL_COLORS[i]),
-            label,
-        ));
-        curves.push(Curve::dotted(
-            &m.t,
-            &negated[i],
-            blend(WHEEL_COLORS[i]),
-            String::new(),
-        ));
-    }
-    panel(
-        &panels[4],
-        "(e) applied wheel forces u_s",
-        "force (N)",
-        &curves,
-        &[],
-    )?;
-    // (f) estimates with true values dashed.
-    let mut curves: Vec<Curve<'_>> = Vec::new();
-    for i in 0..7 {
-        curves.push(Curve::dashed(
-            &m.t,
-            &m.theta[i],
-            THETA_COLORS[i],
-            String::new(),
-        ));
-    }
-    for i in 0..7 {
-        curves.push(Curve::solid(
-            &m.t,
-            &m.theta_hat[i],
-            THETA_COLORS[i],
-            format!("θ{} estimate", i + 1),
-        ));
-    }
-    panel(
-        &panels[5],
-        "(f) estimates (solid), true θ (dashed)",
-        "θ (kg, kg·m², kg·m)",
-        &curves,
-        &[],
-    )?;
-    let mut next = 6;
-    if input.extra.feasibility {
-        let one = vec![1.0; m.t.len()];
-        let mut curves = scalar_curves(input, |s| &s.rho, "ρ");
-        curves.insert(
-            curves.len() - 1,
-            Curve::dotted(&m.t, &one, RGBColor(200, 40, 40), "ρ = 1".to_string()),
-        );
-        let caption = format!(
-            "({}) feasibility: best wheel utilisation ρ",
-            panel_letter(next)
-        );
-        panel(&panels[next], &caption, "ρ", &curves, &[])?;
-        next += 1;
-    }
-    if input.extra.information {
-        let curves = scalar_curves(input, |s| &s.info_min, "λ_min");
-        let caption = format!(
-            "({}) information: λ_min of ∫YᵀY dt over 10 s",
-            panel_letter(next)
-        );
-        panel(&panels[next], &caption, "λ_min", &curves, &[])?;
+        for (s, column) in spec.series.iter().zip(&columns) {
+            let colour = rgb(s.colour);
+            curves.push(match s.role {
+                Role::Value => Curve::solid(&input.mrac.t, column, colour),
+                Role::Reference => Curve::dashed(&input.mrac.t, column, colour),
+                Role::Limit => Curve::dotted(&input.mrac.t, column, blend(colour)),
+                Role::Guide => Curve::dotted(&input.mrac.t, column, colour),
+            });
+        }
+        let mut key: Vec<KeyItem> = spec
+            .key
+            .iter()
+            .map(|k| KeyItem {
+                colour: k.colour.map_or(BLACK, rgb),
+                dash: dash_of(k.role),
+                text: k.text.clone(),
+            })
+            .collect();
+        if let Some((_, label)) = input.baseline {
+            key.push(KeyItem {
+                colour: BASELINE_COLOR,
+                dash: Dash::Dashed,
+                text: label.to_string(),
+            });
+        }
+        let mut guides = Vec::new();
+        for g in &spec.guides {
+            guides.push(g.value);
+            if spec.symmetric_guides {
+                guides.push(-g.value);
+            }
+        }
+        let caption = format!("({}) {}", panel_letter(index), spec.title);
+        panel(area, &caption, spec.y_label, &curves, &key, &guides)?;
     }
     Ok(())
+}
+
+/// A key's swatch style for a role.
+fn dash_of(role: Role) -> Dash {
+    match role {
+        Role::Value => Dash::Solid,
+        Role::Reference => Dash::Dashed,
+        Role::Limit | Role::Guide => Dash::Dotted,
+    }
+}
+
+/// One entry of a panel's key.
+struct KeyItem {
+    colour: RGBColor,
+    dash: Dash,
+    text: String,
 }
 
 /// Height of one row of a panel's key, pixels.
@@ -365,7 +311,7 @@ type KeyEntry = (i32, RGBColor, Dash, String);
 /// Places the labelled curves left to right, wrapping to a new row where the panel's width ends.
 fn key_layout<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    entries: &[&Curve<'_>],
+    entries: &[KeyItem],
 ) -> Vec<Vec<KeyEntry>> {
     let width = i32::try_from(area.dim_in_pixel().0).unwrap_or(i32::MAX);
     let font: TextStyle<'_> = (FONT, 22).into_font().into();
@@ -373,15 +319,15 @@ fn key_layout<DB: DrawingBackend>(
     let mut x = width;
     for c in entries {
         let text_w = area
-            .estimate_text_size(&c.label, &font)
-            .map_or(12 * c.label.chars().count() as i32, |(w, _)| w as i32);
+            .estimate_text_size(&c.text, &font)
+            .map_or(12 * c.text.chars().count() as i32, |(w, _)| w as i32);
         let w = KEY_SAMPLE_PX + 8 + text_w + 24;
         if x + w > width {
             rows.push(Vec::new());
             x = 100;
         }
         if let Some(row) = rows.last_mut() {
-            row.push((x, c.color, c.dash, c.label.clone()));
+            row.push((x, c.colour, c.dash, c.text.clone()));
         }
         x += w;
     }
@@ -415,28 +361,6 @@ fn draw_key<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The second robot's curves of a panel: one dashed, paler curve per series, labelled once.
-fn baseline_curves<'a>(
-    t: &'a [f64],
-    series: &'a [Vec<f64>],
-    colors: &[RGBColor],
-    label: &str,
-) -> Vec<Curve<'a>> {
-    series
-        .iter()
-        .zip(colors)
-        .enumerate()
-        .map(|(i, (v, c))| {
-            let label = if i == 0 {
-                label.to_string()
-            } else {
-                String::new()
-            };
-            Curve::dashed(t, v, blend(*c), label)
-        })
-        .collect()
-}
-
 fn blend(c: RGBColor) -> RGBColor {
     let mix = |v: u8| ((u16::from(v) + 2 * 200) / 3) as u8;
     RGBColor(mix(c.0), mix(c.1), mix(c.2))
@@ -453,35 +377,31 @@ struct Curve<'a> {
     t: &'a [f64],
     v: &'a [f64],
     color: RGBColor,
-    label: String,
     dash: Dash,
 }
 
 impl<'a> Curve<'a> {
-    fn solid(t: &'a [f64], v: &'a [f64], color: RGBColor, label: String) -> Self {
+    fn solid(t: &'a [f64], v: &'a [f64], color: RGBColor) -> Self {
         Self {
             t,
             v,
             color,
-            label,
             dash: Dash::Solid,
         }
     }
-    fn dashed(t: &'a [f64], v: &'a [f64], color: RGBColor, label: String) -> Self {
+    fn dashed(t: &'a [f64], v: &'a [f64], color: RGBColor) -> Self {
         Self {
             t,
             v,
             color,
-            label,
             dash: Dash::Dashed,
         }
     }
-    fn dotted(t: &'a [f64], v: &'a [f64], color: RGBColor, label: String) -> Self {
+    fn dotted(t: &'a [f64], v: &'a [f64], color: RGBColor) -> Self {
         Self {
             t,
             v,
             color,
-            label,
             dash: Dash::Dotted,
         }
     }
@@ -511,6 +431,7 @@ fn panel<DB: DrawingBackend>(
     caption: &str,
     y_label: &str,
     curves: &[Curve<'_>],
+    key: &[KeyItem],
     guides: &[f64],
 ) -> DrawResult<DB> {
     let t_max = curves
@@ -521,8 +442,7 @@ fn panel<DB: DrawingBackend>(
     let (lo, hi) = value_range(curves, &[]);
     let area = area.margin(8, 16, 8, 40);
     // The key goes in a strip under the chart, never over the curves.
-    let entries: Vec<&Curve<'_>> = curves.iter().filter(|c| !c.label.is_empty()).collect();
-    let key_rows = key_layout(&area, &entries);
+    let key_rows = key_layout(&area, key);
     let key_h = KEY_ROW_PX * key_rows.len() as u32 + 4;
     let (area, key_area) = area.split_vertically(area.dim_in_pixel().1.saturating_sub(key_h));
     draw_key(&key_area, &key_rows)?;
@@ -568,29 +488,6 @@ fn panel<DB: DrawingBackend>(
     Ok(())
 }
 
-/// One scalar series of both robots: the second robot's dashed grey (first), the MRAC run's solid (last).
-fn scalar_curves<'a>(
-    input: &FigureInput<'a>,
-    series: impl Fn(&'a Series) -> &'a [f64],
-    name: &str,
-) -> Vec<Curve<'a>> {
-    let mut curves: Vec<Curve<'a>> = input.baseline.map_or_else(Vec::new, |(b, label)| {
-        vec![Curve::dashed(
-            &b.t,
-            series(b),
-            BASELINE_COLOR,
-            label.to_string(),
-        )]
-    });
-    curves.push(Curve::solid(
-        &input.mrac.t,
-        series(input.mrac),
-        rgb(palette::LYAPUNOV),
-        name.to_string(),
-    ));
-    curves
-}
-
 /// The letter of the panel at `index` (0 = a).
 fn panel_letter(index: usize) -> char {
     char::from(b'a' + u8::try_from(index.min(25)).unwrap_or(25))
@@ -604,4 +501,108 @@ fn tick_label(v: f64) -> String {
         "-0" | "" => "0".to_string(),
         t => t.to_string(),
     }
+}
+
+/// What `figures` is asked for.
+#[derive(Debug, Clone)]
+pub struct FiguresOptions {
+    /// The directory for `<scenario>.png` and `.svg` (created with its parents if missing).
+    pub out: std::path::PathBuf,
+    /// The second robot, drawn dashed beside the first.
+    pub compare: Option<crate::scenario::compare::Comparison>,
+    /// Samples per simulated second.
+    pub sample_hz: f64,
+    /// Panels beyond the paper's six.
+    pub extra: ExtraPanels,
+}
+
+/// What `figures` wrote and ran.
+#[derive(Debug, Clone)]
+pub struct FiguresSummary {
+    /// The PNG.
+    pub png: std::path::PathBuf,
+    /// The SVG.
+    pub svg: std::path::PathBuf,
+    /// The first robot's run.
+    pub robot: crate::run::RunSummary,
+    /// The second robot's, with its label.
+    pub compare: Option<(String, crate::run::RunSummary)>,
+}
+
+/// Why `figures` stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum FiguresError {
+    /// `--sample-hz` or another option.
+    #[error(transparent)]
+    Usage(#[from] crate::failures::UsageError),
+    /// A parameter.
+    #[error(transparent)]
+    Param(#[from] crate::sim::ParamError),
+    /// The output directory.
+    #[error(transparent)]
+    Output(#[from] crate::output::OutputError),
+    /// Drawing or writing the figure.
+    #[error(transparent)]
+    Figure(#[from] FigureError),
+    /// A signal.
+    #[error(transparent)]
+    Interrupted(#[from] crate::interrupt::Interrupted),
+}
+
+/// Runs a robot, keeping the series a figure needs.
+fn collect(
+    scenario: &crate::scenario::Scenario,
+    sampling: crate::run::Sampling,
+) -> Result<(Series, crate::run::RunSummary), FiguresError> {
+    let mut series = Series::default();
+    let summary = crate::run::run(scenario, sampling, |s| -> Result<(), FiguresError> {
+        crate::interrupt::check()?;
+        series.push(s);
+        Ok(())
+    })?;
+    Ok((series, summary))
+}
+
+/// `figures`: runs `scenario` (and its second robot) and draws the paper's panels into `options.out`.
+///
+/// # Errors
+/// A bad `--sample-hz` or output directory (before any work), a signal, drawing or writing the figure.
+pub fn run_figures(
+    scenario: &crate::scenario::Scenario,
+    options: &FiguresOptions,
+) -> Result<FiguresSummary, FiguresError> {
+    use crate::output::dir::{Contents, OutputDir};
+    let sampling = crate::run::Sampling::from_hz(options.sample_hz, scenario.config.dt_s)?;
+    let compare_sampling = options
+        .compare
+        .as_ref()
+        .map(|c| crate::simulate::compare_sampling(options.sample_hz, c))
+        .transpose()?;
+    let dir = OutputDir::claim("--out", &options.out, Contents::Any)?;
+    let (mrac, robot) = collect(scenario, sampling)?;
+    let baseline = match (&options.compare, compare_sampling) {
+        (Some(c), Some(sampling)) => Some((c, collect(&c.scenario, sampling)?)),
+        _ => None,
+    };
+    let png = dir.join(&format!("{}.png", scenario.slug));
+    let svg = dir.join(&format!("{}.svg", scenario.slug));
+    crate::interrupt::check()?;
+    write_figure(
+        &FigureInput {
+            title: &scenario.file.name,
+            mrac: &mrac,
+            baseline: baseline
+                .as_ref()
+                .map(|(c, (series, _))| (series, c.label.as_str())),
+            extra: options.extra,
+        },
+        &png,
+        &svg,
+    )?;
+    Ok(FiguresSummary {
+        png,
+        svg,
+        robot,
+        compare: baseline.map(|(c, (_, s))| (c.label.clone(), s)),
+    })
 }

@@ -160,9 +160,9 @@ pub fn frame_count(fps: f64, start_s: f64, end_s: f64, duration_s: f64) -> Resul
         let largest = if span_s > 0.0 {
             format!(
                 "; from --start {} s to --end {} s the largest --fps is {}",
-                crate::sim::params::number(start_s),
-                crate::sim::params::number(end_s),
-                crate::sim::params::number(((MAX_FRAMES - 1) as f64 / span_s).floor())
+                crate::text::number(start_s),
+                crate::text::number(end_s),
+                crate::text::number(((MAX_FRAMES - 1) as f64 / span_s).floor())
             )
         } else {
             String::new()

@@ -22,3 +22,5 @@ pub const PARAMETERS: [Srgb8; 7] = [BLUE, ORANGE, GREEN, RED, PURPLE, BROWN, PIN
 pub const LYAPUNOV: Srgb8 = PURPLE;
 /// The non-adaptive baseline drawn beside the MRAC run.
 pub const BASELINE: Srgb8 = [120, 120, 120];
+/// Guide lines across a plot (a threshold such as ρ = 1 or ±5 cm).
+pub const GUIDE: Srgb8 = [200, 40, 40];

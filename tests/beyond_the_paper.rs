@@ -1,4 +1,4 @@
-//! The adaptation laws, the min-max allocation, the feasibility ρ and the information λ_min of issue 12: each
+//! The adaptation laws, the min-max allocation, the feasibility ρ and the information λ_min (docs/CONTROL.md): each
 //! law's defining property, the allocation and ρ against a brute-force scan, and `identify-slope`'s convergence.
 
 mod common;

@@ -788,7 +788,7 @@ fn each_class_of_error_has_one_exit_status_in_every_command() {
     for piece in [
         "1 a file-system operation failed",
         "2 invalid input",
-        "3 the simulation diverged",
+        "3 a simulation diverged",
         "130",
     ] {
         assert!(text.contains(piece), "--help lacks {piece:?}: {text}");

@@ -4,8 +4,9 @@
 //! schema's field names and a value grammar. Every case runs `simulate` and must end with exit 0, 2 or 3, no
 //! panic, one informative line for a refusal, and no file left behind on a refusal.
 //!
-//! 2,000 cases with a fixed seed, then 200 with a seed from the clock (printed, so a failure can be replayed
-//! with `MECANUM_FUZZ_SEED=N`); `MECANUM_FUZZ_CASES` changes the fixed run's size.
+//! 2,000 cases from two fixed seeds, the same in every run (a failure in CI replays here). Exploring beyond
+//! them is an opt-in command: `MECANUM_FUZZ_SEED=clock cargo test --test fuzz_scenarios` draws a seed from the
+//! clock and prints it (replay with `MECANUM_FUZZ_SEED=N`); `MECANUM_FUZZ_CASES=N` changes the size.
 
 use mecanum_mrac::scenario::Scenario;
 use mecanum_mrac::scenario::builtin::BUILTIN;
@@ -493,12 +494,23 @@ fn scenario_files_and_overrides_never_panic_or_leave_files() {
         .ok()
         .and_then(|n| n.parse().ok())
         .unwrap_or(2000u32);
-    if let Some(seed) = std::env::var("MECANUM_FUZZ_SEED")
-        .ok()
-        .and_then(|s| s.parse().ok())
-    {
-        fuzz(seed, cases);
-        return;
+    match std::env::var("MECANUM_FUZZ_SEED").ok().as_deref() {
+        Some("clock") => {
+            let seed = std::time::SystemTime::now()
+                .duration_since(std::time::UNIX_EPOCH)
+                .map_or(1, |d| d.as_secs());
+            println!("time-seeded fuzz run: MECANUM_FUZZ_SEED={seed}");
+            fuzz(seed, cases);
+            return;
+        }
+        Some(text) => {
+            let seed = text
+                .parse()
+                .unwrap_or_else(|_| panic!("MECANUM_FUZZ_SEED={text}: a whole number or `clock`"));
+            fuzz(seed, cases);
+            return;
+        }
+        None => {}
     }
     // Two halves on two threads: the machines have two cores and each case is mostly a process start.
     let halves: Vec<_> = [20_261_213u64, 20_261_214]
@@ -510,11 +522,6 @@ fn scenario_files_and_overrides_never_panic_or_leave_files() {
             std::panic::resume_unwind(panic);
         }
     }
-    let clock_seed = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map_or(1, |d| d.as_secs());
-    println!("time-seeded fuzz run: MECANUM_FUZZ_SEED={clock_seed}");
-    fuzz(clock_seed, 200);
     let [ok, refused, diverged] = OUTCOMES
         .each_ref()
         .map(|c| c.load(std::sync::atomic::Ordering::Relaxed));

@@ -99,7 +99,7 @@ proptest! {
         let n = model.normal_forces_n();
         let weight = plant.mass_kg * plant.gravity_m_s2 * plant.slope_rad.cos();
         prop_assert!((n.sum() - weight).abs() < 1e-9 * weight);
-        // Wheel positions from ERRATA.md, written out here independently of the model's sign table.
+        // Wheel positions from docs/MODEL.md, written out here independently of the model's sign table.
         let xs = Vector4::new(1.0, -1.0, -1.0, 1.0) * plant.half_width_m;
         let ys = Vector4::new(1.0, 1.0, -1.0, -1.0) * plant.half_length_m;
         prop_assert!((n.dot(&xs) / weight - plant.cog_m[0]).abs() < 1e-9);

@@ -1,4 +1,4 @@
-//! The paper's two scenarios against the independent reference solutions and the facts of ERRATA.md.
+//! The paper's two scenarios against the independent reference solutions and the facts of docs/MODEL.md.
 
 mod common;
 

@@ -331,6 +331,15 @@ fn golden_dir(backend: BackendChoice) -> PathBuf {
         .join(backend.to_string())
 }
 
+/// A pixel whose FLIP error exceeds this is drawn wrong, not merely shaded differently.
+const BAD_FLIP: f32 = 0.1;
+/// The gate, from what the goldens need: made on an Intel Xeon, they measure here (AMD EPYC, the same Mesa)
+/// mean 0.0012–0.0016, p99 0.013–0.031, max 0.038, no pixel above 0.1 (docs/TESTING.md). The bounds leave
+/// about three times that, and 40 of the 76,800 pixels (a short line or a few glyphs) may be wrong.
+const MAX_MEAN_FLIP: f32 = 0.005;
+const MAX_P99_FLIP: f32 = 0.06;
+const MAX_BAD_PIXELS: usize = 40;
+
 #[test]
 fn golden_images_match_within_flip_tolerance() {
     let bless = std::env::var_os("MECANUM_BLESS").is_some();
@@ -375,7 +384,12 @@ fn golden_images_match_within_flip_tolerance() {
             let mut pool = nv_flip::FlipPool::from_image(&error);
             let mean = pool.mean();
             let p99 = pool.get_percentile(0.99, true);
-            if mean > 0.01 || p99 > 0.15 {
+            let worst = error.to_vec().into_iter().fold(0.0_f32, f32::max);
+            let bad = error.to_vec().iter().filter(|e| **e > BAD_FLIP).count();
+            println!(
+                "{backend}/{name}: FLIP mean {mean:.5}, p99 {p99:.4}, max {worst:.4}, {bad} pixels above {BAD_FLIP}"
+            );
+            if mean > MAX_MEAN_FLIP || p99 > MAX_P99_FLIP || bad > MAX_BAD_PIXELS {
                 let out = failures_dir.join(backend.to_string());
                 std::fs::create_dir_all(&out).expect("mkdir");
                 actual
@@ -387,7 +401,7 @@ fn golden_images_match_within_flip_tolerance() {
                     .save(out.join(format!("{name}-difference.png")))
                     .expect("save");
                 failures.push(format!(
-                    "{backend}/{name}: FLIP mean {mean:.4}, p99 {p99:.4}"
+                    "{backend}/{name}: FLIP mean {mean:.4}, p99 {p99:.4}, {bad} pixels above {BAD_FLIP}"
                 ));
             }
         }

@@ -52,9 +52,18 @@ fn icy_slope_saturates_and_breaks_monotone_lyapunov() {
         "wheel 3 saturated almost throughout"
     );
     assert!(m.wheels[1].saturated_s > 0.5 && m.wheels[3].saturated_s > 0.5);
+    // Unsaturated, V falls every step (paper-flat's largest step change is negative); round-off is about
+    // 1e-14 of V ≈ 100. A rise a hundred million times that is the saturation's, not the integrator's.
+    let (_, flat) = run_collect(&scenario("paper-flat", &[]), 10.0);
     assert!(
-        m.lyapunov.max_step_increase > 0.0,
-        "V rises while wheels saturate"
+        flat.metrics.lyapunov.max_step_increase < 0.0,
+        "unsaturated V never rises: {}",
+        flat.metrics.lyapunov.max_step_increase
+    );
+    assert!(
+        m.lyapunov.max_step_increase > 1e-6,
+        "V rises while wheels saturate: {}",
+        m.lyapunov.max_step_increase
     );
     assert!(m.settle_time_s.y_5cm.is_some() && m.settle_time_s.x_5cm.is_none());
     let (_, lost) = run_collect(&scenario("icy-slope", &["terrain.friction=0.3"]), 10.0);

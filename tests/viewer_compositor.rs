@@ -48,12 +48,7 @@ fn script(frame: usize, state: &mut ViewerState, size_points: egui::Vec2) -> Vec
 
 fn read_window(gpu: &GpuContext, compositor: &Compositor) -> Vec<u8> {
     let window = compositor.window_image().expect("a frame was recorded");
-    let mut encoder = gpu
-        .device
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
-    window.record_copy(&mut encoder);
-    gpu.queue.submit([encoder.finish()]);
-    window.read_rgb(&gpu.device).expect("readback")
+    window.read_rgb(gpu).expect("readback")
 }
 
 fn write_png(path: &PathBuf, rgb: &[u8], size_px: [u32; 2]) {
@@ -127,7 +122,7 @@ fn compare(backend: BackendChoice, size_px: [u32; 2], pixels_per_point: f32) -> 
                 .device
                 .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
             let frame_stats = compositor
-                .record(&mut encoder, &egui_ctx, size_px, scene_px, Some(scene), ui)
+                .record(&mut encoder, &egui_ctx, size_px, scene_px, scene, ui)
                 .expect("record");
             gpu.queue.submit([encoder.finish()]);
             frames.push((read_window(&gpu, compositor), frame_stats));

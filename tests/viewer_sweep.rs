@@ -10,18 +10,11 @@ use egui_kittest::kittest::Queryable;
 use mecanum_mrac::viewer::state::ViewerState;
 
 fn harness() -> Harness<'static, ViewerState> {
-    let state = ViewerState::new(common::scenario("paper-slope", &[]), false).expect("state");
-    Harness::builder()
-        .with_size(egui::vec2(340.0, 1700.0))
-        .build_ui_state(
-            |ui, state: &mut ViewerState| {
-                mecanum_mrac::viewer::style::apply_style(ui.ctx());
-                for action in state.controls_ui(ui) {
-                    state.apply(action);
-                }
-            },
-            state,
-        )
+    common::viewer_harness(
+        "paper-slope",
+        egui::vec2(340.0, 1700.0),
+        common::ViewerPart::Controls,
+    )
 }
 
 fn open(h: &mut Harness<'static, ViewerState>, path: &str) {

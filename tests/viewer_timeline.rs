@@ -11,21 +11,15 @@ use mecanum_mrac::viewer::state::ViewerState;
 use mecanum_mrac::viewer::timeline::Timeline;
 
 fn harness() -> Harness<'static, ViewerState> {
-    let state = ViewerState::new(common::scenario("paper-slope", &[]), false).expect("state");
-    Harness::builder()
-        .with_size(egui::vec2(1200.0, 120.0))
-        .build_ui_state(
-            |ui, state: &mut ViewerState| {
-                for action in state.timeline_ui(ui) {
-                    state.apply(action);
-                }
-            },
-            state,
-        )
+    common::viewer_harness(
+        "paper-slope",
+        egui::vec2(1200.0, 120.0),
+        common::ViewerPart::Timeline,
+    )
 }
 
 fn slider<'a>(h: &'a Harness<'static, ViewerState>) -> egui_kittest::Node<'a> {
-    h.get_by_role_and_label(egui::accesskit::Role::Slider, "timeline (s)")
+    common::slider(h, "timeline (s)")
 }
 
 #[test]

@@ -7,25 +7,14 @@ use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use mecanum_mrac::viewer::state::ViewerState;
 
-/// The slider itself (its value box carries the same label).
-fn slider<'a>(h: &'a Harness<'static, ViewerState>, label: &'a str) -> egui_kittest::Node<'a> {
-    h.get_by_role_and_label(egui::accesskit::Role::Slider, label)
-}
+use common::slider;
 
 fn harness() -> Harness<'static, ViewerState> {
-    let state = ViewerState::new(common::scenario("paper-slope", &[]), false).expect("state");
-    Harness::builder()
-        .with_size(egui::vec2(340.0, 1100.0))
-        .build_ui_state(
-            |ui, state: &mut ViewerState| {
-                mecanum_mrac::viewer::style::apply_style(ui.ctx());
-                // As the window does: the panel's actions are carried out after it is drawn.
-                for action in state.controls_ui(ui) {
-                    state.apply(action);
-                }
-            },
-            state,
-        )
+    common::viewer_harness(
+        "paper-slope",
+        egui::vec2(340.0, 1100.0),
+        common::ViewerPart::Controls,
+    )
 }
 
 #[test]

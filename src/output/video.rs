@@ -189,9 +189,14 @@ fn own_group(command: &mut Command) {
     std::os::unix::process::CommandExt::process_group(command, 0);
 }
 
+/// Why a helper program (ffmpeg's `-version`, ffprobe) gave no answer: the message.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+struct NoAnswer(String);
+
 /// Runs `program` with `args` to its end and returns its standard output, or why not: it could not start,
 /// failed, or ran longer than [`silence_limit`] (it is then killed).
-fn run_briefly(program: &str, args: &[&str]) -> Result<String, String> {
+fn run_briefly(program: &str, args: &[&str]) -> Result<String, NoAnswer> {
     let mut command = Command::new(program);
     command
         .args(args)
@@ -201,7 +206,7 @@ fn run_briefly(program: &str, args: &[&str]) -> Result<String, String> {
     own_group(&mut command);
     let mut child = command
         .spawn()
-        .map_err(|e| format!("{program} cannot be started ({e})"))?;
+        .map_err(|e| NoAnswer(format!("{program} cannot be started ({e})")))?;
     let stdout = child.stdout.take();
     let stderr = child.stderr.take();
     let out = std::thread::spawn(move || read_all(stdout));
@@ -213,13 +218,13 @@ fn run_briefly(program: &str, args: &[&str]) -> Result<String, String> {
             Ok(None) if started.elapsed() > silence_limit() => {
                 kill_group(&mut child);
                 let _ = child.wait();
-                return Err(format!(
+                return Err(NoAnswer(format!(
                     "{program} did not answer within {} s and was stopped",
                     silence_limit().as_secs()
-                ));
+                )));
             }
             Ok(None) => std::thread::sleep(Duration::from_millis(10)),
-            Err(e) => return Err(format!("{program}: {e}")),
+            Err(e) => return Err(NoAnswer(format!("{program}: {e}"))),
         }
     };
     let out = out.join().unwrap_or_default();
@@ -227,7 +232,10 @@ fn run_briefly(program: &str, args: &[&str]) -> Result<String, String> {
     if status.success() {
         Ok(out)
     } else {
-        Err(format!("{program} failed ({status}): {}", last_lines(&err)))
+        Err(NoAnswer(format!(
+            "{program} failed ({status}): {}",
+            last_lines(&err)
+        )))
     }
 }
 
@@ -278,7 +286,7 @@ pub fn check_ffmpeg(label: &str) -> Result<(), VideoError> {
     for program in ["ffmpeg", "ffprobe"] {
         run_briefly(program, &["-version"]).map_err(|why| VideoError::NoFfmpeg {
             label: label.to_string(),
-            why,
+            why: why.to_string(),
         })?;
     }
     Ok(())
@@ -591,7 +599,7 @@ impl VideoWriter {
                 &destination,
             ],
         )
-        .map_err(|why| unverified(why.replace(&destination, "the file")))?;
+        .map_err(|why| unverified(why.to_string().replace(&destination, "the file")))?;
         let field = |name: &str| {
             out.lines()
                 .find_map(|l| l.strip_prefix(&format!("{name}=")))

@@ -13,7 +13,7 @@ use std::collections::VecDeque;
 /// Size of the square shadow map, texels: the scene's shadow region is drawn at this resolution.
 pub const SHADOW_MAP_SIZE: u32 = 1024;
 
-/// Wheel force directions in the body frame: wheel i pushes along (b_i, 1)/√2 (ERRATA.md).
+/// Wheel force directions in the body frame: wheel i pushes along (b_i, 1)/√2 (docs/MODEL.md).
 pub const WHEEL_FORCE_SIGNS: [f32; 4] = [-1.0, 1.0, -1.0, 1.0];
 
 /// Drawing options.

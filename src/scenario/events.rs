@@ -4,8 +4,8 @@
 
 use super::schema::{EVENT_FIELDS, PayloadSection, ScenarioFile};
 use super::{ScenarioError, WHOLE_STEP_TOLERANCE, set_path, to_config};
-use crate::sim::params::{clip, format_list, number};
 use crate::sim::{ControllerChange, Event, ParamError, PlantChange};
+use crate::text::{clip, format_list, number};
 use nalgebra::{SVector, Vector3};
 use toml::{Table, Value};
 

@@ -9,11 +9,11 @@ pub mod edited;
 mod events;
 pub mod schema;
 
-use crate::sim::params::{clip, clip_message, format_list, number};
 use crate::sim::{
     AdaptationLaw, AllocationMethod, AxisReference, ControllerConfig, CoriolisModel, Gains,
     ParamError, PlantParams, Reference, RegressorVariant, SimulationConfig, SineTerm,
 };
+use crate::text::{clip, clip_message, format_list, number};
 use nalgebra::{SVector, Vector3, Vector4};
 use schema::{
     AdaptationName, AllocationName, CoriolisName, FieldKind, RegressorName, ScenarioFile,

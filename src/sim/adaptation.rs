@@ -1,7 +1,6 @@
 //! Adaptation laws beyond the paper's θ̂̇ = −Γ·Yᵀ·s: projection onto a box, σ-modification, e-modification, and
 //! freezing while a wheel saturates. Each starts from τ = −Γ·Yᵀ·s, what the paper's law would do.
 
-use super::params::ControllerConfig;
 use nalgebra::{SVector, Vector3};
 
 /// Which adaptation law updates θ̂.
@@ -46,17 +45,34 @@ pub fn default_box(half_width_m: f64, half_length_m: f64) -> (SVector<f64, 7>, S
     (min, max)
 }
 
+/// What a law needs of the controller's configuration (borrowed from it for each evaluation).
+#[derive(Debug, Clone, Copy)]
+pub struct LawParams<'a> {
+    /// The law.
+    pub law: AdaptationLaw,
+    /// diag(Γ).
+    pub gamma: &'a SVector<f64, 7>,
+    /// The projection box's lower corner, θ's units.
+    pub theta_min: &'a SVector<f64, 7>,
+    /// Its upper corner.
+    pub theta_max: &'a SVector<f64, 7>,
+    /// σ of σ-modification.
+    pub sigma: f64,
+    /// η of e-modification.
+    pub eta: f64,
+}
+
 /// θ̂̇ for the configured law, given τ = −Γ·Yᵀ·s, the current θ̂ and s (freezing is applied by the caller,
 /// which knows the commanded forces).
 #[inline(always)]
 pub fn rate(
-    config: &ControllerConfig,
+    config: &LawParams<'_>,
     tau: SVector<f64, 7>,
     theta_hat: &SVector<f64, 7>,
     s: &Vector3<f64>,
 ) -> SVector<f64, 7> {
-    let gamma = &config.gains.gamma;
-    match config.adaptation {
+    let gamma = config.gamma;
+    match config.law {
         AdaptationLaw::Plain => tau,
         AdaptationLaw::Projection => {
             let mut out = tau;
@@ -89,7 +105,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_default_box_for_the_papers_robot_is_the_issues() {
+    fn the_default_box_for_the_papers_robot_is_the_documented_one() {
         let (min, max) = default_box(0.4, 0.6);
         let want_min = [0.0, 0.0, -40.0, -60.0, -50.0, -20.0, -30.0];
         let want_max = [100.0, 52.0, 40.0, 60.0, 50.0, 20.0, 30.0];

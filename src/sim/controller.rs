@@ -75,7 +75,7 @@ pub struct ReferenceVelocity {
     pub v_r_dot: Vector3<f64>,
 }
 
-/// Reference velocity v_r and its derivative v̇_r (ERRATA.md, "v̇_r"): v_r = Rᵀq̇_r,
+/// Reference velocity v_r and its derivative v̇_r (docs/MODEL.md, "v̇_r"): v_r = Rᵀq̇_r,
 /// v̇_r = (dRᵀ/dφ)·ω·q̇_r + Rᵀ·q̈_r with q̈_r = q̈_d − Λ·(q̇ − q̇_d) from the measured q̇ = R·v_b.
 /// `heading` must be that of `measured.pose.z`.
 #[inline(always)]
@@ -142,7 +142,7 @@ pub fn control(
         SVector::zeros()
     } else {
         let tau = -(gains.gamma.component_mul(&(y.transpose() * s)));
-        adaptation::rate(config, tau, &measured.theta_hat, &s)
+        adaptation::rate(&config.law(), tau, &measured.theta_hat, &s)
     };
     ControlOutput {
         heading,

@@ -9,6 +9,7 @@ pub mod events;
 pub mod information;
 pub mod integrator;
 pub mod model;
+pub mod param_error;
 pub mod params;
 pub mod reference;
 pub mod regressor;
@@ -17,8 +18,7 @@ pub mod simulation;
 pub use adaptation::AdaptationLaw;
 pub use allocation::AllocationMethod;
 pub use events::{ControllerChange, Event, PlantChange, payload_moved};
-pub use params::{
-    ControllerConfig, CoriolisModel, Gains, ParamError, PlantParams, RegressorVariant,
-};
+pub use param_error::ParamError;
+pub use params::{ControllerConfig, CoriolisModel, Gains, PlantParams, RegressorVariant};
 pub use reference::{AxisReference, Reference, SineTerm};
 pub use simulation::{Checkpoint, CogEstimate, Divergence, Simulation, SimulationConfig, Snapshot};

@@ -1,9 +1,10 @@
-//! The plant: H·v̇_b + C(v_b)·v_b + G_b(φ) = B·u_s on the slope, q̇ = R(φ)·v_b (ERRATA.md).
+//! The plant: H·v̇_b + C(v_b)·v_b + G_b(φ) = B·u_s on the slope, q̇ = R(φ)·v_b (docs/MODEL.md).
 //!
 //! [`Model`] caches everything that only depends on the parameters (H, H⁻¹, B, its pseudo-inverse, the friction
 //! limits, the true θ) so that evaluating the dynamics allocates nothing and inverts nothing.
 
-use super::params::{CoriolisModel, ParamError, PlantParams};
+use super::param_error::ParamError;
+use super::params::{CoriolisModel, PlantParams};
 use nalgebra::{Matrix3, Matrix3x4, Matrix4x3, SVector, Vector3, Vector4};
 
 /// The true parameter vector θ = [m, I_z, m·x_g, m·y_g, m·sin α, m·x_g·sin α, m·y_g·sin α].
@@ -241,7 +242,7 @@ impl Model {
     }
 }
 
-/// C(ω) for a variant, mass and CoG: the exact skew-symmetric matrix or the paper's printed one (ERRATA.md).
+/// C(ω) for a variant, mass and CoG: the exact skew-symmetric matrix or the paper's printed one (docs/MODEL.md).
 #[inline]
 pub fn coriolis_matrix(
     model: CoriolisModel,

@@ -3,14 +3,16 @@
 //! Every field is in SI units and radians. The checks live here, not in the scenario parser, so that a value
 //! changed live (a viewer slider, a test) is refused with the same message as the same value in a file.
 
-use super::adaptation::{AdaptationLaw, default_box};
+use super::adaptation::{AdaptationLaw, LawParams, default_box};
 use super::allocation::AllocationMethod;
+use super::param_error::ParamError;
+use crate::text::{format_list, number};
 use nalgebra::{SVector, Vector3, Vector4};
 
 /// Which Coriolis/centrifugal matrix C(ω) the plant integrates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CoriolisModel {
-    /// The skew-symmetric rigid-body matrix of ERRATA.md (physically exact).
+    /// The skew-symmetric rigid-body matrix of docs/MODEL.md (physically exact).
     #[default]
     Exact,
     /// The matrix as printed in the paper (CoG rotated to (y_g, −x_g)); kept to show the typo.
@@ -25,148 +27,6 @@ pub enum RegressorVariant {
     Matched,
     /// The paper's Y as printed, with ω_r where the paper writes it (does not converge on the slope).
     Printed,
-}
-
-/// A parameter that is outside its valid range.
-///
-/// `field` is the dotted scenario path (`robot.mass`), so the same message serves a file, a `--set` and a slider.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{field} = {value}: {allowed}")]
-pub struct ParamError {
-    /// Dotted path of the offending field, as in a scenario file (`terrain.slope`).
-    pub field: String,
-    /// The offending value, as the user would write it.
-    pub value: String,
-    /// What is allowed instead, in words with units.
-    pub allowed: String,
-}
-
-impl ParamError {
-    /// Builds an error for `field` holding `value`, with the rule `allowed`.
-    pub fn new(
-        field: impl Into<String>,
-        value: impl ValueText,
-        allowed: impl Into<String>,
-    ) -> Self {
-        Self {
-            field: field.into(),
-            value: clip(&value.value_text()),
-            allowed: allowed.into(),
-        }
-    }
-}
-
-/// Longest value text a message repeats; longer ones are cut with their length noted.
-const MAX_VALUE_CHARS: usize = 80;
-
-/// `text`, cut to [`MAX_VALUE_CHARS`] characters with "… (N characters)" when longer.
-pub fn clip(text: &str) -> String {
-    let count = text.chars().count();
-    if count <= MAX_VALUE_CHARS {
-        text.to_string()
-    } else {
-        let head: String = text.chars().take(MAX_VALUE_CHARS - 20).collect();
-        format!("{head}… ({count} characters)")
-    }
-}
-
-/// Longest message kept whole; a longer one (quoting a long value) keeps its start and its end.
-const MAX_MESSAGE_CHARS: usize = 200;
-
-/// `message` with its middle cut out when it is longer than [`MAX_MESSAGE_CHARS`], so that what it says
-/// after a long quoted value ("expected f64") survives.
-pub fn clip_message(message: &str) -> String {
-    let chars: Vec<char> = message.chars().collect();
-    if chars.len() <= MAX_MESSAGE_CHARS {
-        return message.to_string();
-    }
-    let head: String = chars[..100].iter().collect();
-    let tail: String = chars[chars.len() - 60..].iter().collect();
-    format!("{head} … {tail} ({} characters)", chars.len())
-}
-
-/// A value as a message shows it: numbers compact (`1e-300`, `0.25`, `3`), text as given.
-pub trait ValueText {
-    /// The text.
-    fn value_text(&self) -> String;
-}
-
-impl ValueText for f64 {
-    fn value_text(&self) -> String {
-        number(*self)
-    }
-}
-
-impl ValueText for f32 {
-    fn value_text(&self) -> String {
-        number(f64::from(*self))
-    }
-}
-
-impl ValueText for u32 {
-    fn value_text(&self) -> String {
-        self.to_string()
-    }
-}
-
-impl ValueText for u64 {
-    fn value_text(&self) -> String {
-        self.to_string()
-    }
-}
-
-impl ValueText for &str {
-    fn value_text(&self) -> String {
-        (*self).to_string()
-    }
-}
-
-impl ValueText for String {
-    fn value_text(&self) -> String {
-        self.clone()
-    }
-}
-
-/// A number the way a person would type it: plain between 1e-4 and 1e15, in exponent form outside (the
-/// shortest text that reads back as the same number either way).
-pub fn number(value: f64) -> String {
-    let magnitude = value.abs();
-    if value == 0.0 || !value.is_finite() || (1e-4..1e15).contains(&magnitude) {
-        format!("{value}")
-    } else {
-        format!("{value:e}")
-    }
-}
-
-/// A simulated time as a message shows it: to the nanosecond, without the round-off of summing steps
-/// (`1.001`, not `1.0010000000000001`).
-pub fn seconds(t_s: f64) -> String {
-    if !t_s.is_finite() {
-        return number(t_s);
-    }
-    let text = format!("{t_s:.9}");
-    let text = text.trim_end_matches('0').trim_end_matches('.');
-    if text == "-0" {
-        "0".to_string()
-    } else {
-        text.to_string()
-    }
-}
-
-/// Formats a slice of numbers the way a scenario file writes them: `[0.1, 0.2]`.
-pub fn format_list(values: &[f64]) -> String {
-    let parts: Vec<String> = values
-        .iter()
-        .map(|&v| {
-            let text = number(v);
-            if v.is_finite() && !text.contains(['.', 'e']) {
-                format!("{text}.0")
-            } else {
-                text
-            }
-        })
-        .collect();
-    format!("[{}]", parts.join(", "))
 }
 
 fn check_finite(field: &str, value: f64) -> Result<(), ParamError> {
@@ -224,7 +84,7 @@ fn check_range(
     }
 }
 
-/// The names of the four wheels, indexed 0..4 for wheels 1..4 (ERRATA.md numbering).
+/// The names of the four wheels, indexed 0..4 for wheels 1..4 (docs/MODEL.md numbering).
 pub const WHEEL_NAMES: [&str; 4] = ["front-right", "front-left", "rear-left", "rear-right"];
 
 /// Signs of the wheel positions: wheel i sits at (sx·l_x, sy·l_y) in the body frame.
@@ -247,7 +107,7 @@ pub struct PlantParams {
     /// CoG offset (x_g, y_g) from c in the body frame, m. Must stay inside |x_g|/l_x + |y_g|/l_y < 1 so that
     /// every wheel keeps a positive load.
     pub cog_m: [f64; 2],
-    /// Moment arm L of each wheel force about c, m; `None` uses (l_x + l_y)/√2 (ERRATA.md).
+    /// Moment arm L of each wheel force about c, m; `None` uses (l_x + l_y)/√2 (docs/MODEL.md).
     pub moment_arm_m: Option<f64>,
     /// Wheel radius r, m: used for wheel speeds and drawing only. Typical 0.05–0.15.
     pub wheel_radius_m: f64,
@@ -285,7 +145,7 @@ impl PlantParams {
             .unwrap_or((self.half_width_m + self.half_length_m) / std::f64::consts::SQRT_2)
     }
 
-    /// The static normal force N_i on each wheel, N (ERRATA.md numbering; no load transfer).
+    /// The static normal force N_i on each wheel, N (docs/MODEL.md numbering; no load transfer).
     pub fn normal_forces_n(&self) -> [f64; 4] {
         let weight_n = self.mass_kg * self.gravity_m_s2 * self.slope_rad.cos();
         let [x_g, y_g] = self.cog_m;
@@ -471,6 +331,19 @@ pub struct ControllerConfig {
 pub const LEAK_RANGE: (f64, f64) = (0.0, 100.0);
 
 impl ControllerConfig {
+    /// What the adaptation law reads of this configuration.
+    #[inline(always)]
+    pub fn law(&self) -> LawParams<'_> {
+        LawParams {
+            law: self.adaptation,
+            gamma: &self.gains.gamma,
+            theta_min: &self.theta_min,
+            theta_max: &self.theta_max,
+            sigma: self.sigma,
+            eta: self.eta,
+        }
+    }
+
     /// The paper's controller: its gains, the matched regressor, adapting from θ̂(0) = 0 with the plain law and
     /// the pseudo-inverse allocation; the projection box is the default one for the paper's robot.
     pub fn paper() -> Self {
@@ -576,25 +449,5 @@ impl ControllerConfig {
             ));
         }
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn seconds_drop_the_round_off_of_summed_steps() {
-        assert_eq!(
-            1001.0 * 0.001_f64,
-            1.0010000000000001,
-            "the round-off shown"
-        );
-        assert_eq!(seconds(1001.0 * 0.001), "1.001");
-        assert_eq!(seconds(40.0), "40");
-        assert_eq!(seconds(0.0), "0");
-        assert_eq!(seconds(-0.0), "0");
-        assert_eq!(seconds(2.5e-7), "0.00000025");
-        assert_eq!(seconds(f64::INFINITY), "inf");
     }
 }

@@ -1,7 +1,7 @@
 //! The regressor Y(φ, ω, v_r, v̇_r): the one place where the dynamics are written linear in θ.
 //!
 //! Matched variants satisfy Y·θ = H·v̇_r + C(ω)·v_r + G_b(φ) exactly, with the actual ω inside C; the printed
-//! variant is the paper's equation as typeset (ERRATA.md, "The regressor Y").
+//! variant is the paper's equation as typeset (docs/MODEL.md, "The regressor Y").
 
 use super::model::Heading;
 use super::params::{CoriolisModel, RegressorVariant};

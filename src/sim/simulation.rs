@@ -11,10 +11,10 @@ use super::events::Event;
 use super::information::InformationWindow;
 use super::integrator::{StageTime, rk4_step};
 use super::model::{Model, Theta};
-use super::params::{
-    ControllerConfig, Gains, ParamError, PlantParams, RegressorVariant, format_list,
-};
+use super::param_error::ParamError;
+use super::params::{ControllerConfig, Gains, PlantParams, RegressorVariant};
 use super::reference::{Reference, ReferenceSample};
+use crate::text::format_list;
 use nalgebra::{SVector, Vector3, Vector4};
 
 /// The closed-loop state: pose, body velocity and θ̂.
@@ -41,7 +41,7 @@ pub struct SimulationConfig {
 
 /// The run stopped because the state became non-finite or left the plausible range.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("the simulation diverged at t = {} s: {quantity} = {} (limit ±{limit:e})", super::params::seconds(*t_s), super::params::number(*value))]
+#[error("the simulation diverged at t = {} s: {quantity} = {} (limit ±{limit:e})", crate::text::seconds(*t_s), crate::text::number(*value))]
 pub struct Divergence {
     /// Simulated time of the first bad state, s.
     pub t_s: f64,

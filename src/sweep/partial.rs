@@ -192,7 +192,7 @@ impl Partial {
                 }
                 return Err(PartialError::Foreign {
                     path: path.to_path_buf(),
-                    line: crate::sim::params::clip(line),
+                    line: crate::text::clip(line),
                 });
             }
         };
@@ -313,7 +313,7 @@ fn read(
                         reading.done.insert(index, cells);
                     }
                 }
-                Err(why) => reading.distrusted.push((number, why)),
+                Err(why) => reading.distrusted.push((number, why.to_string())),
             },
         }
         Ok::<(), InputError>(())
@@ -329,17 +329,30 @@ fn read(
     }
 }
 
+/// Why a line of the partial file is not kept.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+enum Distrust {
+    #[error("no check cell")]
+    NoCheck,
+    #[error("its check does not match its text (cut, edited, or from another sweep)")]
+    Check,
+    #[error(transparent)]
+    Row(#[from] super::verify::RowProblem),
+}
+
 /// A row line's point and cells, when its check and the row checks pass.
-fn trusted(spec_hash: &str, text: &str, rows: &RowCheck<'_>) -> Result<(u64, Vec<String>), String> {
+fn trusted(
+    spec_hash: &str,
+    text: &str,
+    rows: &RowCheck<'_>,
+) -> Result<(u64, Vec<String>), Distrust> {
     let Some((body, check)) = text.rsplit_once(',') else {
-        return Err("no check cell".to_string());
+        return Err(Distrust::NoCheck);
     };
     if check != check_of(spec_hash, body) {
-        return Err(
-            "its check does not match its text (cut, edited, or from another sweep)".to_string(),
-        );
+        return Err(Distrust::Check);
     }
     let cells = table::split(body);
-    let index = rows.check(&cells).map_err(|e| e.to_string())?;
+    let index = rows.check(&cells)?;
     Ok((index, cells))
 }

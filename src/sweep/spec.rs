@@ -2,7 +2,7 @@
 //! `list:`.
 
 use super::SweepError;
-use crate::sim::params::number;
+use crate::text::number;
 use toml::Value;
 
 /// Which part of the field a varied key addresses.

@@ -1,5 +1,6 @@
-//! What the UI asks for beyond editing a parameter: the viewer state carries out most actions itself, the
-//! window the ones that need it (a screenshot reads the window image back).
+//! What the UI asks for beyond editing a parameter: the viewer state carries out most actions itself
+//! ([`crate::viewer::state::ViewerState::apply`]); the [`HostAction`]s go to the host (files, downloads,
+//! links, screenshots and recording differ between the desktop and a browser).
 
 use crate::render::camera::CameraPreset;
 use crate::sim::Event;
@@ -27,24 +28,12 @@ pub enum Action {
         /// Its contents.
         text: String,
     },
-    /// Show the browser's file picker for a scenario (the page answers with [`Action::LoadText`]): carried
-    /// out by the window.
-    PickScenarioFile,
-    /// Save the current settings as a scenario file (in a browser: download it under this file name).
-    Save(PathBuf),
-    /// Put a link to the current settings on the clipboard and in the address bar: carried out by the window
-    /// (in a browser).
-    CopyLink,
     /// A camera preset (following the robot again).
     Camera(CameraPreset),
     /// Follow the robot at the preset's distance, keeping the angles.
     Reframe,
     /// Show or hide the shortcuts.
     ToggleHelp,
-    /// Write the window (scene and UI) as a PNG: carried out by the window.
-    Screenshot,
-    /// Start or stop recording the window as a video to this path: carried out by the window.
-    Record(Option<PathBuf>),
     /// Add or remove the second robot.
     Compare(bool),
     /// Set the second robot's overrides (`KEY=VALUE` lines) and start it again from now.
@@ -59,6 +48,8 @@ pub enum Action {
     ContinueHere,
     /// Load a sweep table (a `sweep.csv` or its directory) to show as a heat map.
     OpenSweep(PathBuf),
+    /// What only the host can do.
+    Host(HostAction),
     /// Apply row `row` of the loaded sweep to the running robot, or (`second`) to the comparison robot.
     ApplySweepPoint {
         /// The row.
@@ -66,4 +57,19 @@ pub enum Action {
         /// To the second robot instead.
         second: bool,
     },
+}
+
+/// A request only the host can carry out.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum HostAction {
+    /// Show the browser's file picker for a scenario (the page answers with [`Action::LoadText`]).
+    PickScenarioFile,
+    /// Save the current settings as a scenario file (in a browser: download it under this file name).
+    Save(PathBuf),
+    /// Put a link to the current settings on the clipboard and in the address bar (in a browser).
+    CopyLink,
+    /// Write the window (scene and UI) as a PNG (in a browser: download it).
+    Screenshot,
+    /// Start or stop recording the window as a video to this path.
+    Record(Option<PathBuf>),
 }

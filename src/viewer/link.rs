@@ -18,6 +18,36 @@ const KEYS: &[&str] = &[
     "backend",
 ];
 
+/// Why a link could not be read or written.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum LinkError {
+    /// A link names built-in scenarios only.
+    #[error(
+        "`{slug}` came from a file; a link can name only a built-in scenario: use \"Save as TOML\" to share it"
+    )]
+    FileScenario {
+        /// The scenario's short name.
+        slug: String,
+    },
+    /// The scenario (or its settings) could not be loaded or written: the message.
+    #[error("{0}")]
+    Scenario(String),
+    /// A changed field a `set=` cannot carry (the events).
+    #[error("a link cannot carry a change to `{field}`; use \"Save as TOML\"")]
+    Unsayable {
+        /// The field's dotted path.
+        field: String,
+    },
+    /// A flag's value that is not a yes or a no.
+    #[error("link: {key}={value}: expected 1 or 0 (or true/false, on/off)")]
+    Flag {
+        /// `compare` or `paused`.
+        key: String,
+        /// What it said.
+        value: String,
+    },
+}
+
 /// What a link asks for, as typed (nothing checked against the scenario yet).
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct LinkRequest {
@@ -54,11 +84,11 @@ pub fn parse_query(query: &str) -> LinkRequest {
             "compare-set" => request.compare_overrides.push(value),
             "compare" => match flag(&key, &value) {
                 Ok(on) => request.compare = on,
-                Err(e) => request.errors.push(e),
+                Err(e) => request.errors.push(e.to_string()),
             },
             "paused" => match flag(&key, &value) {
                 Ok(on) => request.paused = on,
-                Err(e) => request.errors.push(e),
+                Err(e) => request.errors.push(e.to_string()),
             },
             "backend" => request.backend = Some(value),
             other => request.errors.push(format!(
@@ -116,20 +146,22 @@ pub fn scenario_from_link(request: &LinkRequest) -> (Scenario, Vec<String>) {
 /// every field of `edited` that differs from it.
 ///
 /// # Errors
-/// The scenario is not a built-in one, or a field differs in a way `--set` cannot say (the events).
+/// [`LinkError`]: the scenario is not a built-in one, or a field differs in a way `--set` cannot say (the
+/// events).
 pub fn link_query(
     slug: &str,
     edited: &crate::scenario::schema::ScenarioFile,
-) -> Result<String, String> {
+) -> Result<String, LinkError> {
     if builtin::find(slug).is_none() {
-        return Err(format!(
-            "`{slug}` came from a file; a link can name only a built-in scenario: use \"Save as TOML\" to share it"
-        ));
+        return Err(LinkError::FileScenario {
+            slug: slug.to_string(),
+        });
     }
-    let base = Scenario::load(slug, &[]).map_err(|e| crate::error_text(&e))?;
+    let base = Scenario::load(slug, &[]).map_err(|e| LinkError::Scenario(crate::error_text(&e)))?;
     let base = base.edited_file(&base.config.plant, &base.config.controller);
     let table = |file: &crate::scenario::schema::ScenarioFile| {
-        toml::Table::try_from(file).map_err(|e| format!("cannot write the settings as a link: {e}"))
+        toml::Table::try_from(file)
+            .map_err(|e| LinkError::Scenario(format!("cannot write the settings as a link: {e}")))
     };
     let (base, edited) = (table(&base)?, table(edited)?);
     let mut sets = Vec::new();
@@ -147,7 +179,7 @@ fn differences(
     base: &toml::Table,
     edited: &toml::Table,
     out: &mut Vec<(String, String)>,
-) -> Result<(), String> {
+) -> Result<(), LinkError> {
     for (key, value) in edited {
         let path = if prefix.is_empty() {
             key.clone()
@@ -161,11 +193,7 @@ fn differences(
             (_, e) if path == "name" || path == "description" => {
                 let _ = e;
             }
-            (_, e) if contains_table(e) => {
-                return Err(format!(
-                    "a link cannot carry a change to `{path}`; use \"Save as TOML\""
-                ));
-            }
+            (_, e) if contains_table(e) => return Err(LinkError::Unsayable { field: path }),
             (_, e) => out.push((path, compact(e))),
         }
     }
@@ -221,13 +249,14 @@ fn decode(text: &str) -> String {
         .into_owned()
 }
 
-fn flag(key: &str, value: &str) -> Result<bool, String> {
+fn flag(key: &str, value: &str) -> Result<bool, LinkError> {
     match value {
         "" | "1" | "true" | "on" => Ok(true),
         "0" | "false" | "off" => Ok(false),
-        other => Err(format!(
-            "link: {key}={other}: expected 1 or 0 (or true/false, on/off)"
-        )),
+        other => Err(LinkError::Flag {
+            key: key.to_string(),
+            value: other.to_string(),
+        }),
     }
 }
 
@@ -245,7 +274,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_issue_example_parses_raw_and_encoded() {
+    fn the_documented_example_parses_raw_and_encoded() {
         let raw = parse_query(
             "?scenario=circle-slope&set=terrain.slope=0.25&set=controller.k=[120,120,120]",
         );
@@ -331,6 +360,6 @@ mod tests {
         let base = Scenario::load("paper-slope", &[]).expect("built-in");
         let file = base.edited_file(&base.config.plant, &base.config.controller);
         let err = link_query("my-robot", &file).expect_err("not built-in");
-        assert!(err.contains("Save as TOML"), "{err}");
+        assert!(err.to_string().contains("Save as TOML"), "{err}");
     }
 }

@@ -1,18 +1,25 @@
-//! The interactive viewer: winit window, the wgpu renderer into its surface, egui controls and live plots.
+//! The interactive viewer's core, the same on every platform: it never names one. The desktop host is
+//! `crate::native`, the browser's `crate::web`; both implement [`host::Host`] for what differs.
 //!
 //! - [`state`]: what the viewer shows and edits, no window: [`session`] (scenario, simulation, world, plots),
-//!   [`playback`] (the clock), [`timeline`] (every state recorded, for scrubbing), [`panels`] and
-//!   [`scene_view`] (the UI, returning [`action`]s), [`style`].
+//!   [`playback`] (the clock), [`timeline`] (every state recorded, for scrubbing), [`ui`] and [`scene_view`]
+//!   (the UI, returning [`action`]s), [`style`], [`platform`] (what the UI must know of the host).
 //! - [`plots`] (rolling buffers) and [`plot_ui`] (egui_plot).
-//! - [`damage`] (what changed between two frames of egui shapes) and [`compositor`] (the persistent window
-//!   image: egui where damaged, the scene through an egui-wgpu callback; no winit).
-//! - [`window`]: winit, the wgpu surface, frame pacing, present, screenshots.
+//! - [`compositor`]: the persistent window image (egui where damaged, the scene through an egui-wgpu
+//!   callback; no winit).
+//! - [`app`]: the event loop on any [`host`]; [`gpu`] (surface, present), [`pacing`] (when frames are due),
+//!   [`error`].
+//! - [`link`]: a link's query as a scenario, and back; [`sweep_panel`]: "Open sweep…".
 
 pub mod action;
+pub mod app;
 pub mod compositor;
-pub mod damage;
+pub mod error;
+pub mod gpu;
+pub mod host;
 pub mod link;
-pub mod panels;
+pub mod pacing;
+pub mod platform;
 pub mod playback;
 pub mod plot_ui;
 pub mod plots;
@@ -22,4 +29,4 @@ pub mod state;
 pub mod style;
 pub mod sweep_panel;
 pub mod timeline;
-pub mod window;
+pub mod ui;

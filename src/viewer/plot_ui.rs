@@ -4,7 +4,7 @@
 //! colours; references and true values are dotted; events are vertical marks. Hovering shows values.
 
 use super::plots::{PlotBuffers, PlotSample, decimate, simplify_on_screen};
-use crate::palette::{AXES, LYAPUNOV, PARAMETERS, WHEELS};
+use crate::plot_spec::{self, PlotSpec, Role, Sample};
 use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, VLine};
 
 fn color([r, g, b]: crate::palette::Srgb8) -> egui::Color32 {
@@ -175,9 +175,11 @@ fn key(ui: &mut egui::Ui, color: egui::Color32, style: LineStyle, name: &str) {
     ui.painter().galley(text_pos, galley, text_color);
 }
 
-/// The line styles: the robot solid, references and true values dotted, the second robot dashed.
+/// The line styles: the robot solid, references and true values dotted, the second robot dashed, guides
+/// long-dashed.
 const REFERENCE: LineStyle = LineStyle::Dotted { spacing: 4.0 };
 const SECOND: LineStyle = LineStyle::Dashed { length: 6.0 };
+const GUIDE: LineStyle = LineStyle::Dashed { length: 6.0 };
 
 /// One plot and its key, `width`×`height` points.
 struct Panel<'a> {
@@ -199,10 +201,8 @@ impl Panel<'_> {
         let link = egui::Id::unique("mecanum-mrac time axis");
         ui.vertical(|ui| {
             ui.set_width(self.width);
-            // No background fill of its own: the panel colour under it is the window's backdrop, which costs
-            // no shading when a plot is repainted.
             Plot::new(self.id)
-                .show_background(false)
+                .show_background(super::style::PLOT_BACKGROUND)
                 .width(self.width)
                 .height(self.height)
                 .link_axis(link, [true, false])
@@ -234,294 +234,96 @@ impl Panel<'_> {
     }
 }
 
-/// Draws the visible plots side by side.
-#[expect(
-    clippy::needless_range_loop,
-    reason = "wheel and parameter indices select both the series and its colour"
-)]
-pub fn plots_ui(ui: &mut egui::Ui, data: &PlotData<'_>, panels: &PlotPanels) {
-    let shown = [
-        panels.tracking,
-        panels.errors,
-        panels.forces,
-        panels.estimates,
-        panels.information,
-        panels.lyapunov,
-        panels.feasibility,
+/// The shown plots' definitions, in their order across the window.
+pub fn shown_specs(panels: &PlotPanels) -> Vec<PlotSpec> {
+    [
+        (panels.tracking, plot_spec::tracking as fn() -> PlotSpec),
+        (panels.errors, plot_spec::errors),
+        (panels.forces, plot_spec::forces),
+        (panels.estimates, plot_spec::estimates),
+        (panels.information, plot_spec::information),
+        (panels.lyapunov, plot_spec::lyapunov),
+        (panels.feasibility, plot_spec::feasibility),
     ]
-    .iter()
-    .filter(|v| **v)
-    .count()
-    .max(1);
+    .into_iter()
+    .filter(|(on, _)| *on)
+    .map(|(_, spec)| spec())
+    .collect()
+}
+
+/// Draws the visible plots side by side.
+pub fn plots_ui(ui: &mut egui::Ui, data: &PlotData<'_>, panels: &PlotPanels) {
+    let specs = shown_specs(panels);
+    let shown = specs.len().max(1);
     let width = (ui.available_width() - 8.0 * shown as f32) / shown as f32;
     let spacing = ui.spacing().item_spacing.y;
     let height = (ui.available_height() - KEY_HEIGHT - spacing).max(80.0);
     let ppp = f64::from(ui.ctx().pixels_per_point());
     let size_px = [f64::from(width) * ppp, f64::from(height) * ppp];
-    let panel = |id, y_label| Panel {
-        id,
-        y_label,
-        width,
-        height,
-        size_px,
-    };
-    let second = data.second;
-    let second_key = |ui: &mut egui::Ui| {
-        if let Some((_, label)) = second {
-            key(ui, egui::Color32::from_gray(90), SECOND, label);
-        }
-    };
     ui.horizontal_top(|ui| {
-        if panels.tracking {
-            panel("tracking", "m, rad").show(
-                ui,
-                data,
-                |p, r| {
-                    for (i, name) in ["x", "y", "φ"].iter().enumerate() {
-                        let c = color(AXES[i]);
-                        p.line(
-                            line(name.to_string(), &points(data.robot, |s| s.pose[i]), r).color(c),
-                        );
-                        p.line(
-                            line(
-                                format!("{name}_d"),
-                                &points(data.robot, |s| s.desired[i]),
-                                r,
-                            )
-                            .color(c)
-                            .style(REFERENCE),
-                        );
-                        if let Some((b, label)) = second {
-                            p.line(
-                                line(format!("{name} ({label})"), &points(b, |s| s.pose[i]), r)
-                                    .color(c)
-                                    .style(SECOND),
-                            );
-                        }
-                    }
-                },
-                |ui| {
-                    for (i, name) in ["x", "y", "φ"].iter().enumerate() {
-                        key(ui, color(AXES[i]), LineStyle::Solid, name);
-                    }
-                    key(ui, egui::Color32::from_gray(90), REFERENCE, "desired");
-                    second_key(ui);
-                },
-            );
-        }
-        if panels.errors {
-            panel("errors", "m, rad").show(
-                ui,
-                data,
-                |p, r| {
-                    for (i, name) in ["x − x_d", "y − y_d", "φ − φ_d"].iter().enumerate() {
-                        let c = color(AXES[i]);
-                        p.line(
-                            line(name.to_string(), &points(data.robot, |s| s.error[i]), r).color(c),
-                        );
-                        if let Some((b, label)) = second {
-                            p.line(
-                                line(format!("{name} ({label})"), &points(b, |s| s.error[i]), r)
-                                    .color(c)
-                                    .style(SECOND),
-                            );
-                        }
-                    }
-                },
-                |ui| {
-                    for (i, name) in ["x − x_d", "y − y_d", "φ − φ_d"].iter().enumerate() {
-                        key(ui, color(AXES[i]), LineStyle::Solid, name);
-                    }
-                    second_key(ui);
-                },
-            );
-        }
-        if panels.forces {
-            panel("forces", "N").show(
-                ui,
-                data,
-                |p, r| {
-                    for i in 0..4 {
-                        let c = color(WHEELS[i]);
-                        p.line(
-                            line(
-                                format!("u_s{}", i + 1),
-                                &points(data.robot, |s| s.applied_n[i]),
-                                r,
-                            )
-                            .color(c),
-                        );
-                        for sign in [1.0, -1.0] {
-                            p.line(
-                                line(
-                                    format!("±μN{}", i + 1),
-                                    &points(data.robot, |s| sign * s.limits_n[i]),
-                                    r,
-                                )
-                                .color(c.gamma_multiply(0.6))
-                                .style(REFERENCE),
-                            );
-                        }
-                        if let Some((b, label)) = second {
-                            p.line(
-                                line(
-                                    format!("u_s{} ({label})", i + 1),
-                                    &points(b, |s| s.applied_n[i]),
-                                    r,
-                                )
-                                .color(c)
-                                .style(SECOND),
-                            );
-                        }
-                    }
-                },
-                |ui| {
-                    for i in 0..4 {
-                        key(
-                            ui,
-                            color(WHEELS[i]),
-                            LineStyle::Solid,
-                            &format!("u_s{}", i + 1),
-                        );
-                    }
-                    key(ui, egui::Color32::from_gray(90), REFERENCE, "±μN");
-                    second_key(ui);
-                },
-            );
-        }
-        if panels.estimates {
-            panel("estimates", "θ").show(
-                ui,
-                data,
-                |p, r| {
-                    for i in 0..7 {
-                        let c = color(PARAMETERS[i]);
-                        p.line(
-                            line(
-                                format!("θ̂{}", i + 1),
-                                &points(data.robot, |s| s.theta_hat[i]),
-                                r,
-                            )
-                            .color(c),
-                        );
-                        p.line(
-                            line(
-                                format!("θ{}", i + 1),
-                                &points(data.robot, |s| s.theta[i]),
-                                r,
-                            )
-                            .color(c)
-                            .style(REFERENCE),
-                        );
-                        if let Some((b, label)) = second {
-                            p.line(
-                                line(
-                                    format!("θ̂{} ({label})", i + 1),
-                                    &points(b, |s| s.theta_hat[i]),
-                                    r,
-                                )
-                                .color(c)
-                                .style(SECOND),
-                            );
-                        }
-                    }
-                },
-                |ui| {
-                    for i in 0..7 {
-                        key(
-                            ui,
-                            color(PARAMETERS[i]),
-                            LineStyle::Solid,
-                            &format!("{}", i + 1),
-                        );
-                    }
-                    key(ui, egui::Color32::from_gray(90), LineStyle::Solid, "θ̂");
-                    key(ui, egui::Color32::from_gray(90), REFERENCE, "θ");
-                    second_key(ui);
-                },
-            );
-        }
-        if panels.information {
-            scalar_panel(
-                ui,
-                data,
-                &panel("information", "λ_min of ∫YᵀY dt (10 s)"),
-                ("λ_min", |s: &PlotSample| s.info_min),
-                None,
-            );
-        }
-        if panels.lyapunov {
-            panel("lyapunov", "V").show(
-                ui,
-                data,
-                |p, r| {
-                    let c = color(LYAPUNOV);
-                    p.line(line("V".to_string(), &points(data.robot, |s| s.lyapunov), r).color(c));
-                    if let Some((b, label)) = second {
-                        p.line(
-                            line(format!("V ({label})"), &points(b, |s| s.lyapunov), r)
-                                .color(c)
-                                .style(SECOND),
-                        );
-                    }
-                },
-                |ui| {
-                    key(ui, color(LYAPUNOV), LineStyle::Solid, "V");
-                    second_key(ui);
-                },
-            );
-        }
-        if panels.feasibility {
-            scalar_panel(
-                ui,
-                data,
-                &panel("feasibility", "ρ (best utilisation)"),
-                ("ρ", |s: &PlotSample| s.rho),
-                Some((1.0, "ρ = 1: friction's limit")),
-            );
+        for spec in &specs {
+            let panel = Panel {
+                id: spec.id,
+                y_label: spec.y_label,
+                width,
+                height,
+                size_px,
+            };
+            spec_panel(ui, data, &panel, spec);
         }
     });
 }
 
-/// A panel of one scalar series per robot, with an optional horizontal guide line.
-fn scalar_panel(
-    ui: &mut egui::Ui,
-    data: &PlotData<'_>,
-    panel: &Panel<'_>,
-    (name, value): (&str, fn(&PlotSample) -> f64),
-    guide: Option<(f64, &str)>,
-) {
-    let c = color(LYAPUNOV);
+/// How a role is drawn live: the colour (paler for a limit) and the line style.
+fn drawn(colour: egui::Color32, role: Role) -> (egui::Color32, LineStyle) {
+    match role {
+        Role::Value => (colour, LineStyle::Solid),
+        Role::Reference => (colour, REFERENCE),
+        Role::Limit => (colour.gamma_multiply(0.6), REFERENCE),
+        Role::Guide => (colour, GUIDE),
+    }
+}
+
+/// One plot as `spec` defines it: its guides, its series (and the second robot's copy of each of the
+/// robot's own values, dashed), and its key.
+fn spec_panel(ui: &mut egui::Ui, data: &PlotData<'_>, panel: &Panel<'_>, spec: &PlotSpec) {
     let second = data.second;
     panel.show(
         ui,
         data,
         |p, r| {
-            if let Some((y, label)) = guide {
-                p.hline(
-                    HLine::new(label.to_string(), y)
-                        .color(egui::Color32::from_rgb(200, 40, 40))
-                        .style(LineStyle::Dashed { length: 6.0 }),
-                );
+            for guide in &spec.guides {
+                let (c, style) = drawn(color(crate::palette::GUIDE), Role::Guide);
+                let mut at = vec![guide.value];
+                if spec.symmetric_guides {
+                    at.push(-guide.value);
+                }
+                for y in at {
+                    p.hline(HLine::new(guide.label.to_string(), y).color(c).style(style));
+                }
             }
-            p.line(line(name.to_string(), &points(data.robot, value), r).color(c));
-            if let Some((b, label)) = second {
+            for s in &spec.series {
+                let (c, style) = drawn(color(s.colour), s.role);
+                let value = |x: &PlotSample| x.quantity(s.quantity);
                 p.line(
-                    line(format!("{name} ({label})"), &points(b, value), r)
+                    line(s.name.clone(), &points(data.robot, value), r)
                         .color(c)
-                        .style(SECOND),
+                        .style(style),
                 );
+                if let (Some((b, label)), Role::Value) = (second, s.role) {
+                    p.line(
+                        line(format!("{} ({label})", s.name), &points(b, value), r)
+                            .color(c)
+                            .style(SECOND),
+                    );
+                }
             }
         },
         |ui| {
-            key(ui, c, LineStyle::Solid, name);
-            if let Some((_, label)) = guide {
-                key(
-                    ui,
-                    egui::Color32::from_rgb(200, 40, 40),
-                    LineStyle::Dashed { length: 6.0 },
-                    label,
-                );
+            for entry in &spec.key {
+                let colour = entry.colour.map_or(egui::Color32::from_gray(90), color);
+                let (colour, style) = drawn(colour, entry.role);
+                key(ui, colour, style, &entry.text);
             }
             if let Some((_, label)) = second {
                 key(ui, egui::Color32::from_gray(90), SECOND, label);

@@ -30,6 +30,25 @@ pub struct PlotSample {
     pub info_min: f64,
 }
 
+impl crate::plot_spec::Sample for PlotSample {
+    fn quantity(&self, q: crate::plot_spec::Quantity) -> f64 {
+        use crate::plot_spec::Quantity;
+        match q {
+            Quantity::Pose(i) => self.pose[i],
+            Quantity::Desired(i) => self.desired[i],
+            Quantity::Error(i) => self.error[i],
+            Quantity::Applied(i) => self.applied_n[i],
+            Quantity::Limit(i) => self.limits_n[i],
+            Quantity::NegativeLimit(i) => -self.limits_n[i],
+            Quantity::ThetaHat(j) => self.theta_hat[j],
+            Quantity::Theta(j) => self.theta[j],
+            Quantity::Lyapunov => self.lyapunov,
+            Quantity::Rho => self.rho,
+            Quantity::InfoMin => self.info_min,
+        }
+    }
+}
+
 impl From<&Snapshot> for PlotSample {
     fn from(s: &Snapshot) -> Self {
         Self {

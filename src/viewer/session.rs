@@ -329,22 +329,6 @@ impl Session {
         toml::to_string_pretty(&file)
     }
 
-    /// Writes [`Self::current_toml`] to `path` atomically; the status says what happened.
-    #[cfg(not(target_arch = "wasm32"))]
-    pub fn save(&mut self, path: &std::path::Path) {
-        let written = self
-            .current_toml()
-            .map_err(|e| e.to_string())
-            .and_then(|text| {
-                crate::output::atomic::write_bytes("save", path, text.as_bytes())
-                    .map_err(|e| e.to_string())
-            });
-        self.status = match written {
-            Ok(()) => format!("saved {}", path.display()),
-            Err(e) => e,
-        };
-    }
-
     /// The `--set` overrides that give the running robot the values of row `row` of `sweep` (vector elements
     /// set on top of the robot's current vectors).
     ///
@@ -354,14 +338,15 @@ impl Session {
         &self,
         sweep: &super::sweep_panel::LoadedSweep,
         row: usize,
-    ) -> Result<Vec<String>, String> {
-        let (varies, values) = sweep
-            .point(row)
-            .ok_or_else(|| format!("sweep row {row}: its values do not read as TOML"))?;
+    ) -> Result<Vec<String>, super::sweep_panel::SweepOpenError> {
+        use super::sweep_panel::SweepOpenError;
+        let (varies, values) = sweep.point(row).ok_or_else(|| {
+            SweepOpenError(format!("sweep row {row}: its values do not read as TOML"))
+        })?;
         let file = self
             .scenario
             .edited_file(self.sim.model().params(), self.sim.controller());
-        let table = toml::Table::try_from(&file).map_err(|e| e.to_string())?;
+        let table = toml::Table::try_from(&file).map_err(|e| SweepOpenError(e.to_string()))?;
         let base = crate::sweep::plan::field_values(&table, &varies);
         Ok(crate::sweep::plan::point_overrides(&base, &varies, &values))
     }

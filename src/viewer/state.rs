@@ -4,13 +4,14 @@
 //! but the window's own (screenshots and recording). `egui_kittest` drives [`ViewerState::controls_ui`] and
 //! [`ViewerState::timeline_ui`] directly.
 
-use super::action::Action;
-use super::panels::{self, Controls, FileFields};
+use super::action::{Action, HostAction};
+use super::platform::Platform;
 use super::playback::Playback;
 use super::plot_ui::{PlotData, PlotPanels};
 use super::plots::PlotBuffers;
 use super::scene_view::SceneView;
 use super::session::Session;
+use super::ui::{self, Controls, EventSettings, FileFields};
 use crate::render::camera::{CameraPreset, CameraRig};
 use crate::render::scene::FrameScene;
 use crate::scenario::Scenario;
@@ -53,7 +54,9 @@ pub struct ViewerState {
     /// The second robot's overrides as typed, one per line.
     pub compare_text: String,
     /// The live-event settings: payload shift (m), push (N·s, direction in degrees), ice (μ).
-    pub event_settings: panels::EventSettings,
+    pub event_settings: EventSettings,
+    /// The platform under the viewer (set by its host).
+    pub platform: Platform,
     /// Where the window is recorded to, as typed.
     pub record_path: String,
     /// Whether the window is recording (the window says).
@@ -98,7 +101,8 @@ impl ViewerState {
             scrub: None,
             toasts: Vec::new(),
             compare_text: String::new(),
-            event_settings: panels::EventSettings::default(),
+            event_settings: EventSettings::default(),
+            platform: Platform::default(),
             recording: false,
             sweep: None,
             labels: (Vec::new(), None),
@@ -161,9 +165,8 @@ impl ViewerState {
             .unwrap_or_else(|| self.session.sim.time_s())
     }
 
-    /// Carries out `action`; [`Action::Screenshot`], [`Action::Record`], [`Action::PickScenarioFile`] and
-    /// [`Action::CopyLink`] (and in a browser [`Action::Save`]) are the window's and are ignored here.
-    pub fn apply(&mut self, action: Action) {
+    /// Carries out `action`, except a [`HostAction`], which it returns for the host to carry out.
+    pub fn apply(&mut self, action: Action) -> Option<HostAction> {
         match action {
             Action::TogglePlay => match &mut self.scrub {
                 Some(scrub) => scrub.replaying = !scrub.replaying,
@@ -197,8 +200,6 @@ impl ViewerState {
                 self.files.save_path = format!("{}-edited.toml", self.session.scenario.slug);
                 self.playback.clear_debt();
             }
-            #[cfg(not(target_arch = "wasm32"))]
-            Action::Save(path) => self.session.save(&path),
             Action::Camera(preset) => self.camera.set_preset(preset),
             Action::Reframe => self.camera.reframe(),
             Action::ToggleHelp => self.show_help = !self.show_help,
@@ -213,7 +214,7 @@ impl ViewerState {
                     self.session.status.clear();
                     self.sweep = Some(sweep);
                 }
-                Err(e) => self.session.status = e,
+                Err(e) => self.session.status = e.to_string(),
             },
             Action::ApplySweepPoint { row, second } => {
                 if let Some(sweep) = &self.sweep {
@@ -226,7 +227,7 @@ impl ViewerState {
                         Ok(overrides) => self
                             .session
                             .apply_overrides(&overrides, &sweep.describe(row)),
-                        Err(e) => self.session.status = e,
+                        Err(e) => self.session.status = e.to_string(),
                     }
                 }
             }
@@ -247,13 +248,9 @@ impl ViewerState {
                     self.playback.clear_debt();
                 }
             }
-            Action::Screenshot
-            | Action::Record(_)
-            | Action::PickScenarioFile
-            | Action::CopyLink => {}
-            #[cfg(target_arch = "wasm32")]
-            Action::Save(_) => {}
+            Action::Host(request) => return Some(request),
         }
+        None
     }
 
     fn scrub_to(&mut self, index: usize) {
@@ -344,13 +341,14 @@ impl ViewerState {
             record_path: &mut self.record_path,
             recording: self.recording,
             sweep: self.sweep.as_ref(),
+            platform: self.platform,
         }
         .show(ui)
     }
 
     /// The timeline bar alone (what the UI tests drive); returns what the user asked for.
     pub fn timeline_ui(&mut self, ui: &mut egui::Ui) -> Vec<Action> {
-        panels::timeline(
+        ui::timeline_bar::timeline(
             ui,
             &self.session.timeline,
             self.scrub.as_ref().map(|s| s.index),
@@ -362,11 +360,8 @@ impl ViewerState {
     /// the centre, toasts for events. Returns what the user asked for (shortcuts included).
     pub fn ui(&mut self, root: &mut egui::Ui) -> Vec<Action> {
         let ctx = root.ctx().clone();
-        let mut actions = panels::shortcuts(&ctx, self.scrub.is_some());
-        // Panels without a fill of their own: the window image's backdrop is the panel colour already, and a
-        // fill would shade every panel pixel again whenever a part of the panel is repainted.
-        let panel_frame =
-            egui::Frame::side_top_panel(&ctx.global_style()).fill(egui::Color32::TRANSPARENT);
+        let mut actions = ui::shortcuts::shortcuts(&ctx, self.scrub.is_some(), self.platform);
+        let panel_frame = super::style::unfilled_panel(&ctx.global_style());
         egui::Panel::left("controls")
             .frame(panel_frame)
             .resizable(true)
@@ -416,10 +411,10 @@ impl ViewerState {
                 }
             });
         if let Some(rect) = self.scene_view.rect {
-            panels::toasts(&ctx, rect, &self.toasts);
+            ui::toasts::toasts(&ctx, rect, &self.toasts);
         }
         if self.show_help {
-            actions.extend(panels::help(&ctx));
+            actions.extend(ui::help::help(&ctx, self.platform));
         }
         actions
     }

@@ -21,3 +21,19 @@ pub fn apply_style(ctx: &egui::Context) {
         visuals.menu_corner_radius = square;
     });
 }
+
+/// The colour under the whole UI, the compositor's backdrop: the panel colour. Panels and plots are drawn
+/// without a fill of their own ([`unfilled_panel`], [`PLOT_BACKGROUND`]) because this colour already shows
+/// through, and a fill would shade every pixel under it again whenever a part is repainted. The one place
+/// that assumption is made.
+pub fn backdrop(ctx: &egui::Context) -> egui::Color32 {
+    ctx.global_style().visuals.panel_fill
+}
+
+/// A side or top panel's frame without a fill: the [`backdrop`] shows through.
+pub fn unfilled_panel(style: &egui::Style) -> egui::Frame {
+    egui::Frame::side_top_panel(style).fill(egui::Color32::TRANSPARENT)
+}
+
+/// Whether a plot paints a background of its own: no, the [`backdrop`] is its background.
+pub const PLOT_BACKGROUND: bool = false;

@@ -11,6 +11,11 @@ use std::path::Path;
 /// Most bytes of a sweep table the viewer opens (10⁶ points of about 1 KiB each).
 const TABLE_LIMIT_BYTES: u64 = 1 << 30;
 
+/// Why a sweep could not be opened: the message, naming the file.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct SweepOpenError(pub String);
+
 /// A sweep loaded into the viewer.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadedSweep {
@@ -27,33 +32,33 @@ impl LoadedSweep {
     ///
     /// # Errors
     /// A message naming the file: unreadable, not a sweep table, or without a manifest.
-    pub fn load(path: &Path) -> Result<Self, String> {
+    pub fn load(path: &Path) -> Result<Self, SweepOpenError> {
         let csv = if path.is_dir() {
             path.join("sweep.csv")
         } else {
             path.to_path_buf()
         };
         let text = crate::input::read_text(&csv, TABLE_LIMIT_BYTES, "sweep table")
-            .map_err(|e| format!("open sweep {}: {e}", csv.display()))?;
+            .map_err(|e| SweepOpenError(format!("open sweep {}: {e}", csv.display())))?;
         let table = Table::parse(&text);
         if table.header.first().map(String::as_str) != Some("point") {
-            return Err(format!(
+            return Err(SweepOpenError(format!(
                 "open sweep {}: not a sweep table (its first column is not `point`)",
                 csv.display()
-            ));
+            )));
         }
         if let Some(row) = table
             .rows
             .iter()
             .position(|r| r.len() != table.header.len())
         {
-            return Err(format!(
+            return Err(SweepOpenError(format!(
                 "open sweep {}: row {} has {} cells, the table has {} columns (cut or edited?)",
                 csv.display(),
                 row + 1,
                 table.rows[row].len(),
                 table.header.len()
-            ));
+            )));
         }
         let manifest_path = csv.with_file_name("manifest.json");
         let manifest: SweepManifest = crate::input::read_text(
@@ -64,10 +69,10 @@ impl LoadedSweep {
         .map_err(|e| e.to_string())
         .and_then(|t| serde_json::from_str(&t).map_err(|e| e.to_string()))
         .map_err(|e| {
-            format!(
+            SweepOpenError(format!(
                 "open sweep: {} is missing or not a sweep manifest ({e}; it names the keys and the metric)",
                 manifest_path.display()
-            )
+            ))
         })?;
         let keys = manifest.keys;
         let metric = manifest
@@ -76,10 +81,10 @@ impl LoadedSweep {
             .next()
             .unwrap_or_else(|| crate::sweep::DEFAULT_METRIC.to_string());
         if keys.is_empty() || keys.iter().any(|k| table.column(k).is_none()) {
-            return Err(format!(
+            return Err(SweepOpenError(format!(
                 "open sweep {}: the manifest's keys are not columns of the table",
                 csv.display()
-            ));
+            )));
         }
         Ok(Self {
             table,
@@ -215,8 +220,8 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &LoadedSweep, actions: &mut Vec<Action
     if lo.is_finite() {
         ui.label(format!(
             "dark {} · yellow {} · grey never · black diverged",
-            crate::sim::params::number(lo),
-            crate::sim::params::number(hi)
+            crate::text::number(lo),
+            crate::text::number(hi)
         ));
     }
 }

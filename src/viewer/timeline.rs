@@ -8,8 +8,8 @@ use std::sync::Arc;
 
 /// Recorded moments per simulated second (at most: a coarser dt records every step).
 pub const FRAMES_PER_S: f64 = 100.0;
-/// The most moments kept: one hour at 100 Hz. A moment is 240 bytes (two 13-state checkpoints and a shared
-/// configuration), so an hour costs at most 86 MB.
+/// The most moments kept: one hour at 100 Hz (`tests/timeline_memory.rs` measures what an hour with a second
+/// robot allocates; docs/PERFORMANCE.md has the figure).
 pub const MAX_FRAMES: usize = 360_000;
 
 /// The plant and controller of both robots at a moment (shared by the moments between two edits).
@@ -193,23 +193,5 @@ impl Timeline {
             robot.snapshot(),
             second.filter(|_| has_second).map(|s| s.snapshot()),
         ))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn an_hour_with_a_second_robot_stays_under_90_mb() {
-        // Moments own no heap memory apart from configurations shared between edits, and the recording
-        // allocates at most its cap in slots, so this bounds it.
-        let bytes = std::mem::size_of::<Moment>() * MAX_FRAMES;
-        assert!(
-            bytes <= 90_000_000,
-            "{} bytes per moment, {bytes} bytes an hour",
-            std::mem::size_of::<Moment>()
-        );
-        assert_eq!(MAX_FRAMES as f64 / FRAMES_PER_S, 3600.0, "one hour");
     }
 }

@@ -4,6 +4,14 @@
 use wasm_bindgen::JsCast;
 use wasm_bindgen::closure::Closure;
 
+/// The id of the canvas in `index.html` the viewer draws in.
+pub const CANVAS_ID: &str = "mecanum-canvas";
+
+/// What the page refused: the message for the status line.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct DomError(pub String);
+
 fn document() -> Option<web_sys::Document> {
     web_sys::window()?.document()
 }
@@ -17,10 +25,7 @@ pub fn now_ms() -> f64 {
 
 /// The page's canvas for the viewer, if `index.html` has it.
 pub fn canvas() -> Option<web_sys::HtmlCanvasElement> {
-    document()?
-        .get_element_by_id(super::page::CANVAS_ID)?
-        .dyn_into()
-        .ok()
+    document()?.get_element_by_id(CANVAS_ID)?.dyn_into().ok()
 }
 
 /// Shows `text` in the loading notice, or (`None`) hides it.
@@ -75,8 +80,8 @@ pub fn add_message(text: &str, fatal: bool) {
 ///
 /// # Errors
 /// The page refused to make the file (a message for the status line).
-pub fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
-    let fail = |what: &str| format!("cannot download {name}: {what}");
+pub fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), DomError> {
+    let fail = |what: &str| DomError(format!("cannot download {name}: {what}"));
     let document = document().ok_or_else(|| fail("no document"))?;
     let array = js_sys::Uint8Array::from(bytes);
     let parts = js_sys::Array::of1(&array);
@@ -105,14 +110,15 @@ pub fn download(name: &str, mime: &str, bytes: &[u8]) -> Result<(), String> {
 /// The page could not make the picker.
 pub fn pick_text_file(
     accept: &str,
-    done: impl FnOnce(Result<(String, String), String>) + 'static,
-) -> Result<(), String> {
-    let document = document().ok_or("no document for the file picker")?;
+    done: impl FnOnce(Result<(String, String), DomError>) + 'static,
+) -> Result<(), DomError> {
+    let fail = |what: &str| DomError(what.to_string());
+    let document = document().ok_or_else(|| fail("no document for the file picker"))?;
     let input: web_sys::HtmlInputElement = document
         .create_element("input")
-        .map_err(|_| "cannot make a file picker")?
+        .map_err(|_| fail("cannot make a file picker"))?
         .dyn_into()
-        .map_err(|_| "cannot make a file picker")?;
+        .map_err(|_| fail("cannot make a file picker"))?;
     input.set_type("file");
     input.set_accept(accept);
     let picked = input.clone();
@@ -130,7 +136,7 @@ pub fn pick_text_file(
             let read = wasm_bindgen_futures::JsFuture::from(text).await;
             done(match read.ok().and_then(|v| v.as_string()) {
                 Some(text) => Ok((name, text)),
-                None => Err(format!("cannot read {name} as text")),
+                None => Err(DomError(format!("cannot read {name} as text"))),
             });
         });
     });
@@ -145,13 +151,18 @@ pub fn pick_text_file(
 ///
 /// # Errors
 /// The page has no location.
-pub fn share_link(query: &str) -> Result<String, String> {
-    let window = web_sys::window().ok_or("no window for the link")?;
+pub fn share_link(query: &str) -> Result<String, DomError> {
+    let fail = |what: &str| DomError(what.to_string());
+    let window = web_sys::window().ok_or_else(|| fail("no window for the link"))?;
     let location = window.location();
     let base = format!(
         "{}{}",
-        location.origin().map_err(|_| "no origin for the link")?,
-        location.pathname().map_err(|_| "no path for the link")?
+        location
+            .origin()
+            .map_err(|_| fail("no origin for the link"))?,
+        location
+            .pathname()
+            .map_err(|_| fail("no path for the link"))?
     );
     let url = format!("{base}?{query}");
     if let Ok(history) = window.history() {

@@ -2,17 +2,20 @@
 //! it). This module is the page's edge: reading the link, the adapter request, the DOM, downloads and the
 //! status scripts read; the simulation, renderer and panels are the desktop's.
 //!
-//! - [`page`]: what the viewer asks of the page (adapter, files, links, messages, status).
+//! - [`host`]: the browser's `Host`: what the viewer asks of the page (adapter, files, links, messages,
+//!   status).
 //! - [`dom`]: the web-sys calls behind it.
 //! - [`status`]: `window.mecanumStatus()`.
 
 pub mod dom;
-pub mod page;
+pub mod host;
 pub mod status;
 
+use crate::viewer::app::{App, ViewerOptions};
+use crate::viewer::error::{ViewerError, winit_reason};
 use crate::viewer::link;
+use crate::viewer::platform::Platform;
 use crate::viewer::state::ViewerState;
-use crate::viewer::window::{self, ViewerOptions};
 use wasm_bindgen::prelude::wasm_bindgen;
 
 /// Shows `text` in the page and lists it in the status's `errors`.
@@ -51,13 +54,13 @@ pub fn start() {
     let backend = match request
         .backend
         .as_deref()
-        .map(page::BackendPreference::parse)
+        .map(host::BackendPreference::parse)
     {
-        None => page::BackendPreference::Auto,
+        None => host::BackendPreference::Auto,
         Some(Ok(b)) => b,
         Some(Err(e)) => {
-            errors.push(e);
-            page::BackendPreference::Auto
+            errors.push(e.to_string());
+            host::BackendPreference::Auto
         }
     };
     for e in &errors {
@@ -77,11 +80,20 @@ pub fn start() {
     if let Some(first) = errors.first() {
         state.session.status = first.clone();
     }
+    state.platform = Platform::Browser;
     status::update(|s| s.scenario = state.session.scenario.slug.clone());
-    let options = ViewerOptions::default();
-    if let Err(e) = window::spawn(state, options, page::Page::new(backend)) {
+    if let Err(e) = spawn(state, host::WebHost::new(backend)) {
         show_error(&crate::error_text(&e), true);
     }
+}
+
+/// Runs the viewer in the page's canvas: returns at once, the browser's event loop runs it.
+fn spawn(state: ViewerState, host: host::WebHost) -> Result<(), ViewerError> {
+    use winit::platform::web::EventLoopExtWebSys;
+    let event_loop = winit::event_loop::EventLoop::new()
+        .map_err(|e| ViewerError::NoDisplay(winit_reason(&e)))?;
+    event_loop.spawn_app(App::new(state, host, ViewerOptions::default()));
+    Ok(())
 }
 
 /// `log` into the browser's console.

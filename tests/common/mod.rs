@@ -81,3 +81,52 @@ pub fn data_path(name: &str) -> std::path::PathBuf {
         .join("tests/data")
         .join(name)
 }
+
+/// Which part of the viewer's UI a harness draws.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ViewerPart {
+    /// The control panel.
+    Controls,
+    /// The timeline bar.
+    Timeline,
+}
+
+/// An egui_kittest harness on the viewer of `scenario` (paused), `size` points, drawing `part` as the window
+/// does: the viewer's style, and the UI's actions carried out after it is drawn; of the desktop host's, saving
+/// the settings (the others need a window).
+pub fn viewer_harness(
+    scenario: &str,
+    size: egui::Vec2,
+    part: ViewerPart,
+) -> egui_kittest::Harness<'static, mecanum_mrac::viewer::state::ViewerState> {
+    use mecanum_mrac::viewer::state::ViewerState;
+    let state = ViewerState::new(self::scenario(scenario, &[]), false).expect("state");
+    egui_kittest::Harness::builder()
+        .with_size(size)
+        .build_ui_state(
+            move |ui, state: &mut ViewerState| {
+                mecanum_mrac::viewer::style::apply_style(ui.ctx());
+                let actions = match part {
+                    ViewerPart::Controls => state.controls_ui(ui),
+                    ViewerPart::Timeline => state.timeline_ui(ui),
+                };
+                for action in actions {
+                    if let Some(mecanum_mrac::viewer::action::HostAction::Save(path)) =
+                        state.apply(action)
+                    {
+                        mecanum_mrac::native::host::save_settings(state, &path);
+                    }
+                }
+            },
+            state,
+        )
+}
+
+/// The slider labelled `label` (its value box carries the same label).
+pub fn slider<'a>(
+    h: &'a egui_kittest::Harness<'static, mecanum_mrac::viewer::state::ViewerState>,
+    label: &'a str,
+) -> egui_kittest::Node<'a> {
+    use egui_kittest::kittest::Queryable;
+    h.get_by_role_and_label(egui::accesskit::Role::Slider, label)
+}

@@ -1,21 +1,25 @@
-//! The viewer's side of the page: the canvas it draws in, the adapter it asks for (WebGPU, then WebGL2), the
+//! The browser's [`Host`]: the canvas the viewer draws in, the adapter it asks for (WebGPU, then WebGL2), the
 //! messages it shows in the page, downloads, the file picker, links and the status it publishes.
 
 use super::dom;
 use super::status;
 use crate::render::context::GpuContext;
-use crate::viewer::action::Action;
+use crate::viewer::action::{Action, HostAction};
+use crate::viewer::error::ViewerError;
+use crate::viewer::gpu::{Gpu, SceneFormat};
+use crate::viewer::host::{GpuAnswer, Host, Presented};
 use crate::viewer::session::Session;
 use crate::viewer::state::ViewerState;
-use crate::viewer::window::{Gpu, ViewerError};
 use std::cell::RefCell;
 use std::rc::Rc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
-use winit::window::Window;
+use winit::window::{Window, WindowAttributes};
 
-/// The id of the canvas in `index.html` the viewer draws in.
-pub const CANVAS_ID: &str = "mecanum-canvas";
+/// A `backend=` value that is none of the three.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("link: backend={0}: expected webgpu, webgl2 or auto")]
+pub struct BackendError(pub String);
 
 /// Which graphics API the page asks the browser for (`backend=` in the link).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -33,15 +37,13 @@ impl BackendPreference {
     /// Reads `backend=`'s value.
     ///
     /// # Errors
-    /// The message for the page, naming the value and the valid ones.
-    pub fn parse(text: &str) -> Result<Self, String> {
+    /// [`BackendError`], naming the value and the valid ones.
+    pub fn parse(text: &str) -> Result<Self, BackendError> {
         match text {
             "auto" => Ok(Self::Auto),
             "webgpu" => Ok(Self::WebGpu),
             "webgl2" => Ok(Self::WebGl2),
-            other => Err(format!(
-                "link: backend={other}: expected webgpu, webgl2 or auto"
-            )),
+            other => Err(BackendError(other.to_string())),
         }
     }
 
@@ -54,18 +56,14 @@ impl BackendPreference {
     }
 }
 
-/// The adapter's answer, with the window it is for.
-type GpuAnswer = (
-    Arc<Window>,
-    Result<(GpuContext, wgpu::Surface<'static>), ViewerError>,
-);
-
 /// What the viewer shares with the page's callbacks (the adapter request, the file picker, readbacks).
 #[derive(Default)]
-pub struct Page {
+pub struct WebHost {
     backend: BackendPreference,
     requested: bool,
     gpu: Rc<RefCell<Option<GpuAnswer>>>,
+    /// The UI asked for a screenshot of the next frame drawn.
+    screenshot_requested: bool,
     inbox: Rc<RefCell<Vec<Action>>>,
     // Shared with wgpu's map callback, which must be Send.
     note: Arc<Mutex<Option<String>>>,
@@ -73,7 +71,7 @@ pub struct Page {
     presented: u64,
 }
 
-impl Page {
+impl WebHost {
     /// A page asking for `backend`.
     pub fn new(backend: BackendPreference) -> Self {
         Self {
@@ -82,28 +80,8 @@ impl Page {
         }
     }
 
-    /// Asks the browser for an adapter that can draw into `window`'s canvas; [`Page::take_gpu`] has the
-    /// answer once it comes (the window is asked to redraw then).
-    pub fn request_gpu(&mut self, window: Arc<Window>) {
-        if std::mem::replace(&mut self.requested, true) {
-            return;
-        }
-        let slot = self.gpu.clone();
-        let backend = self.backend;
-        wasm_bindgen_futures::spawn_local(async move {
-            let answer = adapter_for(&window, backend).await;
-            window.request_redraw();
-            *slot.borrow_mut() = Some((window, answer));
-        });
-    }
-
-    /// The adapter's answer, once.
-    pub fn take_gpu(&mut self) -> Option<GpuAnswer> {
-        self.gpu.borrow_mut().take()
-    }
-
     /// The viewer runs on `ctx`: the page's loading message goes and the status names the backend.
-    pub fn started(&mut self, ctx: &GpuContext) {
+    fn show_started(&mut self, ctx: &GpuContext) {
         let backend = match ctx.adapter.get_info().backend {
             wgpu::Backend::BrowserWebGpu => "webgpu",
             _ => "webgl2",
@@ -121,11 +99,11 @@ impl Page {
     }
 
     /// The viewer cannot run: the page says why, and what would work.
-    pub fn fatal(&mut self, error: &ViewerError) {
+    fn show_fatal(&mut self, error: &ViewerError) {
         let mut text = crate::error_text(error);
         if matches!(
             error,
-            ViewerError::NoBrowserAdapter { .. }
+            ViewerError::NoAdapterTried { .. }
                 | ViewerError::NoAdapter(_)
                 | ViewerError::NoSurface(_)
         ) {
@@ -138,30 +116,20 @@ impl Page {
         super::show_error(&text, true);
     }
 
-    /// What the page answered since the last call (a picked scenario file), as actions.
-    pub fn take_actions(&mut self) -> Vec<Action> {
-        std::mem::take(&mut *self.inbox.borrow_mut())
-    }
-
-    /// A message for the viewer's status line from a callback (a download that failed), once.
-    pub fn take_note(&mut self) -> Option<String> {
-        note_slot(&self.note).take()
-    }
-
     /// Opens the browser's file picker for a scenario; the file's text comes back as [`Action::LoadText`].
-    pub fn pick_scenario_file(&mut self) {
+    fn pick_scenario_file(&mut self) {
         let inbox = self.inbox.clone();
         let note = self.note.clone();
         if let Err(e) = dom::pick_text_file(".toml,text/plain", move |picked| match picked {
             Ok((name, text)) => inbox.borrow_mut().push(Action::LoadText { name, text }),
-            Err(e) => *note_slot(&note) = Some(e),
+            Err(e) => *note_slot(&note) = Some(e.to_string()),
         }) {
-            *note_slot(&self.note) = Some(e);
+            *note_slot(&self.note) = Some(e.to_string());
         }
     }
 
     /// The current settings as a scenario file, downloaded under `path`'s file name.
-    pub fn download_scenario(&mut self, session: &mut Session, path: &std::path::Path) {
+    fn download_scenario(&mut self, session: &mut Session, path: &std::path::Path) {
         let name = path.file_name().map_or_else(
             || "scenario.toml".to_string(),
             |n| n.to_string_lossy().into_owned(),
@@ -169,29 +137,29 @@ impl Page {
         session.status = match session.current_toml() {
             Ok(text) => match dom::download(&name, "application/toml", text.as_bytes()) {
                 Ok(()) => format!("downloaded {name}"),
-                Err(e) => e,
+                Err(e) => e.to_string(),
             },
             Err(e) => format!("cannot write the settings as TOML: {e}"),
         };
     }
 
     /// A link to the current settings: put on the clipboard, into the address bar and the status line.
-    pub fn copy_link(&mut self, session: &mut Session) {
+    fn copy_link(&mut self, session: &mut Session) {
         let edited = session
             .scenario
             .edited_file(session.sim.model().params(), session.sim.controller());
         session.status = match crate::viewer::link::link_query(&session.scenario.slug, &edited) {
             Ok(query) => match dom::share_link(&query) {
                 Ok(url) => format!("link copied: {url}"),
-                Err(e) => e,
+                Err(e) => e.to_string(),
             },
-            Err(e) => e,
+            Err(e) => e.to_string(),
         };
     }
 
     /// Reads the window image back and downloads it as a PNG named `name` (one at a time: the readback
     /// buffer is the window image's).
-    pub(crate) fn download_window(&mut self, gpu: &mut Gpu, name: String) {
+    fn download_window(&mut self, gpu: &Gpu, name: String) {
         if self.screenshot_in_flight.load(Ordering::Relaxed) {
             return;
         }
@@ -199,50 +167,28 @@ impl Page {
             *note_slot(&self.note) = Some(ViewerError::NothingDrawn.to_string());
             return;
         };
-        let mut encoder = gpu
-            .ctx
-            .device
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("screenshot readback"),
-            });
-        image.record_copy(&mut encoder);
-        gpu.ctx.queue.submit([encoder.finish()]);
         let (w, h) = image.size();
         self.screenshot_in_flight.store(true, Ordering::Relaxed);
         let (busy, note) = (self.screenshot_in_flight.clone(), self.note.clone());
-        image.read_rgb_then(move |rgb| {
+        image.read_rgb_then(&gpu.ctx, move |rgb| {
             busy.store(false, Ordering::Relaxed);
             let saved = rgb
                 .map_err(|e| crate::error_text(&e))
                 .and_then(|rgb: Vec<u8>| {
                     crate::output::png::encode_rgb(&rgb, w, h).map_err(|e| crate::error_text(&e))
                 })
-                .and_then(|png: Vec<u8>| dom::download(&name, "image/png", &png));
+                .and_then(|png: Vec<u8>| {
+                    dom::download(&name, "image/png", &png).map_err(|e| e.to_string())
+                });
             *note_slot(&note) = Some(match saved {
                 Ok(()) => format!("downloaded {name}"),
                 Err(e) => e,
             });
         });
-        // WebGL2 maps at the next poll; WebGPU on its own once the GPU is done.
-        let _ = gpu.ctx.device.poll(wgpu::PollType::Poll);
-    }
-
-    /// Before a frame's UI runs: egui describes its widgets once a script asked for them.
-    pub fn before_ui(&mut self, ctx: &egui::Context) {
-        if status::widgets_wanted() {
-            ctx.enable_accesskit();
-        }
-    }
-
-    /// After it ran: the widgets it described.
-    pub fn after_ui(&mut self, output: &egui::PlatformOutput) {
-        if let Some(update) = &output.accesskit_update {
-            status::set_widgets(update);
-        }
     }
 
     /// The status `window.mecanumStatus()` returns, from this frame's state.
-    pub fn publish(&mut self, state: &ViewerState) {
+    fn publish_status(&mut self, state: &ViewerState) {
         let sim = &state.session.sim;
         let snapshot = sim.snapshot();
         status::update(|s| {
@@ -257,7 +203,7 @@ impl Page {
     }
 
     /// A frame was presented; `frame_times` are the intervals between presents so far.
-    pub fn presented(&mut self, frame_times: &[std::time::Duration]) {
+    fn count_presented(&mut self, frame_times: &[std::time::Duration]) {
         self.presented += 1;
         let frames = self.presented;
         let first = (frames == 1).then(dom::now_ms);
@@ -326,20 +272,107 @@ async fn adapter_for(
             Err(e) => tried.push(format!("{name}: {}", crate::error_text(&e))),
         }
     }
-    Err(ViewerError::NoBrowserAdapter {
+    Err(ViewerError::NoAdapterTried {
         tried: tried.join("; "),
     })
 }
 
-/// The window attributes that put the viewer in the page's canvas, leaving the browser its shortcuts.
-pub fn window_attributes(
-    attributes: winit::window::WindowAttributes,
-) -> winit::window::WindowAttributes {
-    use winit::platform::web::WindowAttributesExtWebSys;
-    attributes
-        .with_canvas(dom::canvas())
-        // The page keeps Ctrl+R, Ctrl+L, F5, F12 and the rest: index.html takes only the viewer's own
-        // unmodified keys from the browser, and the context menu over the canvas.
-        .with_prevent_default(false)
-        .with_focusable(true)
+impl Host for WebHost {
+    /// The page's canvas, leaving the browser its shortcuts.
+    fn window_attributes(&self, attributes: WindowAttributes) -> WindowAttributes {
+        use winit::platform::web::WindowAttributesExtWebSys;
+        attributes
+            .with_canvas(dom::canvas())
+            // The page keeps Ctrl+R, Ctrl+L, F5, F12 and the rest: index.html takes only the viewer's own
+            // unmodified keys from the browser, and the context menu over the canvas.
+            .with_prevent_default(false)
+            .with_focusable(true)
+    }
+
+    /// Asks the browser for an adapter that can draw into `window`'s canvas; the answer comes later.
+    fn request_gpu(&mut self, window: &Arc<Window>) -> Option<GpuAnswer> {
+        if std::mem::replace(&mut self.requested, true) {
+            return None;
+        }
+        let slot = self.gpu.clone();
+        let backend = self.backend;
+        let window = window.clone();
+        wasm_bindgen_futures::spawn_local(async move {
+            let answer = adapter_for(&window, backend).await;
+            window.request_redraw();
+            *slot.borrow_mut() = Some(answer);
+        });
+        None
+    }
+
+    fn poll_gpu(&mut self) -> Option<GpuAnswer> {
+        self.gpu.borrow_mut().take()
+    }
+
+    /// WebGL2 copies only between textures of the same encoding: the scene is drawn in the surface's format.
+    fn scene_format(&self, ctx: &GpuContext) -> SceneFormat {
+        if ctx.adapter.get_info().backend == wgpu::Backend::Gl {
+            SceneFormat::SurfaceFormat
+        } else {
+            SceneFormat::SrgbTwin
+        }
+    }
+
+    fn started(&mut self, ctx: &GpuContext) {
+        self.show_started(ctx);
+    }
+
+    fn fatal(&mut self, error: &ViewerError) {
+        self.show_fatal(error);
+    }
+
+    /// egui describes its widgets once a script asked for them.
+    fn before_ui(&mut self, ctx: &egui::Context) {
+        if status::widgets_wanted() {
+            ctx.enable_accesskit();
+        }
+    }
+
+    /// The widgets egui described.
+    fn after_ui(&mut self, output: &egui::PlatformOutput) {
+        if let Some(update) = &output.accesskit_update {
+            status::set_widgets(update);
+        }
+    }
+
+    fn carry_out(&mut self, action: HostAction, state: &mut ViewerState) {
+        match action {
+            HostAction::PickScenarioFile => self.pick_scenario_file(),
+            HostAction::CopyLink => self.copy_link(&mut state.session),
+            HostAction::Save(path) => self.download_scenario(&mut state.session, &path),
+            HostAction::Screenshot => self.screenshot_requested = true,
+            HostAction::Record(_) => {
+                state.session.status =
+                    "recording a video needs the desktop viewer (it pipes frames to \
+                                        ffmpeg); Screenshot works here"
+                        .to_string();
+            }
+        }
+    }
+
+    /// A picked scenario file, and a callback's message for the status line.
+    fn take_actions(&mut self, state: &mut ViewerState) -> Vec<Action> {
+        if let Some(note) = note_slot(&self.note).take() {
+            state.session.status = note;
+        }
+        std::mem::take(&mut *self.inbox.borrow_mut())
+    }
+
+    fn publish(&mut self, state: &ViewerState) {
+        self.publish_status(state);
+    }
+
+    fn presented(&mut self, frame: Presented<'_>) -> Result<(), ViewerError> {
+        self.count_presented(frame.frame_times);
+        if std::mem::take(&mut self.screenshot_requested) {
+            let name = format!("mecanum-mrac-t{:.3}s.png", frame.state.session.sim.time_s());
+            self.download_window(frame.gpu, name);
+        }
+        Ok(())
+    }
 }

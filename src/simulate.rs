@@ -1,0 +1,195 @@
+//! `simulate`'s work: the outputs checked and planned before anything runs (none may be the same file, each
+//! must be able to take a file), both robots run into temporary files, the metrics JSON, and every output
+//! renamed into place together.
+
+use crate::failures::UsageError;
+use crate::interrupt::{self, Interrupted};
+use crate::output::atomic::{self, AtomicFile};
+use crate::output::target::{self, Target};
+use crate::output::{OutputError, csv};
+use crate::run::{self, RunSummary, Sampling};
+use crate::scenario::Scenario;
+use crate::scenario::compare::Comparison;
+use crate::sim::ParamError;
+use std::path::{Path, PathBuf};
+
+/// Where `simulate` writes and how it samples.
+#[derive(Debug, Clone)]
+pub struct SimulateOptions {
+    /// The CSV (`-` for standard output).
+    pub out: PathBuf,
+    /// The metrics JSON, if asked for.
+    pub metrics: Option<PathBuf>,
+    /// The second robot and its CSV, if asked for.
+    pub compare: Option<(Comparison, PathBuf)>,
+    /// Rows per simulated second.
+    pub sample_hz: f64,
+}
+
+/// What a finished `simulate` ran.
+#[derive(Debug, Clone)]
+pub struct SimulateSummary {
+    /// The first robot's run.
+    pub robot: RunSummary,
+    /// The second robot's, with its label.
+    pub compare: Option<(String, RunSummary)>,
+}
+
+/// Why `simulate` stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum SimulateError {
+    /// `--sample-hz` or another parameter.
+    #[error(transparent)]
+    Param(#[from] ParamError),
+    /// A combination of options that cannot work.
+    #[error(transparent)]
+    Usage(#[from] UsageError),
+    /// An output that cannot be written.
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// A signal.
+    #[error(transparent)]
+    Interrupted(#[from] Interrupted),
+    /// The metrics could not be serialised.
+    #[error("serialising the metrics failed")]
+    Json(#[source] serde_json::Error),
+}
+
+/// The sampling of the second robot, which may have its own sim.dt.
+///
+/// # Errors
+/// [`UsageError`] naming `--sample-hz` and the second robot's step.
+pub fn compare_sampling(sample_hz: f64, comparison: &Comparison) -> Result<Sampling, UsageError> {
+    Sampling::from_hz(sample_hz, comparison.scenario.config.dt_s).map_err(|e| {
+        UsageError(format!(
+            "{e} (the second robot's sim.dt = {} s, set by --compare-set or the scenario's [compare])",
+            comparison.scenario.config.dt_s
+        ))
+    })
+}
+
+/// The metrics JSON of a run (and its second robot's), as `simulate --metrics` writes it.
+///
+/// # Errors
+/// Serialisation (not expected).
+pub fn metrics_json(
+    scenario: &Scenario,
+    summary: &RunSummary,
+    compare: Option<(&Comparison, &RunSummary)>,
+) -> Result<Vec<u8>, serde_json::Error> {
+    let mut value = run::summary_json(scenario, summary);
+    if let (Some((comparison, compare_summary)), Some(object)) = (compare, value.as_object_mut()) {
+        let mut second = run::summary_json(&comparison.scenario, compare_summary);
+        if let Some(o) = second.as_object_mut() {
+            o.insert("label".into(), comparison.label.clone().into());
+        }
+        object.insert("compare".into(), second);
+    }
+    let mut bytes = serde_json::to_vec_pretty(&value)?;
+    bytes.push(b'\n');
+    Ok(bytes)
+}
+
+/// Removes what killed runs left beside an output file.
+fn clean_beside(target: &Target) -> Result<(), OutputError> {
+    if let Target::Replace(path) = target {
+        atomic::remove_stale_temporaries(&target::parent_dir(path))?;
+    }
+    Ok(())
+}
+
+/// Checks every output before anything runs: each can take a file, and no two are the same file.
+fn check_outputs(outputs: &[(&str, &Path)]) -> Result<(), OutputError> {
+    let mut targets: Vec<(&str, Target)> = Vec::new();
+    for (label, path) in outputs {
+        let resolved = atomic::check_target(label, path)?;
+        if let Some((first, _)) = targets
+            .iter()
+            .find(|(_, t)| target::same_file(t, &resolved))
+        {
+            return Err(OutputError::SameFile {
+                first: (*first).into(),
+                second: (*label).into(),
+                path: path.to_path_buf(),
+            });
+        }
+        clean_beside(&resolved)?;
+        targets.push((label, resolved));
+    }
+    Ok(())
+}
+
+/// Runs `scenario` writing its CSV into `file`.
+fn simulate_into(
+    scenario: &Scenario,
+    sampling: Sampling,
+    file: &mut AtomicFile,
+) -> Result<RunSummary, SimulateError> {
+    csv::write_header(file.writer()).map_err(|e| file.io_error(e))?;
+    let mut rows = csv::RowWriter::new();
+    let summary = run::run(scenario, sampling, |s| -> Result<(), SimulateError> {
+        interrupt::check()?;
+        rows.write(file.writer(), s).map_err(|e| file.io_error(e))?;
+        Ok(())
+    })?;
+    Ok(summary)
+}
+
+/// Runs `scenario` (and its second robot) into the outputs of `options`, all of them put in place together
+/// at the end. A robot that diverges is reported in the summary, with what was computed up to then written.
+///
+/// # Errors
+/// A bad `--sample-hz`, outputs that cannot be written or that name one file twice (before any work), a
+/// file error while working, a signal.
+pub fn simulate(
+    scenario: &Scenario,
+    options: &SimulateOptions,
+) -> Result<SimulateSummary, SimulateError> {
+    let sampling = Sampling::from_hz(options.sample_hz, scenario.config.dt_s)?;
+    let compare_sampling = options
+        .compare
+        .as_ref()
+        .map(|(c, _)| compare_sampling(options.sample_hz, c))
+        .transpose()?;
+    let mut outputs: Vec<(&str, &Path)> = vec![("--out", &options.out)];
+    outputs.extend(options.metrics.iter().map(|p| ("--metrics", p.as_path())));
+    outputs.extend(
+        options
+            .compare
+            .iter()
+            .map(|(_, p)| ("--compare-out", p.as_path())),
+    );
+    check_outputs(&outputs)?;
+    // All outputs exist as temporary files before the run, and are renamed into place together after it.
+    let mut csv_file = AtomicFile::create("--out", &options.out)?;
+    let mut metrics_file = options
+        .metrics
+        .as_deref()
+        .map(|path| AtomicFile::create("--metrics", path))
+        .transpose()?;
+    let mut compare_file = options
+        .compare
+        .as_ref()
+        .map(|(_, path)| AtomicFile::create("--compare-out", path))
+        .transpose()?;
+    let robot = simulate_into(scenario, sampling, &mut csv_file)?;
+    let compared = match (&options.compare, compare_file.as_mut(), compare_sampling) {
+        (Some((c, _)), Some(file), Some(sampling)) => {
+            Some((c, simulate_into(&c.scenario, sampling, file)?))
+        }
+        _ => None,
+    };
+    let mut files = vec![csv_file];
+    if let Some(mut file) = metrics_file.take() {
+        let compare = compared.as_ref().map(|(c, s)| (*c, s));
+        file.write_all(&metrics_json(scenario, &robot, compare).map_err(SimulateError::Json)?)?;
+        files.push(file);
+    }
+    files.extend(compare_file);
+    interrupt::check()?;
+    atomic::commit_all(files)?;
+    Ok(SimulateSummary {
+        robot,
+        compare: compared.map(|(c, s)| (c.label.clone(), s)),
+    })
+}
