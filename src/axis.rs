@@ -84,15 +84,31 @@ pub fn label(value: f64, step: f64, magnitude: f64) -> String {
     format!("{text}{prefix}")
 }
 
-/// `value` with its unit, for a hover: four significant digits, an SI prefix on the unit when the value is
-/// very large or very small (`12.35 mN`, `0.5 rad`, `3.2 µ` without a unit).
+/// Superscript digits and minus, for ×10ⁿ.
+fn superscript(n: i32) -> String {
+    n.to_string()
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            d => ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹']
+                [d.to_digit(10).unwrap_or(0) as usize],
+        })
+        .collect()
+}
+
+/// Units that take an SI prefix as they are (`mN`, `µm`); others (`kg`, `kg·m²`, none) get ×10ⁿ instead.
+fn takes_prefix(unit: &str) -> bool {
+    matches!(unit, "N" | "m" | "rad" | "J" | "s" | "N·s")
+}
+
+/// `value` with its unit, for a hover: four significant digits, and beyond 10⁴ or below 10⁻³ an SI prefix
+/// on a plain unit (`12.35 µm`) or ×10ⁿ otherwise (`3.2×10⁻⁶`, `5×10⁷ kg`).
 pub fn with_unit(value: f64, unit: &str) -> String {
     if !value.is_finite() {
         return format!("{value} {unit}").trim_end().to_string();
     }
     let exponent = exponent_for(value.abs());
     let v = value / 10_f64.powi(exponent);
-    let prefix = PREFIXES[((exponent / 3) + 5) as usize];
     let digits = if v == 0.0 {
         0
     } else {
@@ -105,10 +121,15 @@ pub fn with_unit(value: f64, unit: &str) -> String {
         text
     };
     let text = if text == "-0" { "0".to_string() } else { text };
-    match (prefix, unit) {
-        ("", "") => text,
-        (p, "") => format!("{text}{p}"),
-        (p, u) => format!("{text} {p}{u}"),
+    let (text, unit) = match exponent {
+        0 => (text, unit.to_string()),
+        e if takes_prefix(unit) => (text, format!("{}{unit}", PREFIXES[((e / 3) + 5) as usize])),
+        e => (format!("{text}×10{}", superscript(e)), unit.to_string()),
+    };
+    if unit.is_empty() {
+        text
+    } else {
+        format!("{text} {unit}")
     }
 }
 
@@ -139,7 +160,8 @@ mod tests {
     fn ticks_are_round_and_labels_short() {
         assert_eq!(labels(0.0, 40.0, 4), ["0", "10", "20", "30", "40"]);
         assert_eq!(labels(12.3, 42.3, 4), ["20", "30", "40"]);
-        assert_eq!(labels(-2.0, 0.05, 4), ["-2", "-1.5", "-1", "-0.5", "0"]);
+        assert_eq!(labels(-2.0, 0.05, 4), ["-2", "-1", "0"]);
+        assert_eq!(labels(-2.0, 0.05, 5), ["-2", "-1.5", "-1", "-0.5", "0"]);
         assert_eq!(labels(0.0, 1.0, 4), ["0", "0.25", "0.5", "0.75", "1"]);
         assert_eq!(labels(-70.0, 70.0, 4), ["-50", "0", "50"]);
     }
@@ -152,9 +174,11 @@ mod tests {
         for text in labels(-1e-12, 1e-12, 4) {
             assert!(text.len() <= 6, "{text}");
         }
-        assert_eq!(with_unit(0.012345, "N"), "12.35 mN");
+        assert_eq!(with_unit(0.012345, "N"), "0.01235 N");
+        assert_eq!(with_unit(1.2345e-5, "m"), "12.35 µm");
         assert_eq!(with_unit(0.5, "rad"), "0.5 rad");
-        assert_eq!(with_unit(3.2e-6, ""), "3.2µ");
+        assert_eq!(with_unit(3.2e-6, ""), "3.2×10⁻⁶");
+        assert_eq!(with_unit(5.0e7, "kg"), "50×10⁶ kg");
         assert_eq!(with_unit(45.254834, "N"), "45.25 N");
         assert_eq!(with_unit(-1.077, "m"), "-1.077 m");
     }

@@ -14,7 +14,7 @@ use std::path::Path;
 
 /// The font every figure uses, bundled so the output is the same on every machine (DejaVu Sans, see
 /// `assets/fonts/DejaVu-LICENSE.txt`).
-const FONT_BYTES: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+const FONT_BYTES: &[u8] = crate::fonts::SANS_TTF;
 pub(crate) const FONT: &str = "sans-serif";
 
 /// Pixel size of the composite (two panels across, three down, for a printed column).
@@ -173,14 +173,14 @@ pub fn write_figure(
     let mut pixels = vec![0_u8; w as usize * h as usize * 3];
     {
         let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
-        draw(&root, input).map_err(|e| FigureError::Draw(Box::new(e)))?;
+        draw(&root, input, Glyphs::Bitmap).map_err(|e| FigureError::Draw(Box::new(e)))?;
         root.present().map_err(|e| FigureError::Draw(Box::new(e)))?;
     }
     let png = crate::output::png::encode_rgb(&pixels, w, h)?;
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-        draw(&root, input).map_err(|e| FigureError::Draw(Box::new(e)))?;
+        draw(&root, input, Glyphs::Text).map_err(|e| FigureError::Draw(Box::new(e)))?;
         root.present().map_err(|e| FigureError::Draw(Box::new(e)))?;
     }
     let mut png_file = AtomicFile::create("--out", png_path)?;
@@ -189,6 +189,24 @@ pub fn write_figure(
     svg_file.write_all(svg.as_bytes())?;
     crate::output::atomic::commit_all(vec![png_file, svg_file])?;
     Ok(())
+}
+
+/// How a backend sets text: the SVG keeps it as text (a browser shapes "θ̂" with its mark); the bitmap goes
+/// through plotters' own rasteriser, which puts each glyph at the pen and so would draw the circumflex beside
+/// the θ: there θ̂ is the font's precomposed glyph at U+E000 (made by `assets/fonts/subset.sh`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Glyphs {
+    Text,
+    Bitmap,
+}
+
+impl Glyphs {
+    fn set(self, text: &str) -> String {
+        match self {
+            Glyphs::Text => text.to_owned(),
+            Glyphs::Bitmap => text.replace("θ\u{302}", "\u{E000}"),
+        }
+    }
 }
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
@@ -214,6 +232,7 @@ fn panel_specs(extra: ExtraPanels) -> Vec<PlotSpec> {
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     input: &FigureInput<'_>,
+    glyphs: Glyphs,
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let title_h = 70;
@@ -223,7 +242,7 @@ fn draw<DB: DrawingBackend>(
         None => input.title.to_string(),
     };
     title_area.draw(&Text::new(
-        title,
+        glyphs.set(&title),
         (30, 20),
         (FONT, 34).into_font().color(&BLACK),
     ))?;
@@ -261,7 +280,7 @@ fn draw<DB: DrawingBackend>(
             .map(|k| KeyItem {
                 colour: k.colour.map_or(BLACK, rgb),
                 dash: dash_of(k.role),
-                text: k.text.clone(),
+                text: glyphs.set(&k.text),
             })
             .collect();
         if let Some((_, label)) = input.baseline {
@@ -278,8 +297,17 @@ fn draw<DB: DrawingBackend>(
                 guides.push(-g.value);
             }
         }
-        let caption = format!("({}) {}", panel_letter(index), spec.title);
-        panel(area, &caption, spec.y_label, &curves, &key, &guides)?;
+        let caption = glyphs.set(&format!("({}) {}", panel_letter(index), spec.title));
+        let y_label = glyphs.set(spec.y_label);
+        panel(
+            area,
+            &caption,
+            &y_label,
+            spec.min_span,
+            &curves,
+            &key,
+            &guides,
+        )?;
     }
     Ok(())
 }
@@ -407,10 +435,11 @@ impl<'a> Curve<'a> {
     }
 }
 
-fn value_range(curves: &[Curve<'_>], extra: &[f64]) -> (f64, f64) {
+/// The value axis' range: the data's (at least `min_span` wide, so round-off is not magnified) with a margin.
+fn value_range(curves: &[Curve<'_>], min_span: f64) -> (f64, f64) {
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
-    for v in curves.iter().flat_map(|c| c.v.iter()).chain(extra.iter()) {
+    for v in curves.iter().flat_map(|c| c.v.iter()) {
         if v.is_finite() {
             lo = lo.min(*v);
             hi = hi.max(*v);
@@ -419,7 +448,8 @@ fn value_range(curves: &[Curve<'_>], extra: &[f64]) -> (f64, f64) {
     if !lo.is_finite() {
         return (-1.0, 1.0);
     }
-    let span = (hi - lo).max(1e-3 * hi.abs().max(lo.abs())).max(1e-6);
+    let (lo, hi) = crate::axis::shown_range(lo, hi, min_span);
+    let span = (hi - lo).max(1e-3 * hi.abs().max(lo.abs())).max(1e-12);
     let pad = 0.06 * span;
     let mid = 0.5 * (lo + hi);
     let half = 0.5 * span + pad;
@@ -430,6 +460,7 @@ fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     caption: &str,
     y_label: &str,
+    min_span: f64,
     curves: &[Curve<'_>],
     key: &[KeyItem],
     guides: &[f64],
@@ -439,7 +470,7 @@ fn panel<DB: DrawingBackend>(
         .filter_map(|c| c.t.last().copied())
         .fold(0.0_f64, f64::max)
         .max(1e-3);
-    let (lo, hi) = value_range(curves, &[]);
+    let (lo, hi) = value_range(curves, min_span);
     let area = area.margin(8, 16, 8, 40);
     // The key goes in a strip under the chart, never over the curves.
     let key_rows = key_layout(&area, key);
@@ -461,8 +492,8 @@ fn panel<DB: DrawingBackend>(
         .bold_line_style(RGBColor(215, 215, 215))
         .x_labels(6)
         .y_labels(6)
-        .x_label_formatter(&|v| tick_label(*v))
-        .y_label_formatter(&|v| tick_label(*v))
+        .x_label_formatter(&|v| tick_label(*v, 0.0, t_max))
+        .y_label_formatter(&|v| tick_label(*v, lo, hi))
         .draw()?;
     for &g in guides {
         if g > lo && g < hi {
@@ -493,14 +524,11 @@ fn panel_letter(index: usize) -> char {
     char::from(b'a' + u8::try_from(index.min(25)).unwrap_or(25))
 }
 
-/// A tick label without float noise: up to four significant decimals, trailing zeros dropped, no "-0".
-fn tick_label(v: f64) -> String {
-    let text = format!("{:.4}", v);
-    let trimmed = text.trim_end_matches('0').trim_end_matches('.');
-    match trimmed {
-        "-0" | "" => "0".to_string(),
-        t => t.to_string(),
-    }
+/// A tick's label on an axis from `lo` to `hi` (plotters places about six): at most four significant digits,
+/// an SI prefix for very large or small values (the live plots' rule, [`crate::axis::label`]).
+fn tick_label(v: f64, lo: f64, hi: f64) -> String {
+    let step = crate::axis::nice_step((hi - lo).abs() / 6.0);
+    crate::axis::label(v, step, lo.abs().max(hi.abs()))
 }
 
 /// What `figures` is asked for.
@@ -605,4 +633,58 @@ pub fn run_figures(
         robot,
         compare: baseline.map(|(c, (_, s))| (c.label.clone(), s)),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The top and bottom rows with ink, and the leftmost and rightmost columns, of `text` drawn by
+    /// plotters' bitmap backend at 40 px.
+    fn ink(text: &str) -> (u32, u32, u32, u32) {
+        register_font().expect("font");
+        let (w, h) = (120_u32, 80_u32);
+        let mut pixels = vec![255_u8; (w * h * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut pixels, (w, h)).into_drawing_area();
+            root.draw(&Text::new(
+                text.to_owned(),
+                (20, 20),
+                (FONT, 40).into_font().color(&BLACK),
+            ))
+            .expect("draw");
+            root.present().expect("present");
+        }
+        let dark: Vec<(u32, u32)> = (0..h)
+            .flat_map(|y| (0..w).map(move |x| (x, y)))
+            .filter(|(x, y)| pixels[((y * w + x) * 3) as usize] < 128)
+            .collect();
+        let (xs, ys): (Vec<u32>, Vec<u32>) = dark.into_iter().unzip();
+        let min = |v: &[u32]| v.iter().copied().min().unwrap_or(0);
+        let max = |v: &[u32]| v.iter().copied().max().unwrap_or(0);
+        (min(&ys), max(&ys), min(&xs), max(&xs))
+    }
+
+    #[test]
+    fn the_bitmap_draws_the_hat_over_theta_not_beside_it() {
+        let set = Glyphs::Bitmap.set("θ\u{302}");
+        assert_eq!(set, "\u{E000}");
+        let (theta_top, theta_bottom, theta_left, theta_right) = ink("θ");
+        let (top, bottom, left, right) = ink(&set);
+        assert!(
+            top + 6 < theta_top,
+            "no hat above θ: top {top} vs θ's {theta_top}"
+        );
+        assert_eq!(bottom, theta_bottom);
+        assert!(
+            left >= theta_left.saturating_sub(2) && right <= theta_right + 2,
+            "hat beside θ"
+        );
+        // What plotters does with the two code points: the mark lands beside the letter.
+        let (_, _, _, plain_right) = ink("θ\u{302}");
+        assert!(
+            plain_right > theta_right + 4,
+            "plotters now places marks: the substitution may go"
+        );
+    }
 }

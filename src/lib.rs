@@ -14,6 +14,7 @@
 //! - [`exit`]: one exit status per class of error.
 //! - [`output`]: what output paths name, atomic files, locked directories, CSV and PNG; [`figures`]: the
 //!   paper's six panels.
+//! - [`axis`]: round ticks and short labels for every plot's axes.
 //! - [`palette`]: the colours of axes, wheels and parameters in every plot; [`plot_spec`]: what each plot
 //!   shows, for the live plots and the figures alike.
 //! - [`polyline`]: line simplification for the 3D ribbons and the live plots.
@@ -22,11 +23,13 @@
 //! - [`text`]: numbers and values as messages and files show them.
 //! - [`interrupt`]: Ctrl-C, SIGTERM and SIGHUP end a run cleanly.
 
+pub mod axis;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod exit;
 pub mod failures;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod figures;
+pub mod fonts;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod headless;
 pub mod input;

@@ -80,6 +80,8 @@ pub struct SeriesSpec {
     pub colour: Srgb8,
     /// How it is drawn.
     pub role: Role,
+    /// Its unit (empty for a pure number), for the value shown under the pointer.
+    pub unit: &'static str,
 }
 
 /// A horizontal guide line.
@@ -111,6 +113,9 @@ pub struct PlotSpec {
     pub title: &'static str,
     /// The value axis's label, with its unit.
     pub y_label: &'static str,
+    /// The narrowest value range shown, in the plot's units: values that are all nearly equal (round-off
+    /// around zero) are shown in a range this wide, not magnified.
+    pub min_span: f64,
     /// Its series, in drawing order.
     pub series: Vec<SeriesSpec>,
     /// Horizontal guides, each drawn at ± when `symmetric`.
@@ -127,6 +132,38 @@ pub const AXIS_NAMES: [&str; 3] = ["x", "y", "φ"];
 pub const AXIS_UNITS: [&str; 3] = ["m", "m", "rad"];
 /// The tracking errors' names.
 pub const ERROR_NAMES: [&str; 3] = ["x − x_d", "y − y_d", "φ − φ_d"];
+/// θ₁ … θ₇: what each is a combination of.
+pub const THETA_MEANINGS: [&str; 7] = [
+    "m",
+    "I_z",
+    "m·x_g",
+    "m·y_g",
+    "m·sin α",
+    "m·x_g·sin α",
+    "m·y_g·sin α",
+];
+/// Their units.
+pub const THETA_UNITS: [&str; 7] = ["kg", "kg·m²", "kg·m", "kg·m", "kg", "kg·m", "kg·m"];
+/// Subscript digits ₀ … ₉.
+const SUBSCRIPTS: [char; 10] = ['₀', '₁', '₂', '₃', '₄', '₅', '₆', '₇', '₈', '₉'];
+
+/// `n` (a small index) in subscript digits: `θ₁`.
+pub fn subscript(n: usize) -> String {
+    n.to_string()
+        .chars()
+        .filter_map(|c| c.to_digit(10).map(|d| SUBSCRIPTS[d as usize]))
+        .collect()
+}
+
+/// The estimate of θ_j (j from 0), written as an estimate: `θ̂₁`.
+pub fn theta_hat_name(j: usize) -> String {
+    format!("θ\u{302}{}", subscript(j + 1))
+}
+
+/// θ_j (j from 0): `θ₁`.
+pub fn theta_name(j: usize) -> String {
+    format!("θ{}", subscript(j + 1))
+}
 
 fn entry(colour: Option<Srgb8>, role: Role, text: impl Into<String>) -> KeyEntry {
     KeyEntry {
@@ -136,12 +173,19 @@ fn entry(colour: Option<Srgb8>, role: Role, text: impl Into<String>) -> KeyEntry
     }
 }
 
-fn series(quantity: Quantity, name: impl Into<String>, colour: Srgb8, role: Role) -> SeriesSpec {
+fn series(
+    quantity: Quantity,
+    name: impl Into<String>,
+    colour: Srgb8,
+    role: Role,
+    unit: &'static str,
+) -> SeriesSpec {
     SeriesSpec {
         quantity,
         name: name.into(),
         colour,
         role,
+        unit,
     }
 }
 
@@ -150,37 +194,54 @@ pub fn pose_axis(i: usize) -> PlotSpec {
     let c = palette::AXES[i];
     PlotSpec {
         id: ["x", "y", "phi"][i],
-        title: ["x(t)", "y(t)", "φ(t)"][i],
+        title: [
+            "x(t) and x_d(t)",
+            "y(t) and y_d(t)",
+            "heading φ(t) and φ_d(t)",
+        ][i],
         y_label: ["x (m)", "y (m)", "φ (rad)"][i],
+        min_span: [0.02, 0.02, 0.02][i],
         series: vec![
-            series(Quantity::Pose(i), AXIS_NAMES[i], c, Role::Value),
+            series(
+                Quantity::Pose(i),
+                AXIS_NAMES[i],
+                c,
+                Role::Value,
+                AXIS_UNITS[i],
+            ),
             series(
                 Quantity::Desired(i),
                 format!("{}_d", AXIS_NAMES[i]),
                 c,
                 Role::Reference,
+                AXIS_UNITS[i],
             ),
         ],
         guides: Vec::new(),
         symmetric_guides: false,
         key: vec![
-            entry(Some(c), Role::Value, AXIS_NAMES[i]),
+            entry(
+                Some(c),
+                Role::Value,
+                format!("{} ({})", AXIS_NAMES[i], AXIS_UNITS[i]),
+            ),
             entry(None, Role::Reference, "desired"),
         ],
     }
 }
 
-/// x, y and φ against their references in one plot.
-pub fn tracking() -> PlotSpec {
-    let axes: Vec<PlotSpec> = (0..3).map(pose_axis).collect();
-    let mut key: Vec<KeyEntry> = (0..3)
+/// x and y against their references (metres on one axis).
+pub fn position() -> PlotSpec {
+    let axes: Vec<PlotSpec> = (0..2).map(pose_axis).collect();
+    let mut key: Vec<KeyEntry> = (0..2)
         .map(|i| entry(Some(palette::AXES[i]), Role::Value, AXIS_NAMES[i]))
         .collect();
     key.push(entry(None, Role::Reference, "desired"));
     PlotSpec {
-        id: "tracking",
-        title: "pose and reference",
-        y_label: "pose (m, rad)",
+        id: "position",
+        title: "position x, y",
+        y_label: "position (m)",
+        min_span: 0.02,
         series: axes.into_iter().flat_map(|a| a.series).collect(),
         guides: Vec::new(),
         symmetric_guides: false,
@@ -188,19 +249,29 @@ pub fn tracking() -> PlotSpec {
     }
 }
 
-/// The tracking errors, with the ±5 cm band the settling times use.
+/// φ against its reference (radians).
+pub fn heading() -> PlotSpec {
+    let mut spec = pose_axis(2);
+    spec.id = "heading";
+    spec.title = "heading φ";
+    spec
+}
+
+/// The position errors, with the ±5 cm band the settling times use.
 pub fn errors() -> PlotSpec {
     PlotSpec {
         id: "errors",
-        title: "tracking errors (±5 cm dashed)",
-        y_label: "error (m, rad)",
-        series: (0..3)
+        title: "position error (±5 cm dashed)",
+        y_label: "error (m)",
+        min_span: 0.02,
+        series: (0..2)
             .map(|i| {
                 series(
                     Quantity::Error(i),
                     ERROR_NAMES[i],
                     palette::AXES[i],
                     Role::Value,
+                    "m",
                 )
             })
             .collect(),
@@ -209,7 +280,7 @@ pub fn errors() -> PlotSpec {
             label: "±5 cm",
         }],
         symmetric_guides: true,
-        key: (0..3)
+        key: (0..2)
             .map(|i| entry(Some(palette::AXES[i]), Role::Value, ERROR_NAMES[i]))
             .chain([entry(Some(palette::GUIDE), Role::Guide, "±5 cm")])
             .collect(),
@@ -221,23 +292,27 @@ pub fn forces() -> PlotSpec {
     let mut series_list = Vec::new();
     for i in 0..4 {
         let c = palette::WHEELS[i];
+        let n = subscript(i + 1);
         series_list.push(series(
             Quantity::Applied(i),
-            format!("u_s{}", i + 1),
+            format!("u_s{n}"),
             c,
             Role::Value,
+            "N",
         ));
         series_list.push(series(
             Quantity::Limit(i),
-            format!("±μN{}", i + 1),
+            format!("+μN{n}"),
             c,
             Role::Limit,
+            "N",
         ));
         series_list.push(series(
             Quantity::NegativeLimit(i),
-            format!("±μN{}", i + 1),
+            format!("−μN{n}"),
             c,
             Role::Limit,
+            "N",
         ));
     }
     let mut key: Vec<KeyEntry> = (0..4)
@@ -245,15 +320,16 @@ pub fn forces() -> PlotSpec {
             entry(
                 Some(palette::WHEELS[i]),
                 Role::Value,
-                format!("u_s{}", i + 1),
+                format!("u_s{}", subscript(i + 1)),
             )
         })
         .collect();
-    key.push(entry(None, Role::Reference, "±μN"));
+    key.push(entry(None, Role::Limit, "±μN (friction limit)"));
     PlotSpec {
         id: "forces",
         title: "applied wheel forces u_s",
         y_label: "force (N)",
+        min_span: 1.0,
         series: series_list,
         guides: Vec::new(),
         symmetric_guides: false,
@@ -268,15 +344,17 @@ pub fn estimates() -> PlotSpec {
         let c = palette::PARAMETERS[j];
         series_list.push(series(
             Quantity::ThetaHat(j),
-            format!("θ̂{}", j + 1),
+            theta_hat_name(j),
             c,
             Role::Value,
+            THETA_UNITS[j],
         ));
         series_list.push(series(
             Quantity::Theta(j),
-            format!("θ{}", j + 1),
+            theta_name(j),
             c,
             Role::Reference,
+            THETA_UNITS[j],
         ));
     }
     let mut key: Vec<KeyEntry> = (0..7)
@@ -284,16 +362,16 @@ pub fn estimates() -> PlotSpec {
             entry(
                 Some(palette::PARAMETERS[j]),
                 Role::Value,
-                format!("{}", j + 1),
+                format!("{} ({})", theta_hat_name(j), THETA_UNITS[j]),
             )
         })
         .collect();
-    key.push(entry(None, Role::Value, "θ̂"));
-    key.push(entry(None, Role::Reference, "θ"));
+    key.push(entry(None, Role::Reference, "θ true"));
     PlotSpec {
         id: "estimates",
-        title: "estimates (solid), true θ (dotted)",
-        y_label: "θ (kg, kg·m², kg·m)",
+        title: "estimates θ̂ (solid) and true θ (dotted)",
+        y_label: "θ̂, θ (kg, kg·m², kg·m)",
+        min_span: 0.1,
         series: series_list,
         guides: Vec::new(),
         symmetric_guides: false,
@@ -301,12 +379,15 @@ pub fn estimates() -> PlotSpec {
     }
 }
 
+#[allow(clippy::too_many_arguments)]
 fn scalar(
     id: &'static str,
     title: &'static str,
     y_label: &'static str,
+    min_span: f64,
     quantity: Quantity,
     name: &'static str,
+    unit: &'static str,
     guide: Option<Guide>,
 ) -> PlotSpec {
     let mut key = vec![entry(Some(palette::LYAPUNOV), Role::Value, name)];
@@ -317,7 +398,8 @@ fn scalar(
         id,
         title,
         y_label,
-        series: vec![series(quantity, name, palette::LYAPUNOV, Role::Value)],
+        min_span,
+        series: vec![series(quantity, name, palette::LYAPUNOV, Role::Value, unit)],
         guides: guide.into_iter().collect(),
         symmetric_guides: false,
         key,
@@ -329,9 +411,11 @@ pub fn lyapunov() -> PlotSpec {
     scalar(
         "lyapunov",
         "Lyapunov function V",
-        "V",
+        "V (J)",
+        1e-3,
         Quantity::Lyapunov,
         "V",
+        "J",
         None,
     )
 }
@@ -340,13 +424,15 @@ pub fn lyapunov() -> PlotSpec {
 pub fn feasibility() -> PlotSpec {
     scalar(
         "feasibility",
-        "feasibility: best wheel utilisation ρ",
-        "ρ (best utilisation)",
+        "feasibility ρ: best wheel utilisation",
+        "ρ (1 = friction's limit)",
+        0.1,
         Quantity::Rho,
         "ρ",
+        "",
         Some(Guide {
             value: 1.0,
-            label: "ρ = 1: friction's limit",
+            label: "ρ = 1",
         }),
     )
 }
@@ -355,10 +441,12 @@ pub fn feasibility() -> PlotSpec {
 pub fn information() -> PlotSpec {
     scalar(
         "information",
-        "information: λ_min of ∫YᵀY dt over 10 s",
-        "λ_min of ∫YᵀY dt (10 s)",
+        "information λ_min of ∫YᵀY dt (10 s)",
+        "λ_min (Y's mixed units)",
+        1e-6,
         Quantity::InfoMin,
         "λ_min",
+        "",
         None,
     )
 }
@@ -368,10 +456,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_tracking_plot_is_the_three_pose_plots_and_each_series_has_a_distinct_colour_per_axis() {
-        let t = tracking();
-        let parts: Vec<SeriesSpec> = (0..3).flat_map(|i| pose_axis(i).series).collect();
+    fn the_position_plot_is_the_x_and_y_plots_and_estimates_are_written_as_estimates() {
+        let t = position();
+        let parts: Vec<SeriesSpec> = (0..2).flat_map(|i| pose_axis(i).series).collect();
         assert_eq!(t.series, parts);
+        assert!(t.series.iter().all(|s| s.unit == "m"), "one unit per axis");
         let forces = forces();
         assert_eq!(forces.series.len(), 12, "four forces and their ± limits");
         assert!(forces.series.iter().all(|s| s.role != Role::Reference));
@@ -382,6 +471,11 @@ mod tests {
             .filter(|s| s.role == Role::Value)
             .map(|s| s.name.as_str())
             .collect();
-        assert_eq!(hats, ["θ̂1", "θ̂2", "θ̂3", "θ̂4", "θ̂5", "θ̂6", "θ̂7"]);
+        assert_eq!(hats, ["θ̂₁", "θ̂₂", "θ̂₃", "θ̂₄", "θ̂₅", "θ̂₆", "θ̂₇"]);
+        assert!(
+            hats.iter().all(|h| h.contains('\u{302}')),
+            "a circumflex on each"
+        );
+        assert_eq!(est.key[1].text, "θ̂₂ (kg·m²)");
     }
 }

@@ -185,3 +185,60 @@ fn past_the_scenario_duration_the_plane_and_path_stay_with_the_robot() {
     let mut fresh = ViewerState::new(common::scenario("paper-slope", &[]), false).expect("state");
     assert_eq!(reset, drawn_plane(&fresh.frame_scene()));
 }
+
+/// Types `text` into the value box of the slider labelled `label` (focused, as by Tab, it opens for typing
+/// with its text selected), without pressing Enter.
+fn type_into(h: &mut Harness<'static, ViewerState>, label: &str, text: &str) {
+    h.get_by_role_and_label(egui::accesskit::Role::SpinButton, label)
+        .focus();
+    h.run();
+    // Focused, the value box is a text edit (it keeps the spin button's role).
+    h.get_by_role_and_label(egui::accesskit::Role::SpinButton, label)
+        .type_text(text);
+    h.run();
+}
+
+#[test]
+fn typed_values_apply_on_enter_never_per_keystroke() {
+    let mut h = harness();
+    h.run();
+    let before = h.state().session.sim.model().params().slope_rad;
+    type_into(&mut h, "slope α (°)", "12");
+    assert_eq!(
+        h.state().session.sim.model().params().slope_rad,
+        before,
+        "the plant changed while typing"
+    );
+    h.key_press(egui::Key::Enter);
+    h.run();
+    let slope = h.state().session.sim.model().params().slope_rad;
+    assert!((slope - 12_f64.to_radians()).abs() < 1e-12, "slope {slope}");
+}
+
+#[test]
+fn an_out_of_range_typed_value_is_refused_with_the_range_shown() {
+    let mut h = harness();
+    h.run();
+    let before = h.state().session.sim.model().params().slope_rad;
+    type_into(&mut h, "slope α (°)", "89");
+    h.key_press(egui::Key::Enter);
+    h.run();
+    h.run();
+    assert_eq!(
+        h.state().session.sim.model().params().slope_rad,
+        before,
+        "89° was applied (clamped) instead of refused"
+    );
+    h.get_by_label("89 is outside −25 … 25°: not applied");
+    // An accepted value clears the refusal.
+    type_into(&mut h, "slope α (°)", "5");
+    h.key_press(egui::Key::Enter);
+    h.run();
+    h.run();
+    assert!(
+        h.query_by_label("89 is outside −25 … 25°: not applied")
+            .is_none()
+    );
+    let slope = h.state().session.sim.model().params().slope_rad;
+    assert!((slope - 5_f64.to_radians()).abs() < 1e-12, "slope {slope}");
+}

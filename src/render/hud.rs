@@ -20,6 +20,7 @@ impl Hud {
     /// A HUD drawing into targets of `format` (single-sampled).
     pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, format: wgpu::TextureFormat) -> Self {
         let ctx = egui::Context::default();
+        crate::fonts::install(&ctx);
         ctx.set_visuals(egui::Visuals::light());
         let painter = EguiPass::new(device, queue, format);
         Self { ctx, painter }
@@ -187,7 +188,6 @@ fn hud_contents(ui: &mut egui::Ui, info: &HudInfo) {
         };
     };
     frame.show(ui, |ui| {
-        ui.style_mut().override_text_style = Some(egui::TextStyle::Monospace);
         for (words, tone) in &text.lines {
             label(ui, words, *tone);
         }

@@ -14,9 +14,11 @@ fn color([r, g, b]: crate::palette::Srgb8) -> egui::Color32 {
 /// Which plot panels are shown.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct PlotPanels {
-    /// x, y, φ with references.
-    pub tracking: bool,
-    /// Tracking errors.
+    /// x and y with references (m).
+    pub position: bool,
+    /// φ with its reference (rad).
+    pub heading: bool,
+    /// Position errors (m).
     pub errors: bool,
     /// Wheel forces with limits.
     pub forces: bool,
@@ -33,7 +35,8 @@ pub struct PlotPanels {
 impl Default for PlotPanels {
     fn default() -> Self {
         Self {
-            tracking: true,
+            position: true,
+            heading: true,
             errors: true,
             forces: true,
             estimates: true,
@@ -47,13 +50,21 @@ impl Default for PlotPanels {
 impl PlotPanels {
     /// Whether any panel is shown.
     pub fn any(&self) -> bool {
-        self.tracking
-            || self.errors
-            || self.forces
-            || self.estimates
-            || self.information
-            || self.lyapunov
-            || self.feasibility
+        self.list().iter().any(|(on, _)| *on)
+    }
+
+    /// Each panel, on or off, with its definition, in their order across the window.
+    fn list(&self) -> [(bool, fn() -> PlotSpec); 8] {
+        [
+            (self.position, plot_spec::position),
+            (self.heading, plot_spec::heading),
+            (self.errors, plot_spec::errors),
+            (self.forces, plot_spec::forces),
+            (self.estimates, plot_spec::estimates),
+            (self.information, plot_spec::information),
+            (self.lyapunov, plot_spec::lyapunov),
+            (self.feasibility, plot_spec::feasibility),
+        ]
     }
 }
 
@@ -190,24 +201,97 @@ struct Panel<'a> {
     size_px: [f64; 2],
 }
 
+/// Grid marks at round values across `bounds`, about `target` of them, for an axis `extent` points long.
+fn round_marks(input: egui_plot::GridInput, target: usize) -> Vec<egui_plot::GridMark> {
+    let (values, step) = crate::axis::ticks(input.bounds.0, input.bounds.1, target);
+    values
+        .into_iter()
+        .map(|value| egui_plot::GridMark {
+            value,
+            step_size: step,
+        })
+        .collect()
+}
+
+/// A tick's label on an axis showing `range`.
+fn tick_text(mark: egui_plot::GridMark, range: &std::ops::RangeInclusive<f64>) -> String {
+    let magnitude = range.start().abs().max(range.end().abs());
+    crate::axis::label(mark.value, mark.step_size, magnitude)
+}
+
 impl Panel<'_> {
     fn show(
         &self,
         ui: &mut egui::Ui,
         data: &PlotData<'_>,
+        spec: &PlotSpec,
         lines: impl FnOnce(&mut egui_plot::PlotUi<'_>, Resolution),
         key_ui: impl FnOnce(&mut egui::Ui),
     ) {
         let link = egui::Id::unique("mecanum-mrac time axis");
+        // The values' range, at least the plot's narrowest span (round-off is shown as the zero it is).
+        let (lo, hi) = data
+            .robot
+            .samples()
+            .iter()
+            .flat_map(|s| spec.series.iter().map(move |x| s.quantity(x.quantity)))
+            .filter(|v| v.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                (lo.min(v), hi.max(v))
+            });
+        let (lo, hi) = crate::axis::shown_range(lo, hi, spec.min_span);
+        let x_target = ((self.width / 60.0) as usize).clamp(2, 8);
+        let y_target = ((self.height / 40.0) as usize).clamp(2, 8);
+        let units: Vec<(String, &'static str)> = spec
+            .series
+            .iter()
+            .map(|x| (x.name.clone(), x.unit))
+            .collect();
+        let hover = move |position: &egui_plot::HoverPosition<'_>| -> Option<String> {
+            match position {
+                egui_plot::HoverPosition::NearDataPoint {
+                    plot_name,
+                    position,
+                    ..
+                } => {
+                    let unit = units
+                        .iter()
+                        .find(|(name, _)| plot_name.starts_with(name.as_str()))
+                        .map_or("", |(_, unit)| *unit);
+                    Some(format!(
+                        "{plot_name} = {}\nt = {} s",
+                        crate::axis::with_unit(position.y, unit),
+                        crate::axis::with_unit(position.x, "")
+                    ))
+                }
+                egui_plot::HoverPosition::Elsewhere { .. } => None,
+            }
+        };
         ui.vertical(|ui| {
             ui.set_width(self.width);
+            ui.add(egui::Label::new(egui::RichText::new(spec.title).strong()).truncate());
             Plot::new(self.id)
                 .show_background(super::style::PLOT_BACKGROUND)
                 .width(self.width)
                 .height(self.height)
                 .link_axis(link, [true, false])
-                .x_axis_label("t (s)")
-                .y_axis_label(self.y_label)
+                .include_y(lo)
+                .include_y(hi)
+                .custom_x_axes(vec![
+                    egui_plot::AxisHints::new_x()
+                        .label("t (s)")
+                        .formatter(tick_text)
+                        .label_spacing(24.0..=36.0),
+                ])
+                .custom_y_axes(vec![
+                    egui_plot::AxisHints::new_y()
+                        .label(self.y_label)
+                        .formatter(tick_text)
+                        .label_spacing(14.0..=20.0),
+                ])
+                .x_grid_spacer(move |input| round_marks(input, x_target))
+                .y_grid_spacer(move |input| round_marks(input, y_target))
+                .label_formatter(hover)
                 .show(ui, |p| {
                     let resolution = Resolution::of(p, data.span_s(), self.size_px);
                     for (t, name) in data.events {
@@ -236,32 +320,44 @@ impl Panel<'_> {
 
 /// The shown plots' definitions, in their order across the window.
 pub fn shown_specs(panels: &PlotPanels) -> Vec<PlotSpec> {
-    [
-        (panels.tracking, plot_spec::tracking as fn() -> PlotSpec),
-        (panels.errors, plot_spec::errors),
-        (panels.forces, plot_spec::forces),
-        (panels.estimates, plot_spec::estimates),
-        (panels.information, plot_spec::information),
-        (panels.lyapunov, plot_spec::lyapunov),
-        (panels.feasibility, plot_spec::feasibility),
-    ]
-    .into_iter()
-    .filter(|(on, _)| *on)
-    .map(|(_, spec)| spec())
-    .collect()
+    panels
+        .list()
+        .into_iter()
+        .filter(|(on, _)| *on)
+        .map(|(_, spec)| spec())
+        .collect()
 }
 
-/// Draws the visible plots side by side.
-pub fn plots_ui(ui: &mut egui::Ui, data: &PlotData<'_>, panels: &PlotPanels) {
+/// The narrowest a plot is drawn, points: narrower, and the shown plots become tabs.
+const MIN_PLOT_WIDTH: f32 = 170.0;
+
+/// Draws the visible plots side by side; when they do not all fit at [`MIN_PLOT_WIDTH`], as many as fit,
+/// chosen by a row of tabs (`first` is the first one shown).
+pub fn plots_ui(ui: &mut egui::Ui, data: &PlotData<'_>, panels: &PlotPanels, first: &mut usize) {
     let specs = shown_specs(panels);
-    let shown = specs.len().max(1);
+    let fit = ((ui.available_width() / MIN_PLOT_WIDTH).floor() as usize).max(1);
+    let shown = specs.len().min(fit).max(1);
+    if specs.len() > shown {
+        *first = (*first).min(specs.len() - shown);
+        ui.horizontal_wrapped(|ui| {
+            for (i, spec) in specs.iter().enumerate() {
+                let visible = (*first..*first + shown).contains(&i);
+                if ui.selectable_label(visible, spec.title).clicked() && !visible {
+                    *first = i.min(specs.len() - shown);
+                }
+            }
+        });
+    } else {
+        *first = 0;
+    }
     let width = (ui.available_width() - 8.0 * shown as f32) / shown as f32;
     let spacing = ui.spacing().item_spacing.y;
-    let height = (ui.available_height() - KEY_HEIGHT - spacing).max(80.0);
+    let title_height = ui.text_style_height(&egui::TextStyle::Body) + spacing;
+    let height = (ui.available_height() - KEY_HEIGHT - title_height - spacing).max(80.0);
     let ppp = f64::from(ui.ctx().pixels_per_point());
     let size_px = [f64::from(width) * ppp, f64::from(height) * ppp];
     ui.horizontal_top(|ui| {
-        for spec in &specs {
+        for spec in specs.iter().skip(*first).take(shown) {
             let panel = Panel {
                 id: spec.id,
                 y_label: spec.y_label,
@@ -291,6 +387,7 @@ fn spec_panel(ui: &mut egui::Ui, data: &PlotData<'_>, panel: &Panel<'_>, spec: &
     panel.show(
         ui,
         data,
+        spec,
         |p, r| {
             for guide in &spec.guides {
                 let (c, style) = drawn(color(crate::palette::GUIDE), Role::Guide);

@@ -57,6 +57,8 @@ pub struct ViewerState {
     pub event_settings: EventSettings,
     /// The platform under the viewer (set by its host).
     pub platform: Platform,
+    /// The first plot shown when they do not all fit (the others are tabs).
+    pub first_plot: usize,
     /// Where the window is recorded to, as typed.
     pub record_path: String,
     /// Whether the window is recording (the window says).
@@ -103,6 +105,7 @@ impl ViewerState {
             compare_text: String::new(),
             event_settings: EventSettings::default(),
             platform: Platform::default(),
+            first_plot: 0,
             recording: false,
             sweep: None,
             labels: (Vec::new(), None),
@@ -389,13 +392,15 @@ impl ViewerState {
                 events: &self.session.events,
             };
             let panels = self.panels;
+            let mut first_plot = self.first_plot;
             egui::Panel::bottom("plots")
                 .frame(panel_frame)
                 .resizable(true)
                 .default_size(280.0)
                 .show(root, |ui| {
-                    super::plot_ui::plots_ui(ui, &data, &panels);
+                    super::plot_ui::plots_ui(ui, &data, &panels, &mut first_plot);
                 });
+            self.first_plot = first_plot;
         }
         egui::CentralPanel::default()
             .frame(egui::Frame::NONE)

@@ -4,6 +4,7 @@
 /// corner is a curve, feathered for anti-aliasing), a square one about twenty, and on a software rasteriser
 /// triangles are what a frame pays for.
 pub fn apply_style(ctx: &egui::Context) {
+    crate::fonts::install(ctx);
     ctx.set_visuals(egui::Visuals::light());
     ctx.all_styles_mut(|style| {
         let visuals = &mut style.visuals;

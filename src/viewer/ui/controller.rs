@@ -2,6 +2,7 @@
 //! the allocation.
 
 use super::super::action::Action;
+use super::number::{Track, slider};
 use super::{Controls, tip};
 use crate::sim::{AdaptationLaw, AllocationMethod, RegressorVariant};
 
@@ -11,10 +12,14 @@ impl Controls<'_> {
         let mut gains = self.session.sim.controller().gains.clone();
         let before = gains.clone();
         for (i, axis) in ["x", "y", "φ"].iter().enumerate() {
-            ui.add(
-                egui::Slider::new(&mut gains.lambda[i], 0.01..=10.0)
-                    .logarithmic(true)
-                    .text(format!("λ_{axis}")),
+            let text = format!("λ_{axis}");
+            slider(
+                ui,
+                &mut gains.lambda[i],
+                0.01..=10.0,
+                text,
+                " 1/s",
+                Track::Logarithmic,
             )
             .on_hover_text(tip(
                 &format!("λ_{axis}"),
@@ -24,10 +29,14 @@ impl Controls<'_> {
         }
         for (i, axis) in ["x", "y", "φ"].iter().enumerate() {
             let unit = if i == 2 { "N·m·s/rad" } else { "N·s/m" };
-            ui.add(
-                egui::Slider::new(&mut gains.k[i], 1.0..=1000.0)
-                    .logarithmic(true)
-                    .text(format!("K_{axis}")),
+            let text = format!("K_{axis}");
+            slider(
+                ui,
+                &mut gains.k[i],
+                1.0..=1000.0,
+                text,
+                &format!(" {unit}"),
+                Track::Logarithmic,
             )
             .on_hover_text(tip(
                 &format!("K_{axis}"),
@@ -45,10 +54,14 @@ impl Controls<'_> {
             "m·y_g·sin α",
         ];
         for (i, name) in names.iter().enumerate() {
-            ui.add(
-                egui::Slider::new(&mut gains.gamma[i], 1e-3..=1e3)
-                    .logarithmic(true)
-                    .text(format!("Γ_{}", i + 1)),
+            let text = format!("Γ_{}", i + 1);
+            slider(
+                ui,
+                &mut gains.gamma[i],
+                1e-3..=1e3,
+                text,
+                "",
+                Track::Logarithmic,
             )
             .on_hover_text(tip(
                 &format!("Γ_{}", i + 1),
@@ -129,29 +142,21 @@ impl Controls<'_> {
             });
         match c.adaptation {
             AdaptationLaw::Sigma => {
-                ui.add(
-                    egui::Slider::new(&mut c.sigma, 1e-4..=10.0)
-                        .logarithmic(true)
-                        .text("σ"),
-                )
+                slider(ui, &mut c.sigma, 1e-4..=10.0, "σ", "", Track::Logarithmic)
                 .on_hover_text(
                     "σ-modification's leak Γ·σ·θ̂. Not a fix for wind-up: on the μ = 0.3 slope θ̂ still grows \
                      to hundreds of kg; on paper-slope it costs a steady y error of σ·θ̂5/(λg)",
                 );
             }
             AdaptationLaw::Emod => {
-                ui.add(
-                    egui::Slider::new(&mut c.eta, 1e-3..=100.0)
-                        .logarithmic(true)
-                        .text("η"),
-                )
+                slider(ui, &mut c.eta, 1e-3..=100.0, "η", "", Track::Logarithmic)
                 .on_hover_text(
                     "e-modification's leak Γ·η·‖s‖₂·θ̂: strong while tracking is poor, gone when s → 0",
                 );
             }
             AdaptationLaw::Projection => {
                 ui.label(format!(
-                    "box: θ_min = {}\nθ_max = {}",
+                    "box: θ̂ from θ_min = {}\nto θ_max = {}",
                     crate::text::format_list(c.theta_min.as_slice()),
                     crate::text::format_list(c.theta_max.as_slice())
                 ))

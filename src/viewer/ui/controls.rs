@@ -10,6 +10,7 @@ use super::super::playback::{Playback, SPEED_RANGE};
 use super::super::plot_ui::PlotPanels;
 use super::super::session::Session;
 use super::cog_pad::cog_pad;
+use super::number::{Track, slider};
 use super::{EventSettings, FileFields, tip};
 use crate::render::camera::CameraRig;
 
@@ -69,12 +70,17 @@ impl Controls<'_> {
         });
         ui.label(format!("t = {:.3} s", self.session.sim.time_s()));
         let playback = &mut *self.playback;
-        ui.add_enabled(
-            !playback.as_fast_as_possible,
-            egui::Slider::new(&mut playback.speed, SPEED_RANGE)
-                .logarithmic(true)
-                .text("speed ×"),
-        )
+        ui.add_enabled_ui(!playback.as_fast_as_possible, |ui| {
+            slider(
+                ui,
+                &mut playback.speed,
+                SPEED_RANGE,
+                "speed ×",
+                "×",
+                Track::Logarithmic,
+            )
+        })
+        .inner
         .on_hover_text("playback speed as a multiple of real time");
         ui.checkbox(&mut playback.as_fast_as_possible, "as fast as possible");
         if playback.falling_behind {
@@ -134,13 +140,19 @@ impl Controls<'_> {
         let mut plant = self.session.sim.model().params().clone();
         let before = plant.clone();
         let mut slope_deg = plant.slope_rad.to_degrees();
-        let slope = ui
-            .add(egui::Slider::new(&mut slope_deg, -25.0..=25.0).text("slope α (°)"))
-            .on_hover_text(tip(
-                "α",
-                "slope angle of the plane, +Y climbs",
-                "degrees here, radians in files",
-            ));
+        let slope = slider(
+            ui,
+            &mut slope_deg,
+            -25.0..=25.0,
+            "slope α (°)",
+            "°",
+            Track::Linear,
+        )
+        .on_hover_text(tip(
+            "α",
+            "slope angle of the plane, +Y climbs",
+            "degrees here, radians in files",
+        ));
         // Only a moved slider sets α: degrees and back would change it by a rounding error every frame.
         if slope.changed() {
             plant.slope_rad = slope_deg.to_radians();
@@ -148,28 +160,56 @@ impl Controls<'_> {
         let (lx, ly) = (plant.half_width_m, plant.half_length_m);
         // Each CoG slider is bounded so that |x_g|/l_x + |y_g|/l_y stays below 0.98: no wheel lifts off.
         let x_max = lx * (0.98 - plant.cog_m[1].abs() / ly).max(0.0);
-        ui.add(egui::Slider::new(&mut plant.cog_m[0], -x_max..=x_max).text("CoG x_g (m)"))
-            .on_hover_text(tip(
-                "x_g",
-                "CoG offset to the right of the centre c, body frame",
-                "m",
-            ));
+        slider(
+            ui,
+            &mut plant.cog_m[0],
+            -x_max..=x_max,
+            "CoG x_g (m)",
+            " m",
+            Track::Linear,
+        )
+        .on_hover_text(tip(
+            "x_g",
+            "CoG offset to the right of the centre c, body frame",
+            "m",
+        ));
         let y_max = ly * (0.98 - plant.cog_m[0].abs() / lx).max(0.0);
-        ui.add(egui::Slider::new(&mut plant.cog_m[1], -y_max..=y_max).text("CoG y_g (m)"))
-            .on_hover_text(tip(
-                "y_g",
-                "CoG offset forward of the centre c, body frame",
-                "m",
-            ));
+        slider(
+            ui,
+            &mut plant.cog_m[1],
+            -y_max..=y_max,
+            "CoG y_g (m)",
+            " m",
+            Track::Linear,
+        )
+        .on_hover_text(tip(
+            "y_g",
+            "CoG offset forward of the centre c, body frame",
+            "m",
+        ));
         cog_pad(ui, &mut plant.cog_m, lx, ly);
-        ui.add(egui::Slider::new(&mut plant.mass_kg, 5.0..=100.0).text("mass m (kg)"))
-            .on_hover_text(tip("m", "total mass of robot and payload", "kg"));
-        ui.add(egui::Slider::new(&mut plant.friction, 0.05..=1.5).text("friction μ"))
-            .on_hover_text(tip(
-                "μ",
-                "tyre–ground friction coefficient; limits each wheel to μ·N_i",
-                "dimensionless",
-            ));
+        slider(
+            ui,
+            &mut plant.mass_kg,
+            5.0..=100.0,
+            "mass m (kg)",
+            " kg",
+            Track::Linear,
+        )
+        .on_hover_text(tip("m", "total mass of robot and payload", "kg"));
+        slider(
+            ui,
+            &mut plant.friction,
+            0.05..=1.5,
+            "friction μ",
+            "",
+            Track::Linear,
+        )
+        .on_hover_text(tip(
+            "μ",
+            "tyre–ground friction coefficient; limits each wheel to μ·N_i",
+            "dimensionless",
+        ));
         if plant != before {
             self.session.set_plant(plant);
         }

@@ -28,8 +28,9 @@ impl Controls<'_> {
         ui.label("Plots");
         let panels = &mut *self.panels;
         ui.horizontal_wrapped(|ui| {
-            ui.checkbox(&mut panels.tracking, "x y φ");
-            ui.checkbox(&mut panels.errors, "errors");
+            ui.checkbox(&mut panels.position, "x, y");
+            ui.checkbox(&mut panels.heading, "heading φ");
+            ui.checkbox(&mut panels.errors, "position error");
             ui.checkbox(&mut panels.forces, "wheel forces");
             ui.checkbox(&mut panels.estimates, "θ̂ vs θ");
             ui.checkbox(&mut panels.information, "information λ_min")

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Regenerates the UI's DejaVu subsets (DejaVu fonts licence: DejaVu-LICENSE.txt). egui picks a face per
+# grapheme cluster by its base character, so θ̂, q̇ and ẋ shape with their combining marks only in a face
+# that has both: this subset comes first in the viewer's and the HUD's proportional family. (DejaVu Sans
+# Mono draws a mark in a cell of its own, beside the letter, so the UI sets no estimate in monospace.)
+# Needs fontTools (`pip install fonttools`) and Debian's fonts-dejavu-core (the source).
+set -euo pipefail
+cd "$(dirname "$0")"
+ranges="U+0020-007E,U+00A0-017F,U+0300-036F,U+0370-03FF,U+1D40,U+1E00-1EFF,U+2000-206F,U+2070-209F,U+2190-21FF,U+2200-22FF,U+2500-259F,U+25A0-25FF"
+pyftsubset /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf --unicodes="$ranges" --layout-features='*' --output-file=DejaVuSans-ui.ttf
+# plotters' bitmap text places every glyph at the pen, ignoring a mark's negative bearing and the font's
+# mark positioning, so `figures` draws θ̂ in its PNG as one precomposed glyph at U+E000 (private use): θ with
+# the circumflex centred over it, made here from the font's own two glyphs.
+python3 - <<'PY'
+from fontTools.ttLib import TTFont
+from fontTools.pens.boundsPen import BoundsPen
+from fontTools.ttLib.tables._g_l_y_f import Glyph, GlyphComponent
+font = TTFont("DejaVuSans-ui.ttf")
+cmap = font.getBestCmap()
+theta, hat = cmap[0x03B8], cmap[0x0302]
+glyf, hmtx, gs = font["glyf"], font["hmtx"], font.getGlyphSet()
+def bounds(name):
+    pen = BoundsPen(gs)
+    gs[name].draw(pen)
+    return pen.bounds
+tx0, _, tx1, ty1 = bounds(theta)
+hx0, hy0, hx1, _ = bounds(hat)
+# The hat's centre over θ's centre, its foot a little above θ's top (as the font's mark anchors place it).
+dx = round((tx0 + tx1) / 2 - (hx0 + hx1) / 2)
+dy = max(0, round(ty1 + 60 - hy0))
+composite = Glyph()
+composite.numberOfContours = -1
+composite.components = []
+for name, x, y in [(theta, 0, 0), (hat, dx, dy)]:
+    c = GlyphComponent()
+    c.glyphName, c.x, c.y, c.flags = name, x, y, 0
+    composite.components.append(c)
+glyf["theta_hat"] = composite
+hmtx["theta_hat"] = hmtx[theta]
+assert "theta_hat" in font.getGlyphOrder()
+for table in font["cmap"].tables:
+    if table.isUnicode():
+        table.cmap[0xE000] = "theta_hat"
+font.save("DejaVuSans-ui.ttf")
+PY
