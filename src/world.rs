@@ -35,6 +35,8 @@ pub struct World {
     history: SceneHistory,
     /// The second robot's trail and wheel spin, when there is one.
     second_history: SceneHistory,
+    /// The trail the robot took after the last "continue from here" moment (plane m), drawn faint.
+    branch: Vec<Vec2>,
     path: Vec<Vec2>,
     /// Simulated time (s) up to which `path` is drawn.
     path_end_s: f64,
@@ -54,6 +56,7 @@ impl World {
             horizon,
             history: SceneHistory::default(),
             second_history: SceneHistory::default(),
+            branch: Vec::new(),
             path: Vec::new(),
             path_end_s: 0.0,
             extent: PlaneExtent::covering([], 0.0),
@@ -67,6 +70,7 @@ impl World {
     pub fn reset(&mut self) {
         self.history = SceneHistory::default();
         self.second_history = SceneHistory::default();
+        self.branch.clear();
         self.path = self.path_between(0.0, self.duration_s);
         self.path_end_s = self.duration_s;
         self.extent = PlaneExtent::covering(
@@ -91,6 +95,23 @@ impl World {
     pub fn truncate_after(&mut self, t_s: f64) {
         self.history.truncate_after(t_s);
         self.second_history.truncate_after(t_s);
+    }
+
+    /// Keeps the trail after `t_s` as the abandoned branch (from the last point before it, so that it joins
+    /// the trail), then forgets it like [`Self::truncate_after`].
+    pub fn fork_after(&mut self, t_s: f64) {
+        self.branch = self.history.trail_from(t_s).collect();
+        self.truncate_after(t_s);
+    }
+
+    /// Forgets the abandoned branch.
+    pub fn clear_branch(&mut self) {
+        self.branch.clear();
+    }
+
+    /// The abandoned branch's trail, plane m (empty when there is none).
+    pub fn branch(&self) -> &[Vec2] {
+        &self.branch
     }
 
     /// Forgets the second robot's trail (it is switched off, or starts again).
@@ -179,6 +200,7 @@ impl World {
             extent: self.extent,
             options: self.options,
             camera,
+            branch: &self.branch,
             second: second.map(|(snapshot, plant, label)| SecondRobot {
                 snapshot,
                 plant,

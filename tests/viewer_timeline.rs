@@ -53,7 +53,7 @@ fn scrubbing_back_shows_the_earlier_moment() {
         "the moment shown is the run's state at 1 s"
     );
     assert!(
-        (h.state().session.sim.time_s() - 3.0).abs() < 1e-9,
+        (h.state().live_time_s() - 3.0).abs() < 1e-9,
         "scrubbing does not change the run"
     );
     h.get_by_label("live (End)").click();
@@ -153,5 +153,106 @@ fn a_playing_run_stays_live_while_the_timeline_grows() {
             .accesskit_node()
             .is_disabled(),
         "not scrubbed"
+    );
+}
+
+fn whole() -> Harness<'static, ViewerState> {
+    common::viewer_harness(
+        "paper-slope",
+        egui::vec2(1280.0, 800.0),
+        common::ViewerPart::Whole,
+    )
+}
+
+#[test]
+fn the_clock_shows_the_moment_and_the_live_time_while_scrubbed() {
+    let mut h = whole();
+    h.state_mut().run_to(4.0).expect("runs");
+    h.run();
+    h.get_by_label("t = 4.00 s");
+    slider(&h).set_value_accesskit(1.5);
+    h.run();
+    h.get_by_label("t = 1.50 s (live 4.00 s)");
+    h.get_by_label("live (End)").click();
+    h.run();
+    h.get_by_label("t = 4.00 s");
+}
+
+#[test]
+fn while_scrubbed_the_panel_shows_and_edits_that_moment() {
+    let mut h = whole();
+    h.state_mut().run_to(2.0).expect("runs");
+    // A live edit at 2 s: the slope steepens to 15°.
+    let mut plant = h.state().session.sim.model().params().clone();
+    plant.slope_rad = 15_f64.to_radians();
+    h.state_mut().session.set_plant(plant);
+    h.state_mut().run_to(3.0).expect("runs");
+    h.run();
+    let live = common::slider(&h, "slope α (°)")
+        .accesskit_node()
+        .numeric_value();
+    assert!(live.is_some_and(|v| (v - 15.0).abs() < 1e-9), "{live:?}");
+    slider(&h).set_value_accesskit(1.0);
+    h.run();
+    let shown = common::slider(&h, "slope α (°)")
+        .accesskit_node()
+        .numeric_value();
+    assert!(
+        shown.is_some_and(|v| (v - 10.0).abs() < 1e-9),
+        "at 1 s the slope was 10°, the panel shows {shown:?}"
+    );
+    // An edit made there is what "continue from here" continues with.
+    common::slider(&h, "K_y").set_value_accesskit(150.0);
+    h.run();
+    let live_k = h.state().live_sim().controller().gains.k.y;
+    assert_ne!(live_k, 150.0, "the live run is not edited");
+    h.get_by_label("continue from here").click();
+    h.run();
+    let sim = &h.state().session.sim;
+    assert!((sim.time_s() - 1.0).abs() < 1e-9);
+    assert_eq!(
+        sim.controller().gains.k.y,
+        150.0,
+        "the edit made while scrubbed was kept"
+    );
+    assert!((sim.model().params().slope_rad - 10_f64.to_radians()).abs() < 1e-12);
+}
+
+#[test]
+fn the_abandoned_future_stays_as_a_faint_branch_until_dismissed() {
+    let mut h = whole();
+    h.state_mut().run_to(3.0).expect("runs");
+    h.run();
+    slider(&h).set_value_accesskit(1.0);
+    h.run();
+    h.get_by_label("continue from here").click();
+    h.run();
+    let branch = h.state().session.branch.clone().expect("a branch");
+    assert!((branch.from_s - 1.0).abs() < 1e-9);
+    let samples = branch.plots.samples();
+    let (first, last) = (
+        samples.front().expect("samples"),
+        samples.back().expect("samples"),
+    );
+    assert!(
+        (first.t_s - 1.0).abs() < 1e-9 && (last.t_s - 3.0).abs() < 0.06,
+        "the branch covers the old future: {}..{}",
+        first.t_s,
+        last.t_s
+    );
+    // The 3D trail of the old future is drawn too, as its own part of the scene.
+    let scene = h.state_mut().frame_scene();
+    let with_branch = scene.overlay.vertices.len();
+    h.get_by_label("dismiss old branch (from 1.00 s)").click();
+    h.run();
+    assert!(h.state().session.branch.is_none());
+    assert!(
+        h.query_by_label("dismiss old branch (from 1.00 s)")
+            .is_none()
+    );
+    let without = h.state_mut().frame_scene().overlay.vertices.len();
+    assert!(
+        with_branch > without,
+        "the faint trail is gone: {with_branch} vs {without} vertices"
     );
 }

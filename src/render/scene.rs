@@ -98,6 +98,15 @@ impl SceneHistory {
             .map(|(_, p)| p)
     }
 
+    /// The trail from the last point at or before `t_s` on (plane m).
+    pub fn trail_from(&self, t_s: f64) -> impl Iterator<Item = Vec2> + '_ {
+        let first = self
+            .trail
+            .partition_point(|(t, _)| *t <= t_s)
+            .saturating_sub(1);
+        self.trail.iter().skip(first).map(|(_, p)| *p)
+    }
+
     /// Forgets everything after `t_s` (the timeline continues from an earlier moment).
     pub fn truncate_after(&mut self, t_s: f64) {
         while self.trail.back().is_some_and(|(t, _)| *t > t_s) {
@@ -223,6 +232,8 @@ pub struct FrameInput<'a> {
     pub camera: Camera,
     /// A second robot drawn beside the first, translucent.
     pub second: Option<SecondRobot<'a>>,
+    /// The trail of a run abandoned by "continue from here" (plane m; empty when none), drawn faint.
+    pub branch: &'a [Vec2],
     /// The last event that fired: its name and time, s.
     pub last_event: Option<(&'a str, f64)>,
 }
@@ -285,6 +296,8 @@ const HUB_COLOR: (u8, u8, u8) = (45, 45, 50);
 const ROLLER_COLORS: [(u8, u8, u8); 2] = [(150, 150, 158), (96, 96, 104)];
 const REFERENCE_COLOR: (u8, u8, u8) = (60, 105, 205);
 const TRAIL_COLOR: (u8, u8, u8) = (235, 120, 25);
+/// The abandoned branch's trail: the trail's orange, faded toward the plane.
+const BRANCH_COLOR: (u8, u8, u8) = (232, 190, 150);
 const UPHILL_COLOR: (u8, u8, u8) = (40, 120, 60);
 const GHOST_COLOR: (u8, u8, u8) = (80, 175, 235);
 const GRAVITY_COLOR: (u8, u8, u8) = (145, 60, 200);
@@ -609,6 +622,8 @@ impl FrameScene {
             .map(|p| lift(p, 0.006))
             .collect();
         self.overlay.ribbon(&trail, up, 0.035, rgb(TRAIL_COLOR));
+        let branch: Vec<Vec3> = input.branch.iter().map(|p| lift(p, 0.005)).collect();
+        self.overlay.ribbon(&branch, up, 0.03, rgb(BRANCH_COLOR));
         // Uphill: a column of large chevrons pointing +Y along the plane's left edge, labelled.
         if input.plant.slope_rad != 0.0 {
             let x = e.min.x + 1.2;

@@ -46,6 +46,8 @@ pub enum Action {
     ScrubStep(i32),
     /// Continue the run from the moment shown (dropping what came after it).
     ContinueHere,
+    /// Forget the faint branch "continue from here" left.
+    DismissBranch,
     /// Load a sweep table (a `sweep.csv` or its directory) to show as a heat map.
     OpenSweep(PathBuf),
     /// What only the host can do.

@@ -127,6 +127,8 @@ pub struct PlotData<'a> {
     pub second: Option<(&'a PlotBuffers, &'a str)>,
     /// Events: time (s) and name.
     pub events: &'a [(f64, String)],
+    /// The run abandoned by "continue from here", after the fork: drawn faint.
+    pub branch: Option<&'a PlotBuffers>,
 }
 
 impl PlotData<'_> {
@@ -414,6 +416,13 @@ fn spec_panel(ui: &mut egui::Ui, data: &PlotData<'_>, panel: &Panel<'_>, spec: &
                             .style(SECOND),
                     );
                 }
+                if let (Some(b), Role::Value) = (data.branch, s.role) {
+                    p.line(
+                        line(format!("{} (old branch)", s.name), &points(b, value), r)
+                            .color(c.gamma_multiply(0.35))
+                            .width(1.0),
+                    );
+                }
             }
         },
         |ui| {
@@ -424,6 +433,14 @@ fn spec_panel(ui: &mut egui::Ui, data: &PlotData<'_>, panel: &Panel<'_>, spec: &
             }
             if let Some((_, label)) = second {
                 key(ui, egui::Color32::from_gray(90), SECOND, label);
+            }
+            if data.branch.is_some() {
+                key(
+                    ui,
+                    egui::Color32::from_gray(90).gamma_multiply(0.35),
+                    LineStyle::Solid,
+                    "faint: old branch",
+                );
             }
         },
     );

@@ -53,6 +53,18 @@ pub struct Session {
     pub timeline: Timeline,
     /// The last message for the user (a refused value, a saved file), empty when there is none.
     pub status: String,
+    /// The future abandoned by the last "continue from here", drawn faint until dismissed.
+    pub branch: Option<Branch>,
+}
+
+/// The run as it went on before "continue from here" took an earlier moment: its plot lines after the fork
+/// (the 3D trail is kept by the world).
+#[derive(Debug, Clone)]
+pub struct Branch {
+    /// Where the runs part, simulated s.
+    pub from_s: f64,
+    /// The robot's samples after the fork (up to a plot window's length).
+    pub plots: PlotBuffers,
 }
 
 impl Session {
@@ -74,6 +86,7 @@ impl Session {
             events: Vec::new(),
             fired: Vec::new(),
             status: String::new(),
+            branch: None,
         };
         session.record();
         Ok(session)
@@ -143,6 +156,7 @@ impl Session {
             second.plots.clear();
         }
         self.world.reset();
+        self.branch = None;
         self.plots.clear();
         self.events.clear();
         self.timeline.clear();
@@ -265,16 +279,22 @@ impl Session {
             })
     }
 
-    /// Continues the run from timeline moment `index`: both robots get that moment's exact state and
-    /// parameters, and everything recorded after it is dropped.
+    /// Continues the run from timeline moment `index` with the simulations as they are now (restored to that
+    /// moment by the scrub, with any edit made there): everything recorded after it is dropped, and what the
+    /// robot did after it becomes the faint [`Branch`] until dismissed.
     pub fn continue_from(&mut self, index: usize) {
         let Some(t) = self.timeline.time_s(index) else {
             return;
         };
-        let second = self.second.as_mut().map(|s| &mut s.sim);
-        if let Err(e) = self.timeline.restore(index, &mut self.sim, second) {
-            self.status = e.to_string();
-            return;
+        let mut branch = PlotBuffers::default();
+        let end = self.timeline.index_at(t + branch.window_s);
+        if end > index {
+            self.fill_plots(&mut branch, index, end, false);
+            self.branch = Some(Branch {
+                from_s: t,
+                plots: branch,
+            });
+            self.world.fork_after(t);
         }
         self.timeline.truncate_after(index);
         self.world.truncate_after(t);
@@ -296,6 +316,12 @@ impl Session {
         self.status = format!("continued from t = {t:.2} s");
     }
 
+    /// Forgets the abandoned branch.
+    pub fn dismiss_branch(&mut self) {
+        self.branch = None;
+        self.world.clear_branch();
+    }
+
     /// The plot buffers as they were at timeline moment `index` (of the second robot when `second`).
     pub fn plots_until(&self, index: usize, second: bool) -> PlotBuffers {
         let mut plots = PlotBuffers::default();
@@ -303,9 +329,15 @@ impl Session {
             return plots;
         };
         let start = self.timeline.index_at(end_s - plots.window_s);
+        self.fill_plots(&mut plots, start, index, second);
+        plots
+    }
+
+    /// Offers `plots` the recorded moments `start..=end` at its sampling period.
+    fn fill_plots(&self, plots: &mut PlotBuffers, start: usize, end: usize, second: bool) {
         let stride = ((plots.period_s * super::timeline::FRAMES_PER_S).round() as usize).max(1);
         let mut i = start;
-        while i <= index {
+        while i <= end {
             let (robot, other) = self.snapshots_at(i);
             match (second, other) {
                 (false, _) => plots.offer(&robot),
@@ -314,7 +346,6 @@ impl Session {
             }
             i += stride;
         }
-        plots
     }
 
     /// The current settings (edited plant and controller) as scenario TOML that `simulate` and `render`

@@ -15,10 +15,12 @@ use super::ui::{self, Controls, EventSettings, FileFields};
 use crate::render::camera::{CameraPreset, CameraRig};
 use crate::render::scene::FrameScene;
 use crate::scenario::Scenario;
-use crate::sim::{Divergence, ParamError, Snapshot};
+use crate::sim::{Divergence, ParamError, Simulation, Snapshot};
 use std::time::Duration;
 
-/// A recorded moment being shown instead of the present.
+/// A recorded moment being shown instead of the present. While it is, the session's simulations are that
+/// moment's (restored exactly), so the panels show and edit its plant and controller, and "continue from
+/// here" goes on with them; the live ones wait here.
 #[derive(Debug, Clone)]
 pub struct Scrub {
     /// Its index in the timeline.
@@ -27,8 +29,12 @@ pub struct Scrub {
     pub replaying: bool,
     /// Recorded moments owed to the wall clock while replaying.
     debt: f64,
-    /// Both robots' snapshots there, and the plots as they were then.
-    view: Option<(Snapshot, Option<Snapshot>, PlotBuffers, Option<PlotBuffers>)>,
+    /// Whether the second robot existed at that moment.
+    second_then: bool,
+    /// The plots as they were then (both robots').
+    view: Option<(PlotBuffers, Option<PlotBuffers>)>,
+    /// The live simulations (the robot's and the second robot's), put back on returning to the present.
+    live: (Simulation, Option<Simulation>),
 }
 
 /// The viewer's state.
@@ -130,8 +136,7 @@ impl ViewerState {
                     scrub.replaying = false;
                 }
                 if next != scrub.index {
-                    scrub.index = next;
-                    scrub.view = None;
+                    self.scrub_to(next);
                 }
             }
             return;
@@ -168,6 +173,29 @@ impl ViewerState {
             .unwrap_or_else(|| self.session.sim.time_s())
     }
 
+    /// The live run's simulated time (the present), also while a moment is shown.
+    pub fn live_time_s(&self) -> f64 {
+        self.scrub
+            .as_ref()
+            .map_or_else(|| self.session.sim.time_s(), |s| s.live.0.time_s())
+    }
+
+    /// The live simulation (the robot's), also while a moment is shown.
+    pub fn live_sim(&self) -> &Simulation {
+        self.scrub.as_ref().map_or(&self.session.sim, |s| &s.live.0)
+    }
+
+    /// Back to the present: the live simulations return (edits made to the shown moment are dropped).
+    fn leave_scrub(&mut self) {
+        if let Some(scrub) = self.scrub.take() {
+            let (robot, second) = scrub.live;
+            self.session.sim = robot;
+            if let (Some(s), Some(sim)) = (&mut self.session.second, second) {
+                s.sim = sim;
+            }
+        }
+    }
+
     /// Carries out `action`, except a [`HostAction`], which it returns for the host to carry out.
     pub fn apply(&mut self, action: Action) -> Option<HostAction> {
         match action {
@@ -175,30 +203,31 @@ impl ViewerState {
                 Some(scrub) => scrub.replaying = !scrub.replaying,
                 None => self.playback.playing = !self.playback.playing,
             },
+            Action::Step if self.scrub.is_some() => return self.apply(Action::ScrubStep(1)),
             Action::Step => {
                 self.playback.playing = false;
                 // A divergence shows as the status.
                 let _ = self.session.step();
             }
             Action::Reset => {
-                self.scrub = None;
+                self.leave_scrub();
                 self.session.reset();
                 self.playback.clear_debt();
             }
             Action::Restore => {
-                self.scrub = None;
+                self.leave_scrub();
                 self.session.restore();
                 self.playback.clear_debt();
             }
             Action::ResetThetaHat => self.session.sim.reset_theta_hat(),
             Action::Load(spec) => {
-                self.scrub = None;
+                self.leave_scrub();
                 self.session.load(&spec);
                 self.files.save_path = format!("{}-edited.toml", self.session.scenario.slug);
                 self.playback.clear_debt();
             }
             Action::LoadText { name, text } => {
-                self.scrub = None;
+                self.leave_scrub();
                 self.session.load_text(&name, &text);
                 self.files.save_path = format!("{}-edited.toml", self.session.scenario.slug);
                 self.playback.clear_debt();
@@ -206,12 +235,21 @@ impl ViewerState {
             Action::Camera(preset) => self.camera.set_preset(preset),
             Action::Reframe => self.camera.reframe(),
             Action::ToggleHelp => self.show_help = !self.show_help,
-            Action::Compare(on) => self.session.set_compare(on),
+            Action::Compare(on) => {
+                self.leave_scrub();
+                self.session.set_compare(on);
+            }
             Action::CompareOverrides(overrides) => {
+                self.leave_scrub();
                 self.session.compare_overrides = overrides;
                 self.session.set_compare(true);
             }
-            Action::Fire(event) => self.session.fire(&event),
+            Action::Fire(event) => {
+                // An event fired at a shown moment happens there: the run continues from it.
+                self.apply(Action::ContinueHere);
+                self.session.fire(&event);
+            }
+            Action::DismissBranch => self.session.dismiss_branch(),
             Action::OpenSweep(path) => match super::sweep_panel::LoadedSweep::load(&path) {
                 Ok(sweep) => {
                     self.session.status.clear();
@@ -220,6 +258,7 @@ impl ViewerState {
                 Err(e) => self.session.status = e.to_string(),
             },
             Action::ApplySweepPoint { row, second } => {
+                self.leave_scrub();
                 if let Some(sweep) = &self.sweep {
                     match self.session.sweep_point_overrides(sweep, row) {
                         Ok(overrides) if second => {
@@ -234,7 +273,7 @@ impl ViewerState {
                     }
                 }
             }
-            Action::ScrubTo(None) => self.scrub = None,
+            Action::ScrubTo(None) => self.leave_scrub(),
             Action::ScrubTo(Some(t_s)) => {
                 let index = self.session.timeline.index_at(t_s);
                 self.scrub_to(index);
@@ -246,6 +285,7 @@ impl ViewerState {
                 self.scrub_to(index);
             }
             Action::ContinueHere => {
+                // The live simulations are dropped: the shown moment's (with its edits) go on.
                 if let Some(scrub) = self.scrub.take() {
                     self.session.continue_from(scrub.index);
                     self.playback.clear_debt();
@@ -256,35 +296,61 @@ impl ViewerState {
         None
     }
 
+    /// Shows moment `index`: the session's simulations become that moment's, exactly (the live ones are kept
+    /// aside the first time).
     fn scrub_to(&mut self, index: usize) {
-        let replaying = self.scrub.as_ref().is_some_and(|s| s.replaying);
         self.playback.playing = false;
-        self.scrub = Some(Scrub {
-            index,
-            replaying,
-            debt: 0.0,
-            view: None,
-        });
+        let second_then = self
+            .session
+            .timeline
+            .moment(index)
+            .is_some_and(|m| m.second.is_some());
+        let scrub = match self.scrub.take() {
+            Some(scrub) => Scrub {
+                index,
+                second_then,
+                view: None,
+                ..scrub
+            },
+            None => Scrub {
+                index,
+                replaying: false,
+                debt: 0.0,
+                second_then,
+                view: None,
+                live: (
+                    self.session.sim.clone(),
+                    self.session.second.as_ref().map(|s| s.sim.clone()),
+                ),
+            },
+        };
+        let second = self.session.second.as_mut().map(|s| &mut s.sim);
+        if let Err(e) = self
+            .session
+            .timeline
+            .restore(index, &mut self.session.sim, second)
+        {
+            self.session.status = e.to_string();
+        }
+        self.scrub = Some(scrub);
     }
 
-    /// The snapshots and plots shown: the scrubbed moment's (computed once per moment), or the present's.
+    /// The snapshots shown: the session's simulations' (a scrubbed moment's, with any edit made there, or the
+    /// present's); the scrubbed moment's plots are computed once per moment.
     fn shown(&mut self) -> (Snapshot, Option<Snapshot>) {
+        let robot = self.session.sim.snapshot();
+        let second = self.session.second.as_ref().map(|s| s.sim.snapshot());
         let Some(scrub) = &mut self.scrub else {
-            return (
-                self.session.sim.snapshot(),
-                self.session.second.as_ref().map(|s| s.sim.snapshot()),
-            );
+            return (robot, second);
         };
         if scrub.view.is_none() {
-            let (robot, second) = self.session.snapshots_at(scrub.index);
             let plots = self.session.plots_until(scrub.index, false);
-            let second_plots = second.map(|_| self.session.plots_until(scrub.index, true));
-            scrub.view = Some((robot, second, plots, second_plots));
+            let second_plots = scrub
+                .second_then
+                .then(|| self.session.plots_until(scrub.index, true));
+            scrub.view = Some((plots, second_plots));
         }
-        match &scrub.view {
-            Some((robot, second, _, _)) => (*robot, *second),
-            None => (self.session.sim.snapshot(), None),
-        }
+        (robot, second.filter(|_| scrub.second_then))
     }
 
     /// The scene for this frame, with the camera advanced by the simulated time since the last one (snapped
@@ -345,6 +411,7 @@ impl ViewerState {
             recording: self.recording,
             sweep: self.sweep.as_ref(),
             platform: self.platform,
+            live_time_s: self.scrub.as_ref().map(|s| s.live.0.time_s()),
         }
         .show(ui)
     }
@@ -356,6 +423,7 @@ impl ViewerState {
             &self.session.timeline,
             self.scrub.as_ref().map(|s| s.index),
             &self.session.events,
+            self.session.branch.as_ref().map(|b| b.from_s),
         )
     }
 
@@ -379,7 +447,7 @@ impl ViewerState {
             self.shown();
             let (robot_plots, second_plots) =
                 match self.scrub.as_ref().and_then(|s| s.view.as_ref()) {
-                    Some((_, _, plots, second)) => (plots, second.as_ref()),
+                    Some((plots, second)) => (plots, second.as_ref()),
                     None => (
                         &self.session.plots,
                         self.session.second.as_ref().map(|s| &s.plots),
@@ -390,6 +458,7 @@ impl ViewerState {
                 robot: robot_plots,
                 second: second_plots.zip(label),
                 events: &self.session.events,
+                branch: self.session.branch.as_ref().map(|b| &b.plots),
             };
             let panels = self.panels;
             let mut first_plot = self.first_plot;

@@ -89,6 +89,8 @@ pub enum ViewerPart {
     Controls,
     /// The timeline bar.
     Timeline,
+    /// The whole window's UI (panels, plots, timeline, the scene's area), as `ViewerState::ui` lays it out.
+    Whole,
 }
 
 /// An egui_kittest harness on the viewer of `scenario` (paused), `size` points, drawing `part` as the window
@@ -109,6 +111,7 @@ pub fn viewer_harness(
                 let actions = match part {
                     ViewerPart::Controls => state.controls_ui(ui),
                     ViewerPart::Timeline => state.timeline_ui(ui),
+                    ViewerPart::Whole => state.ui(ui),
                 };
                 for action in actions {
                     if let Some(mecanum_mrac::viewer::action::HostAction::Save(path)) =

@@ -38,6 +38,8 @@ pub struct Controls<'a> {
     pub sweep: Option<&'a super::super::sweep_panel::LoadedSweep>,
     /// The platform (its keys, files and recording).
     pub platform: Platform,
+    /// The live run's time (s) while a recorded moment is shown (the session then holds that moment).
+    pub live_time_s: Option<f64>,
 }
 
 impl Controls<'_> {
@@ -68,7 +70,7 @@ impl Controls<'_> {
                 actions.push(Action::ToggleHelp);
             }
         });
-        ui.label(format!("t = {:.3} s", self.session.sim.time_s()));
+        ui.label(clock_text(self.session.sim.time_s(), self.live_time_s));
         let playback = &mut *self.playback;
         ui.add_enabled_ui(!playback.as_fast_as_possible, |ui| {
             slider(
@@ -213,5 +215,13 @@ impl Controls<'_> {
         if plant != before {
             self.session.set_plant(plant);
         }
+    }
+}
+
+/// The clock: the moment shown, and while scrubbed the live run's time beside it.
+pub fn clock_text(shown_s: f64, live_s: Option<f64>) -> String {
+    match live_s {
+        Some(live) => format!("t = {shown_s:.2} s (live {live:.2} s)"),
+        None => format!("t = {shown_s:.2} s"),
     }
 }

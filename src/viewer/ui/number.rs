@@ -55,7 +55,7 @@ pub fn slider(
 ) -> egui::Response {
     let text = text.into();
     // Keyed by the panel and the label: the response's id differs while the value box is being typed in.
-    let key = ui.id().with(("refused", text.text().to_owned()));
+    let key = ui.scope_id().with(("refused", text.text().to_owned()));
     let refused: Rc<RefCell<Option<String>>> = Rc::default();
     let parser = {
         let (refused, range, unit) = (refused.clone(), range.clone(), unit.to_owned());

@@ -4,12 +4,13 @@ use super::super::action::Action;
 use super::super::timeline::Timeline;
 
 /// The timeline bar: the recorded span as a slider (drag to scrub), the moment's time, the way back to the
-/// present, and "continue from here". Events are listed under it.
+/// present, "continue from here", and dismissing the branch it leaves. Events are listed under it.
 pub fn timeline(
     ui: &mut egui::Ui,
     timeline: &Timeline,
     scrubbed: Option<usize>,
     events: &[(f64, String)],
+    branch_from_s: Option<f64>,
 ) -> Vec<Action> {
     let mut actions = Vec::new();
     let Some((first, last)) = timeline.span_s() else {
@@ -69,6 +70,17 @@ pub fn timeline(
             .clicked()
         {
             actions.push(Action::ContinueHere);
+        }
+        if let Some(t) = branch_from_s
+            && ui
+                .button(format!("dismiss old branch (from {t:.2} s)"))
+                .on_hover_text(
+                    "the faint trail and plot lines are the run as it went on before \
+                     \"continue from here\"",
+                )
+                .clicked()
+        {
+            actions.push(Action::DismissBranch);
         }
         if !events.is_empty() {
             ui.separator();
