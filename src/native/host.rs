@@ -64,17 +64,20 @@ impl NativeHost {
     fn record(&mut self, gpu: &crate::viewer::gpu::Gpu, state: &mut ViewerState) {
         if let Some(request) = self.record_to.take() {
             let status = match (request, self.recording.take()) {
-                (None, Some(recording)) => match recording.finish() {
-                    Ok(frames) => format!("recorded {frames} frames"),
-                    Err(e) => e.to_string(),
-                },
+                (None, Some(recording)) => {
+                    let path = full_path(recording.path());
+                    match recording.finish() {
+                        Ok(frames) => format!("recorded {frames} frames to {path}"),
+                        Err(e) => e.to_string(),
+                    }
+                }
                 (Some(path), previous) => {
                     drop(previous);
                     let [w, h] = gpu.size_px();
                     match Recording::start(&path, (w, h)) {
                         Ok(recording) => {
                             self.recording = Some(recording);
-                            format!("recording to {}", path.display())
+                            format!("recording to {}", full_path(&path))
                         }
                         Err(e) => e.to_string(),
                     }
@@ -97,7 +100,7 @@ impl NativeHost {
 pub fn save_settings(state: &mut ViewerState, path: &std::path::Path) {
     state.session.status = match state.session.current_toml() {
         Ok(text) => match crate::output::atomic::write_bytes("save", path, text.as_bytes()) {
-            Ok(()) => format!("saved {}", path.display()),
+            Ok(()) => format!("saved {}", full_path(path)),
             Err(e) => e.to_string(),
         },
         Err(e) => format!("cannot write the settings as TOML: {e}"),
@@ -156,7 +159,7 @@ impl Host for NativeHost {
         };
         if let Some(path) = shot_path {
             match Self::screenshot(gpu, &path) {
-                Ok(()) => state.session.status = format!("saved {}", path.display()),
+                Ok(()) => state.session.status = format!("saved {}", full_path(&path)),
                 Err(e) if last => return Err(e),
                 Err(e) => state.session.status = e.to_string(),
             }
@@ -182,4 +185,12 @@ impl Host for NativeHost {
         }
         state.recording = false;
     }
+}
+
+/// A written file's path as a message gives it: absolute, so that it can be found.
+fn full_path(path: &std::path::Path) -> String {
+    std::path::absolute(path)
+        .unwrap_or_else(|_| path.to_path_buf())
+        .display()
+        .to_string()
 }

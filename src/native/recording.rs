@@ -31,6 +31,7 @@ pub struct Recording {
     writer: VideoWriter,
     started: Instant,
     frames: u64,
+    path: std::path::PathBuf,
 }
 
 impl Recording {
@@ -44,7 +45,13 @@ impl Recording {
             writer,
             started: Instant::now(),
             frames: 0,
+            path: path.to_path_buf(),
         })
+    }
+
+    /// Where the video goes.
+    pub fn path(&self) -> &Path {
+        &self.path
     }
 
     /// Adds the frames due by now from the window image.

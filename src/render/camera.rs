@@ -289,6 +289,9 @@ impl CameraRig {
     /// Follows the robot at the preset's distance, keeping the current angles.
     pub fn reframe(&mut self) {
         self.set_following(true);
+        // Snap rather than glide: a robot that ran away may be far ahead of the smoothed target.
+        self.smoothed_target = None;
+        self.smoothed_heading = None;
         self.anchor = Anchor::Follow {
             offset_m: Vec3::ZERO,
         };

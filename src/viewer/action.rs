@@ -48,6 +48,8 @@ pub enum Action {
     ContinueHere,
     /// Forget the faint branch "continue from here" left.
     DismissBranch,
+    /// Whether playing pauses at the scenario's end.
+    SetPauseAtEnd(bool),
     /// Load a sweep table (a `sweep.csv` or its directory) to show as a heat map.
     OpenSweep(PathBuf),
     /// What only the host can do.

@@ -18,6 +18,7 @@ pub mod error;
 pub mod gpu;
 pub mod host;
 pub mod link;
+pub mod notice;
 pub mod pacing;
 pub mod platform;
 pub mod playback;

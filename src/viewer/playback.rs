@@ -19,11 +19,23 @@ pub struct Playback {
     pub as_fast_as_possible: bool,
     /// True when the last frame could not keep up with the requested speed.
     pub falling_behind: bool,
+    /// Where playing stops by itself (the scenario's end), simulated s; `None` runs on.
+    pub stop_at_s: Option<f64>,
+    /// Set when playing stopped at [`Self::stop_at_s`].
+    pub stopped_at_end: bool,
     /// Simulated time owed to the wall clock, s.
     debt_s: f64,
 }
 
 impl Playback {
+    fn stop_if_there(&mut self, there: bool) {
+        if there {
+            self.playing = false;
+            self.stopped_at_end = true;
+            self.debt_s = 0.0;
+        }
+    }
+
     /// Playing at 1× real time, or paused.
     pub fn new(playing: bool) -> Self {
         Self {
@@ -31,6 +43,8 @@ impl Playback {
             speed: 1.0,
             as_fast_as_possible: false,
             falling_behind: false,
+            stop_at_s: None,
+            stopped_at_end: false,
             debt_s: 0.0,
         }
     }
@@ -50,24 +64,34 @@ impl Playback {
         }
         let start = Instant::now();
         let dt = session.sim.dt_s();
+        let stop_at = self.stop_at_s;
+        let at_stop = |session: &Session| stop_at.is_some_and(|t| session.sim.time_s() + 0.5 * dt >= t);
+        if at_stop(session) {
+            self.playing = false;
+            self.stopped_at_end = true;
+            self.debt_s = 0.0;
+            return;
+        }
         if self.as_fast_as_possible {
-            while start.elapsed() < budget {
+            while start.elapsed() < budget && !at_stop(session) {
                 if session.step().is_err() {
                     self.playing = false;
                     break;
                 }
             }
             self.falling_behind = false;
+            self.stop_if_there(at_stop(session));
             return;
         }
         self.debt_s += wall_dt_s.clamp(0.0, 0.25) * self.speed;
-        while self.debt_s >= dt && start.elapsed() < budget {
+        while self.debt_s >= dt && start.elapsed() < budget && !at_stop(session) {
             if session.step().is_err() {
                 self.playing = false;
                 break;
             }
             self.debt_s -= dt;
         }
+        self.stop_if_there(at_stop(session));
         self.falling_behind = self.debt_s > 4.0 * dt;
         if self.falling_behind {
             // Drop what cannot be caught up, so the lag does not grow without bound.

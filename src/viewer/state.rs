@@ -79,7 +79,18 @@ pub struct ViewerState {
     last_camera_t: Option<f64>,
     /// The centre of the last scene's deck top, world m.
     robot_world_m: Option<glam::Vec3>,
+    /// Playing pauses when the run reaches the scenario's duration (on by default).
+    pub pause_at_end: bool,
+    /// The status message shown over the scene, and until when (UI time, s).
+    status_toast: Option<(String, f64)>,
+    /// The status last seen, so that a new one is shown once.
+    status_seen: String,
+    /// A lost-robot notice the user dismissed (shown again when the cause changes).
+    dismissed_lost: Option<String>,
 }
+
+/// How long a status message shows over the scene, s of wall time.
+const STATUS_S: f64 = 8.0;
 
 /// The longest simulated time the camera's smoothing catches up on in one frame, s.
 const MAX_CAMERA_DT_S: f32 = 0.5;
@@ -117,6 +128,10 @@ impl ViewerState {
             labels: (Vec::new(), None),
             last_camera_t: None,
             robot_world_m: None,
+            pause_at_end: true,
+            status_toast: None,
+            status_seen: String::new(),
+            dismissed_lost: None,
         })
     }
 
@@ -141,6 +156,9 @@ impl ViewerState {
             }
             return;
         }
+        let (t, dt) = (self.session.sim.time_s(), self.session.sim.dt_s());
+        let end = self.session.scenario.duration_s;
+        self.playback.stop_at_s = (self.pause_at_end && t + 0.5 * dt < end).then_some(end);
         self.playback.advance(&mut self.session, wall_dt_s, budget);
         let now = self.session.sim.time_s();
         for name in self.session.fired.drain(..) {
@@ -201,7 +219,10 @@ impl ViewerState {
         match action {
             Action::TogglePlay => match &mut self.scrub {
                 Some(scrub) => scrub.replaying = !scrub.replaying,
-                None => self.playback.playing = !self.playback.playing,
+                None => {
+                    self.playback.playing = !self.playback.playing;
+                    self.playback.stopped_at_end = false;
+                }
             },
             Action::Step if self.scrub.is_some() => return self.apply(Action::ScrubStep(1)),
             Action::Step => {
@@ -211,6 +232,7 @@ impl ViewerState {
             }
             Action::Reset => {
                 self.leave_scrub();
+                self.playback.stopped_at_end = false;
                 self.session.reset();
                 self.playback.clear_debt();
             }
@@ -250,6 +272,7 @@ impl ViewerState {
                 self.session.fire(&event);
             }
             Action::DismissBranch => self.session.dismiss_branch(),
+            Action::SetPauseAtEnd(on) => self.pause_at_end = on,
             Action::OpenSweep(path) => match super::sweep_panel::LoadedSweep::load(&path) {
                 Ok(sweep) => {
                     self.session.status.clear();
@@ -397,6 +420,64 @@ impl ViewerState {
         rect.contains(point).then_some(point)
     }
 
+    /// The notice the run calls for now, if any (the scenario ended, the robot is lost).
+    pub fn notice(&self) -> Option<super::notice::Notice> {
+        if self.scrub.is_none() {
+            let diverged = self.session.sim.divergence().map(|d| d.to_string());
+            if let Some(why) = super::notice::lost(&self.session.sim.snapshot(), diverged)
+                && self.dismissed_lost.as_deref() != Some(why.as_str())
+            {
+                return Some(super::notice::Notice::Lost(why));
+            }
+        }
+        (self.scrub.is_none() && self.playback.stopped_at_end && !self.playback.playing).then(|| {
+            super::notice::Notice::Ended {
+                duration_s: self.session.scenario.duration_s,
+            }
+        })
+    }
+
+    /// The messages over the scene's corner; returns the actions their buttons ask for.
+    fn corner_messages(&mut self, ctx: &egui::Context, scene: egui::Rect) -> Vec<Action> {
+        let now = ctx.input(|i| i.time);
+        if self.session.status != self.status_seen {
+            self.status_seen = self.session.status.clone();
+            self.status_toast =
+                (!self.status_seen.is_empty()).then(|| (self.status_seen.clone(), now + STATUS_S));
+        }
+        if let Some((_, until)) = &self.status_toast {
+            if *until <= now {
+                self.status_toast = None;
+            } else {
+                ctx.request_repaint_after(std::time::Duration::from_secs_f64(until - now));
+            }
+        }
+        let notice = self.notice();
+        let answers = ui::toasts::corner(
+            ctx,
+            scene,
+            &ui::toasts::CornerMessages {
+                notice: notice.as_ref(),
+                status: self.status_toast.as_ref().map(|(s, _)| s.as_str()),
+                events: &self.toasts,
+                keys: ("F", "R"),
+            },
+        );
+        let mut actions = Vec::new();
+        for answer in answers {
+            match answer {
+                ui::toasts::Answer::Act(action) => actions.push(action),
+                ui::toasts::Answer::CloseStatus => self.status_toast = None,
+                ui::toasts::Answer::DismissNotice => {
+                    if let Some(super::notice::Notice::Lost(why)) = &notice {
+                        self.dismissed_lost = Some(why.clone());
+                    }
+                }
+            }
+        }
+        actions
+    }
+
     /// The control panel alone (what the UI tests drive); returns what the user asked for.
     pub fn controls_ui(&mut self, ui: &mut egui::Ui) -> Vec<Action> {
         Controls {
@@ -412,6 +493,7 @@ impl ViewerState {
             sweep: self.sweep.as_ref(),
             platform: self.platform,
             live_time_s: self.scrub.as_ref().map(|s| s.live.0.time_s()),
+            pause_at_end: &mut self.pause_at_end,
         }
         .show(ui)
     }
@@ -485,7 +567,7 @@ impl ViewerState {
                 }
             });
         if let Some(rect) = self.scene_view.rect {
-            ui::toasts::toasts(&ctx, rect, &self.toasts);
+            actions.extend(self.corner_messages(&ctx, rect));
         }
         if self.show_help {
             actions.extend(ui::help::help(&ctx, self.platform));

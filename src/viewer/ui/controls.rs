@@ -40,6 +40,8 @@ pub struct Controls<'a> {
     pub platform: Platform,
     /// The live run's time (s) while a recorded moment is shown (the session then holds that moment).
     pub live_time_s: Option<f64>,
+    /// Whether playing pauses at the scenario's end.
+    pub pause_at_end: &'a mut bool,
 }
 
 impl Controls<'_> {
@@ -85,14 +87,16 @@ impl Controls<'_> {
         .inner
         .on_hover_text("playback speed as a multiple of real time");
         ui.checkbox(&mut playback.as_fast_as_possible, "as fast as possible");
+        ui.checkbox(
+            self.pause_at_end,
+            format!("pause at the scenario's end ({:.0} s)", self.session.scenario.duration_s),
+        )
+        .on_hover_text("off: the run goes on past the scenario's duration (the path and plane follow)");
         if playback.falling_behind {
             ui.colored_label(
                 egui::Color32::from_rgb(200, 90, 0),
                 "falling behind the requested speed",
             );
-        }
-        if !self.session.status.is_empty() {
-            ui.colored_label(egui::Color32::from_rgb(160, 40, 40), &self.session.status);
         }
         ui.separator();
         self.world(ui);
