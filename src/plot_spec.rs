@@ -340,14 +340,13 @@ pub fn forces() -> PlotSpec {
 /// θ̂ against θ.
 pub fn estimates() -> PlotSpec {
     let mut series_list = Vec::new();
-    for j in 0..7 {
-        let c = palette::PARAMETERS[j];
+    for (j, (&c, &unit)) in palette::PARAMETERS.iter().zip(&THETA_UNITS).enumerate() {
         series_list.push(series(
             Quantity::ThetaHat(j),
             theta_hat_name(j),
             c,
             Role::Value,
-            THETA_UNITS[j],
+            unit,
         ));
         series_list.push(series(
             Quantity::Theta(j),

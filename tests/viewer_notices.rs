@@ -10,7 +10,11 @@ use mecanum_mrac::sim::Event;
 use mecanum_mrac::viewer::state::ViewerState;
 
 /// The whole window's UI, playing as fast as the frame budget allows, `scenario` with `overrides`.
-fn playing(scenario: &str, overrides: &[&str], pause_at_end: bool) -> Harness<'static, ViewerState> {
+fn playing(
+    scenario: &str,
+    overrides: &[&str],
+    pause_at_end: bool,
+) -> Harness<'static, ViewerState> {
     let mut state = ViewerState::new(common::scenario(scenario, overrides), true).expect("state");
     state.playback.as_fast_as_possible = true;
     state.pause_at_end = pause_at_end;
@@ -41,7 +45,11 @@ fn playing_pauses_at_the_scenarios_end_and_says_so() {
             break;
         }
     }
-    assert!(!h.state().playback.playing, "still playing at {} s", h.state().session.sim.time_s());
+    assert!(
+        !h.state().playback.playing,
+        "still playing at {} s",
+        h.state().session.sim.time_s()
+    );
     assert!(
         (h.state().session.sim.time_s() - 2.0).abs() < 1e-9,
         "paused at {} s, not at the end",
@@ -54,7 +62,10 @@ fn playing_pauses_at_the_scenarios_end_and_says_so() {
         h.step();
     }
     assert!(h.state().session.sim.time_s() > 2.0, "one click continues");
-    assert!(h.query_by_label(ENDED).is_none(), "the notice goes when the run goes on");
+    assert!(
+        h.query_by_label(ENDED).is_none(),
+        "the notice goes when the run goes on"
+    );
 }
 
 #[test]

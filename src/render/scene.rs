@@ -291,22 +291,22 @@ pub fn utilisation_color(utilisation: f64) -> [f32; 4] {
 }
 
 const PLANE_COLOR: (u8, u8, u8) = (214, 218, 222);
-const DECK_COLOR: (u8, u8, u8) = (58, 68, 84);
+pub const DECK_COLOR: (u8, u8, u8) = (58, 68, 84);
 const HUB_COLOR: (u8, u8, u8) = (45, 45, 50);
 const ROLLER_COLORS: [(u8, u8, u8); 2] = [(150, 150, 158), (96, 96, 104)];
-const REFERENCE_COLOR: (u8, u8, u8) = (60, 105, 205);
-const TRAIL_COLOR: (u8, u8, u8) = (235, 120, 25);
+pub const REFERENCE_COLOR: (u8, u8, u8) = (60, 105, 205);
+pub const TRAIL_COLOR: (u8, u8, u8) = (235, 120, 25);
 /// The abandoned branch's trail: the trail's orange, faded toward the plane.
-const BRANCH_COLOR: (u8, u8, u8) = (232, 190, 150);
-const UPHILL_COLOR: (u8, u8, u8) = (40, 120, 60);
-const GHOST_COLOR: (u8, u8, u8) = (80, 175, 235);
-const GRAVITY_COLOR: (u8, u8, u8) = (145, 60, 200);
-const COG_YELLOW: (u8, u8, u8) = (250, 200, 0);
+pub const BRANCH_COLOR: (u8, u8, u8) = (232, 190, 150);
+pub const UPHILL_COLOR: (u8, u8, u8) = (40, 120, 60);
+pub const GHOST_COLOR: (u8, u8, u8) = (80, 175, 235);
+pub const GRAVITY_COLOR: (u8, u8, u8) = (145, 60, 200);
+pub const COG_YELLOW: (u8, u8, u8) = (250, 200, 0);
 /// The second robot of a comparison: a colour no other part of the scene uses.
 pub const COMPARE_COLOR: (u8, u8, u8) = (200, 70, 170);
 const FLOOR_COLOR: (u8, u8, u8) = (176, 186, 170);
 const RAMP_SIDE_COLOR: (u8, u8, u8) = (168, 150, 128);
-const MARK_COLOR: (u8, u8, u8) = (40, 40, 48);
+pub const MARK_COLOR: (u8, u8, u8) = (40, 40, 48);
 /// How thick the ramp is at its low edge, m.
 const RAMP_THICKNESS_M: f32 = 0.12;
 /// How far the floor reaches beyond the ramp, m.

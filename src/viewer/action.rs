@@ -50,6 +50,11 @@ pub enum Action {
     DismissBranch,
     /// Whether playing pauses at the scenario's end.
     SetPauseAtEnd(bool),
+    /// Lecture mode on or off: a large UI scale, thick plot lines, the legend on, the panel as a strip,
+    /// the camera closer.
+    ToggleLecture,
+    /// Show or hide the control panel (hidden, it is a narrow strip).
+    TogglePanel,
     /// Load a sweep table (a `sweep.csv` or its directory) to show as a heat map.
     OpenSweep(PathBuf),
     /// What only the host can do.

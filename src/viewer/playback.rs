@@ -65,7 +65,8 @@ impl Playback {
         let start = Instant::now();
         let dt = session.sim.dt_s();
         let stop_at = self.stop_at_s;
-        let at_stop = |session: &Session| stop_at.is_some_and(|t| session.sim.time_s() + 0.5 * dt >= t);
+        let at_stop =
+            |session: &Session| stop_at.is_some_and(|t| session.sim.time_s() + 0.5 * dt >= t);
         if at_stop(session) {
             self.playing = false;
             self.stopped_at_end = true;

@@ -129,6 +129,8 @@ pub struct PlotData<'a> {
     pub events: &'a [(f64, String)],
     /// The run abandoned by "continue from here", after the fork: drawn faint.
     pub branch: Option<&'a PlotBuffers>,
+    /// The width of the robot's lines, points.
+    pub line_width: f32,
 }
 
 impl PlotData<'_> {
@@ -407,7 +409,8 @@ fn spec_panel(ui: &mut egui::Ui, data: &PlotData<'_>, panel: &Panel<'_>, spec: &
                 p.line(
                     line(s.name.clone(), &points(data.robot, value), r)
                         .color(c)
-                        .style(style),
+                        .style(style)
+                        .width(data.line_width),
                 );
                 if let (Some((b, label)), Role::Value) = (second, s.role) {
                     p.line(

@@ -81,13 +81,28 @@ pub struct ViewerState {
     robot_world_m: Option<glam::Vec3>,
     /// Playing pauses when the run reaches the scenario's duration (on by default).
     pub pause_at_end: bool,
+    /// Lecture mode (see [`Action::ToggleLecture`]).
+    pub lecture: bool,
+    /// The control panel is collapsed to a strip.
+    pub panel_collapsed: bool,
     /// The status message shown over the scene, and until when (UI time, s).
     status_toast: Option<(String, f64)>,
     /// The status last seen, so that a new one is shown once.
     status_seen: String,
     /// A lost-robot notice the user dismissed (shown again when the cause changes).
     dismissed_lost: Option<String>,
+    /// The legend over the scene (on by default).
+    pub legend: bool,
+    /// The UI scale last set for lecture mode (so that Ctrl+plus and minus are not undone every frame).
+    applied_zoom: Option<bool>,
 }
+
+/// The UI scale in lecture mode: egui's 12.5 pt body text becomes 20.6 px at one pixel per point.
+pub const LECTURE_ZOOM: f32 = 1.65;
+/// How much closer the camera comes in lecture mode.
+const LECTURE_CAMERA_ZOOM: f32 = 0.6;
+/// Plot line width in lecture mode, points (1.5 otherwise).
+const LECTURE_LINE_WIDTH: f32 = 3.0;
 
 /// How long a status message shows over the scene, s of wall time.
 const STATUS_S: f64 = 8.0;
@@ -129,9 +144,13 @@ impl ViewerState {
             last_camera_t: None,
             robot_world_m: None,
             pause_at_end: true,
+            lecture: false,
+            panel_collapsed: false,
             status_toast: None,
             status_seen: String::new(),
             dismissed_lost: None,
+            legend: true,
+            applied_zoom: None,
         })
     }
 
@@ -273,6 +292,18 @@ impl ViewerState {
             }
             Action::DismissBranch => self.session.dismiss_branch(),
             Action::SetPauseAtEnd(on) => self.pause_at_end = on,
+            Action::ToggleLecture => {
+                self.lecture = !self.lecture;
+                self.panel_collapsed = self.lecture;
+                self.legend = self.legend || self.lecture;
+                if self.lecture {
+                    self.camera.reframe();
+                    self.camera.zoom(LECTURE_CAMERA_ZOOM);
+                } else {
+                    self.camera.reframe();
+                }
+            }
+            Action::TogglePanel => self.panel_collapsed = !self.panel_collapsed,
             Action::OpenSweep(path) => match super::sweep_panel::LoadedSweep::load(&path) {
                 Ok(sweep) => {
                     self.session.status.clear();
@@ -430,11 +461,11 @@ impl ViewerState {
                 return Some(super::notice::Notice::Lost(why));
             }
         }
-        (self.scrub.is_none() && self.playback.stopped_at_end && !self.playback.playing).then(|| {
+        (self.scrub.is_none() && self.playback.stopped_at_end && !self.playback.playing).then_some(
             super::notice::Notice::Ended {
                 duration_s: self.session.scenario.duration_s,
-            }
-        })
+            },
+        )
     }
 
     /// The messages over the scene's corner; returns the actions their buttons ask for.
@@ -513,15 +544,61 @@ impl ViewerState {
     /// the centre, toasts for events. Returns what the user asked for (shortcuts included).
     pub fn ui(&mut self, root: &mut egui::Ui) -> Vec<Action> {
         let ctx = root.ctx().clone();
+        if self.applied_zoom != Some(self.lecture) {
+            // Only on a change of mode: Ctrl+plus and minus adjust from there.
+            ctx.set_zoom_factor(if self.lecture { LECTURE_ZOOM } else { 1.0 });
+            self.applied_zoom = Some(self.lecture);
+        }
         let mut actions = ui::shortcuts::shortcuts(&ctx, self.scrub.is_some(), self.platform);
         let panel_frame = super::style::unfilled_panel(&ctx.global_style());
-        egui::Panel::left("controls")
-            .frame(panel_frame)
-            .resizable(true)
-            .default_size(300.0)
-            .show(root, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| actions.extend(self.controls_ui(ui)));
-            });
+        if self.panel_collapsed {
+            egui::Panel::left("controls strip")
+                .frame(panel_frame)
+                .resizable(false)
+                .exact_size(34.0)
+                .show(root, |ui| {
+                    if ui
+                        .button("▶")
+                        .on_hover_text("show the control panel")
+                        .clicked()
+                    {
+                        actions.push(Action::TogglePanel);
+                    }
+                    let lecture = if self.lecture { "L (on)" } else { "L" };
+                    if ui
+                        .button(lecture)
+                        .on_hover_text("lecture mode (L)")
+                        .clicked()
+                    {
+                        actions.push(Action::ToggleLecture);
+                    }
+                });
+        } else {
+            egui::Panel::left("controls")
+                .frame(panel_frame)
+                .resizable(true)
+                .default_size(300.0)
+                .show(root, |ui| {
+                    ui.horizontal(|ui| {
+                        if ui.button("◀ hide panel").clicked() {
+                            actions.push(Action::TogglePanel);
+                        }
+                        let mut lecture = self.lecture;
+                        if ui
+                            .toggle_value(&mut lecture, "lecture mode (L)")
+                            .on_hover_text(
+                                "large text, thick lines, the legend on, the panel as a strip, the \
+                                 camera closer; Ctrl + plus / minus / 0 scale the UI",
+                            )
+                            .clicked()
+                        {
+                            actions.push(Action::ToggleLecture);
+                        }
+                    });
+                    egui::ScrollArea::vertical()
+                        .show(ui, |ui| actions.extend(self.controls_ui(ui)));
+                });
+        }
         egui::Panel::bottom("timeline")
             .frame(panel_frame)
             .show(root, |ui| actions.extend(self.timeline_ui(ui)));
@@ -537,6 +614,11 @@ impl ViewerState {
                 };
             let label = self.session.second.as_ref().map(|s| s.label.as_str());
             let data = PlotData {
+                line_width: if self.lecture {
+                    LECTURE_LINE_WIDTH
+                } else {
+                    1.5
+                },
                 robot: robot_plots,
                 second: second_plots.zip(label),
                 events: &self.session.events,
@@ -544,13 +626,17 @@ impl ViewerState {
             };
             let panels = self.panels;
             let mut first_plot = self.first_plot;
-            egui::Panel::bottom("plots")
-                .frame(panel_frame)
-                .resizable(true)
-                .default_size(280.0)
-                .show(root, |ui| {
-                    super::plot_ui::plots_ui(ui, &data, &panels, &mut first_plot);
-                });
+            egui::Panel::bottom(if self.lecture {
+                "plots (lecture)"
+            } else {
+                "plots"
+            })
+            .frame(panel_frame)
+            .resizable(true)
+            .default_size(if self.lecture { 160.0 } else { 280.0 })
+            .show(root, |ui| {
+                super::plot_ui::plots_ui(ui, &data, &panels, &mut first_plot);
+            });
             self.first_plot = first_plot;
         }
         egui::CentralPanel::default()
@@ -567,6 +653,15 @@ impl ViewerState {
                 }
             });
         if let Some(rect) = self.scene_view.rect {
+            let facts = ui::legend::LegendFacts {
+                second: self.session.second.as_ref().map(|s| s.label.as_str()),
+                branch: self.session.branch.is_some(),
+                gravity: self.session.world.options.show_gravity,
+                force_scale_n_per_m: self.session.world.options.force_scale_n_per_m,
+            };
+            if ui::legend::legend(&ctx, rect, self.legend, &facts) {
+                self.legend = !self.legend;
+            }
             actions.extend(self.corner_messages(&ctx, rect));
         }
         if self.show_help {

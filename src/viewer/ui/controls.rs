@@ -89,9 +89,14 @@ impl Controls<'_> {
         ui.checkbox(&mut playback.as_fast_as_possible, "as fast as possible");
         ui.checkbox(
             self.pause_at_end,
-            format!("pause at the scenario's end ({:.0} s)", self.session.scenario.duration_s),
+            format!(
+                "pause at the scenario's end ({:.0} s)",
+                self.session.scenario.duration_s
+            ),
         )
-        .on_hover_text("off: the run goes on past the scenario's duration (the path and plane follow)");
+        .on_hover_text(
+            "off: the run goes on past the scenario's duration (the path and plane follow)",
+        );
         if playback.falling_behind {
             ui.colored_label(
                 egui::Color32::from_rgb(200, 90, 0),

@@ -24,6 +24,14 @@ pub fn help(ctx: &egui::Context, platform: Platform) -> Option<Action> {
                     (platform.screenshot_key().1, "screenshot"),
                     ("Home / End", "first recorded moment / back to the present"),
                     ("[ / ]", "one recorded moment back / forward"),
+                    (
+                        "L",
+                        "lecture mode: large text, thick lines, legend, panel as a strip",
+                    ),
+                    (
+                        "Ctrl + plus / minus / 0",
+                        "larger / smaller / normal UI scale",
+                    ),
                     (platform.help_key().1, "this help"),
                 ] {
                     ui.label(k);

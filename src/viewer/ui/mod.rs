@@ -7,6 +7,7 @@ pub mod controller;
 pub mod controls;
 pub mod files;
 pub mod help;
+pub mod legend;
 pub mod number;
 pub mod second_robot;
 pub mod shortcuts;

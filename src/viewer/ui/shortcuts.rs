@@ -13,6 +13,7 @@ pub fn shortcuts(ctx: &egui::Context, scrubbing: bool, platform: Platform) -> Ve
         (egui::Key::ArrowRight, Action::Step),
         (egui::Key::R, Action::Reset),
         (egui::Key::F, Action::Reframe),
+        (egui::Key::L, Action::ToggleLecture),
         (platform.help_key().0, Action::ToggleHelp),
         (
             platform.screenshot_key().0,

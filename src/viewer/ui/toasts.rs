@@ -41,7 +41,11 @@ fn plate(dark: bool) -> egui::Frame {
 }
 
 /// Draws `messages` in the top-right corner of `scene`; returns what was clicked.
-pub fn corner(ctx: &egui::Context, scene: egui::Rect, messages: &CornerMessages<'_>) -> Vec<Answer> {
+pub fn corner(
+    ctx: &egui::Context,
+    scene: egui::Rect,
+    messages: &CornerMessages<'_>,
+) -> Vec<Answer> {
     let mut answers = Vec::new();
     if messages.notice.is_none() && messages.status.is_none() && messages.events.is_empty() {
         return answers;
@@ -74,10 +78,16 @@ pub fn corner(ctx: &egui::Context, scene: egui::Rect, messages: &CornerMessages<
                         Notice::Lost(why) => {
                             ui.colored_label(egui::Color32::from_rgb(160, 30, 30), why);
                             ui.horizontal(|ui| {
-                                if ui.button(format!("Reset the run ({})", messages.keys.1)).clicked() {
+                                if ui
+                                    .button(format!("Reset the run ({})", messages.keys.1))
+                                    .clicked()
+                                {
                                     answers.push(Answer::Act(Action::Reset));
                                 }
-                                if ui.button(format!("Re-frame ({})", messages.keys.0)).clicked() {
+                                if ui
+                                    .button(format!("Re-frame ({})", messages.keys.0))
+                                    .clicked()
+                                {
                                     answers.push(Answer::Act(Action::Reframe));
                                 }
                                 if ui.button("Dismiss").clicked() {
