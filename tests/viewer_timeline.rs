@@ -131,6 +131,7 @@ fn a_playing_run_stays_live_while_the_timeline_grows() {
         .with_size(egui::vec2(1280.0, 800.0))
         .build_ui_state(
             |ui, state: &mut ViewerState| {
+                mecanum_mrac::viewer::style::apply_style(ui.ctx());
                 state.advance(1.0 / 60.0, std::time::Duration::from_secs(5));
                 for action in state.ui(ui) {
                     state.apply(action);
