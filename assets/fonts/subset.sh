@@ -8,9 +8,10 @@ set -euo pipefail
 cd "$(dirname "$0")"
 ranges="U+0020-007E,U+00A0-017F,U+0300-036F,U+0370-03FF,U+1D40,U+1E00-1EFF,U+2000-206F,U+2070-209F,U+2190-21FF,U+2200-22FF,U+2500-259F,U+25A0-25FF"
 pyftsubset /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf --unicodes="$ranges" --layout-features='*' --output-file=DejaVuSans-ui.ttf
-# plotters' bitmap text places every glyph at the pen, ignoring a mark's negative bearing and the font's
-# mark positioning, so `figures` draws θ̂ in its PNG as one precomposed glyph at U+E000 (private use): θ with
-# the circumflex centred over it, made here from the font's own two glyphs.
+# θ̂ as one precomposed glyph (θ with the circumflex centred over it, made from the font's own two glyphs),
+# at U+E000 (private use) and as a ccmp ligature of θ + U+0302: egui (0.37) shapes θ̂ into it, because its
+# mark-positioned circumflex is lost at some sizes (12.5 and 13 px, egui's body text, among them; see
+# docs/VIEWER.md), and plotters' bitmap text, which places every glyph at the pen, draws U+E000.
 python3 - <<'PY'
 from fontTools.ttLib import TTFont
 from fontTools.pens.boundsPen import BoundsPen
@@ -25,9 +26,10 @@ def bounds(name):
     return pen.bounds
 tx0, _, tx1, ty1 = bounds(theta)
 hx0, hy0, hx1, _ = bounds(hat)
-# The hat's centre over θ's centre, its foot a little above θ's top (as the font's mark anchors place it).
+# The hat's centre over θ's centre, its foot 120 units (6 % of the em) above θ's top, so that a gap shows
+# even at 9 px.
 dx = round((tx0 + tx1) / 2 - (hx0 + hx1) / 2)
-dy = max(0, round(ty1 + 60 - hy0))
+dy = max(0, round(ty1 + 120 - hy0))
 composite = Glyph()
 composite.numberOfContours = -1
 composite.components = []
@@ -41,5 +43,27 @@ assert "theta_hat" in font.getGlyphOrder()
 for table in font["cmap"].tables:
     if table.isUnicode():
         table.cmap[0xE000] = "theta_hat"
+# The ligature, appended to the font's own ccmp feature (its other lookups stay).
+from fontTools.ttLib.tables import otTables
+gsub = font["GSUB"].table
+subst = otTables.LigatureSubst()
+subst.Format = 1
+subst.ligatures = {theta: [otTables.Ligature()]}
+subst.ligatures[theta][0].LigGlyph = "theta_hat"
+subst.ligatures[theta][0].Component = [hat]
+subst.ligatures[theta][0].CompCount = 2
+lookup = otTables.Lookup()
+lookup.LookupType = 4
+lookup.LookupFlag = 0
+lookup.SubTable = [subst]
+lookup.SubTableCount = 1
+gsub.LookupList.Lookup.append(lookup)
+gsub.LookupList.LookupCount = len(gsub.LookupList.Lookup)
+index = gsub.LookupList.LookupCount - 1
+ccmp = [r for r in gsub.FeatureList.FeatureRecord if r.FeatureTag == "ccmp"]
+assert ccmp, "no ccmp feature to extend"
+for record in ccmp:
+    record.Feature.LookupListIndex.append(index)
+    record.Feature.LookupCount = len(record.Feature.LookupListIndex)
 font.save("DejaVuSans-ui.ttf")
 PY
