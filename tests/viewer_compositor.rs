@@ -3,6 +3,8 @@
 //! `vulkan,gl`; a missing adapter fails the test). While the simulation runs, plots fill, the help window opens
 //! and closes, the pointer hovers a plot and a plot panel is hidden, both must show the same pixels every frame;
 //! and a frame in which only the time (label, timeline, scene) changed must paint far less than the whole window.
+//! The scene legend is UI drawn over the scene, so it is painted again with every scene frame: the savings are
+//! checked without it (what the panels cost) and, looser, with it (the default).
 
 mod common;
 
@@ -72,7 +74,12 @@ struct Tracked {
 
 /// Runs the script at `pixels_per_point` and returns the damage-tracked compositor's frames; panics
 /// (writing both frames as PNGs) at the first frame whose pixels differ from the whole-frame compositor's.
-fn compare(backend: BackendChoice, size_px: [u32; 2], pixels_per_point: f32) -> Vec<Tracked> {
+fn compare(
+    backend: BackendChoice,
+    size_px: [u32; 2],
+    pixels_per_point: f32,
+    legend: bool,
+) -> Vec<Tracked> {
     let gpu = GpuContext::headless(backend).unwrap_or_else(|e| panic!("backend {backend}: {e}"));
     let egui_ctx = egui::Context::default();
     apply_style(&egui_ctx);
@@ -81,6 +88,7 @@ fn compare(backend: BackendChoice, size_px: [u32; 2], pixels_per_point: f32) -> 
     let mut whole = Compositor::new(&gpu.device, &gpu.queue, FORMAT, 1, background);
     whole.set_damage_tracking(false);
     let mut state = ViewerState::new(common::scenario("paper-slope", &[]), true).expect("state");
+    state.legend = legend;
     let size_points = vec2(size_px[0] as f32, size_px[1] as f32) / pixels_per_point;
     let mut stats = Vec::new();
     for frame in 0..FRAMES {
@@ -167,7 +175,8 @@ fn compare(backend: BackendChoice, size_px: [u32; 2], pixels_per_point: f32) -> 
     stats
 }
 
-fn check_savings(backend: BackendChoice, frames: &[Tracked]) {
+/// `triangle_share`: the most of the whole frame's UI triangles a quiet frame may paint, as 1 / it.
+fn check_savings(backend: BackendChoice, frames: &[Tracked], triangle_share: usize) {
     assert!(frames[0].stats.full, "the first frame is painted whole");
     let whole_triangles = frames[0].stats.ui_triangles;
     let quiet: Vec<&Tracked> = frames.iter().filter(|f| f.quiet).collect();
@@ -187,7 +196,7 @@ fn check_savings(backend: BackendChoice, frames: &[Tracked]) {
             s.window_px
         );
         assert!(
-            s.ui_triangles * 5 < whole_triangles,
+            s.ui_triangles * triangle_share < whole_triangles,
             "{backend}: a quiet frame painted {} of the whole frame's {whole_triangles} UI triangles",
             s.ui_triangles
         );
@@ -197,15 +206,23 @@ fn check_savings(backend: BackendChoice, frames: &[Tracked]) {
 #[test]
 fn damage_tracked_frames_match_whole_frames_and_paint_less() {
     for backend in common::backends() {
-        let stats = compare(backend, [1280, 800], 1.0);
-        check_savings(backend, &stats);
+        let stats = compare(backend, [1280, 800], 1.0, false);
+        check_savings(backend, &stats, 5);
+    }
+}
+
+#[test]
+fn with_the_legend_over_the_scene_a_quiet_frame_still_paints_less_than_half() {
+    for backend in common::backends() {
+        let stats = compare(backend, [1280, 800], 1.0, true);
+        check_savings(backend, &stats, 2);
     }
 }
 
 #[test]
 fn damage_tracking_holds_at_a_hidpi_scale() {
     for backend in common::backends() {
-        let stats = compare(backend, [1280, 800], 2.0);
-        check_savings(backend, &stats);
+        let stats = compare(backend, [1280, 800], 2.0, false);
+        check_savings(backend, &stats, 5);
     }
 }

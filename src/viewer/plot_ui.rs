@@ -273,7 +273,15 @@ impl Panel<'_> {
         };
         ui.vertical(|ui| {
             ui.set_width(self.width);
-            ui.add(egui::Label::new(egui::RichText::new(spec.title).strong()).truncate());
+            // The title takes exactly one text row (a longer one is cut), as `plots_ui` reserved: content a
+            // fraction taller than the panel makes the resizable panel creep, and every plot move, each frame.
+            let title_height = ui.text_style_height(&egui::TextStyle::Body);
+            let (rect, _) =
+                ui.allocate_exact_size(egui::vec2(self.width, title_height), egui::Sense::hover());
+            ui.put(
+                rect,
+                egui::Label::new(egui::RichText::new(spec.title).strong()).truncate(),
+            );
             Plot::new(self.id)
                 .show_background(super::style::PLOT_BACKGROUND)
                 .width(self.width)
