@@ -300,8 +300,16 @@ impl SceneRunner {
         let step = (t_s / self.sim.dt_s()).round().max(0.0) as u64;
         let radius = self.sim.model().params().wheel_radius_m;
         while self.sim.step_count() < step {
+            let before = self.sim.last_event();
             self.sim.step()?;
-            self.world.record(&self.sim.snapshot(), radius);
+            let snapshot = self.sim.snapshot();
+            self.world.record(&snapshot, radius);
+            if let Some(i) = self.sim.last_event()
+                && before != Some(i)
+            {
+                let event = &self.sim.events()[i];
+                self.world.mark_event(&snapshot, event, event.name(i));
+            }
         }
         if let Some((second, _)) = &mut self.second {
             let radius = second.model().params().wheel_radius_m;

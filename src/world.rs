@@ -4,10 +4,11 @@
 
 use crate::render::camera::Camera;
 use crate::render::scene::{
-    FrameInput, FrameScene, PlaneExtent, SceneHistory, SceneOptions, SecondRobot, world_from_plane,
+    EventMark, FrameInput, FrameScene, PlaneExtent, SceneHistory, SceneOptions, SecondRobot,
+    world_from_plane,
 };
 use crate::scenario::Scenario;
-use crate::sim::{PlantParams, Reference, Snapshot};
+use crate::sim::{Event, PlantParams, Reference, Snapshot};
 use glam::{Vec2, Vec3};
 
 /// How far the drawn reference path reaches.
@@ -37,6 +38,8 @@ pub struct World {
     second_history: SceneHistory,
     /// The trail the robot took after the last "continue from here" moment (plane m), drawn faint.
     branch: Vec<Vec2>,
+    /// Where events fired, oldest first.
+    events: Vec<EventMark>,
     path: Vec<Vec2>,
     /// Simulated time (s) up to which `path` is drawn.
     path_end_s: f64,
@@ -57,6 +60,7 @@ impl World {
             history: SceneHistory::default(),
             second_history: SceneHistory::default(),
             branch: Vec::new(),
+            events: Vec::new(),
             path: Vec::new(),
             path_end_s: 0.0,
             extent: PlaneExtent::covering([], 0.0),
@@ -71,6 +75,7 @@ impl World {
         self.history = SceneHistory::default();
         self.second_history = SceneHistory::default();
         self.branch.clear();
+        self.events.clear();
         self.path = self.path_between(0.0, self.duration_s);
         self.path_end_s = self.duration_s;
         self.extent = PlaneExtent::covering(
@@ -91,8 +96,25 @@ impl World {
             .record(snapshot, wheel_radius_m, self.options.trail_max_points);
     }
 
-    /// Forgets the trails after `t_s` (the timeline continues from an earlier moment).
+    /// Marks that `event` fired with the robot at `snapshot` (its push, if any, turned into plane axes).
+    pub fn mark_event(&mut self, snapshot: &Snapshot, event: &Event, name: String) {
+        let phi = snapshot.pose.z as f32;
+        let impulse_ns = event.impulse_body.map(|p| {
+            let (s, c) = phi.sin_cos();
+            let (px, py) = (p.x as f32, p.y as f32);
+            Vec2::new(c * px - s * py, s * px + c * py)
+        });
+        self.events.push(EventMark {
+            t_s: snapshot.t_s,
+            at_m: Vec2::new(snapshot.pose.x as f32, snapshot.pose.y as f32),
+            name,
+            impulse_ns,
+        });
+    }
+
+    /// Forgets the trails and event marks after `t_s` (the timeline continues from an earlier moment).
     pub fn truncate_after(&mut self, t_s: f64) {
+        self.events.retain(|e| e.t_s <= t_s);
         self.history.truncate_after(t_s);
         self.second_history.truncate_after(t_s);
     }
@@ -201,6 +223,7 @@ impl World {
             options: self.options,
             camera,
             branch: &self.branch,
+            events: &self.events,
             second: second.map(|(snapshot, plant, label)| SecondRobot {
                 snapshot,
                 plant,

@@ -1,8 +1,8 @@
 //! The estimate's hat on screen. egui 0.37 dropped the mark-positioned circumflex of "θ̂" at some sizes
 //! (12.5 and 13 px among them: egui's body text) although its layout held the glyph (docs/VIEWER.md), so the
 //! UI font composes θ + U+0302 into one glyph, θ with the hat over it (also at U+E000, for plotters). This
-//! checks, through egui_kittest's wgpu renderer (Mesa's lavapipe in CI), at every text size from 9 to 24
-//! points and at the UI scales the viewer ships (1, 1.25, 1.5, lecture mode's 1.65, 2): "θ̂" is drawn
+//! checks, through egui_kittest's wgpu renderer (Mesa's lavapipe in CI), at every half point from 9 to 16
+//! points, at 18, 20 and 24 and at the UI scales the viewer ships (1, 1.25, 1.5, lecture mode's 1.65, 2): "θ̂" is drawn
 //! pixel for pixel as that composed glyph, which has ink above θ's top and no wider than θ.
 
 use egui_kittest::Harness;
@@ -53,7 +53,9 @@ fn ink_extent(
 #[test]
 fn theta_hat_is_drawn_as_theta_with_the_hat_over_it_at_every_size_and_scale() {
     for ppp in [1.0, 1.25, 1.5, 1.65, 2.0] {
-        for size in (18..=48).map(|k| k as f32 * 0.5) {
+        // Every half point to 16 (egui's text sizes, where it failed), then the lecture sizes.
+        let sizes = (18..=32).map(|k| k as f32 * 0.5).chain([18.0, 20.0, 24.0]);
+        for size in sizes {
             let what = format!("{size} pt at ×{ppp}");
             let (hat_image, hat_rect) = drawn("θ\u{302}", size, ppp);
             let (composed_image, composed_rect) = drawn("\u{E000}", size, ppp);

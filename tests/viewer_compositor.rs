@@ -17,6 +17,8 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 const FRAMES: usize = 36;
+/// The frame at which the script opens the help window.
+const HELP_OPENS: usize = 6;
 /// The last frame the script does anything in.
 const LAST_SCRIPTED: usize = 20;
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
@@ -24,7 +26,7 @@ const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 /// What the user does before frame `frame`: the input events to send, and changes made as the UI would.
 fn script(frame: usize, state: &mut ViewerState, size_points: egui::Vec2) -> Vec<Event> {
     match frame {
-        6 => {
+        HELP_OPENS => {
             state.show_help = true;
             Vec::new()
         }
@@ -175,17 +177,24 @@ fn compare(
     stats
 }
 
-/// `triangle_share`: the most of the whole frame's UI triangles a quiet frame may paint, as 1 / it.
-fn check_savings(backend: BackendChoice, frames: &[Tracked], triangle_share: usize) {
+/// Checks the quiet frames' repainted pixels (the scene, the timeline strip, the time label); returns the UI
+/// triangles of a whole frame (the most of the frames painted whole before the script opens the help window:
+/// egui shows a new area only from its second frame) and the most any quiet frame painted.
+fn check_savings(backend: BackendChoice, frames: &[Tracked]) -> (usize, usize) {
     assert!(frames[0].stats.full, "the first frame is painted whole");
-    let whole_triangles = frames[0].stats.ui_triangles;
+    let whole_triangles = frames[..HELP_OPENS]
+        .iter()
+        .filter(|f| f.stats.full)
+        .map(|f| f.stats.ui_triangles)
+        .max()
+        .unwrap_or(0);
     let quiet: Vec<&Tracked> = frames.iter().filter(|f| f.quiet).collect();
     assert!(
         quiet.len() >= 6,
         "{backend}: only {} quiet frames",
         quiet.len()
     );
-    for f in quiet {
+    for f in &quiet {
         let s = &f.stats;
         // The scene area, the timeline strip, plus the time label (well under 1% of the window).
         assert!(
@@ -195,34 +204,44 @@ fn check_savings(backend: BackendChoice, frames: &[Tracked], triangle_share: usi
             f.scene_px,
             s.window_px
         );
-        assert!(
-            s.ui_triangles * triangle_share < whole_triangles,
-            "{backend}: a quiet frame painted {} of the whole frame's {whole_triangles} UI triangles",
-            s.ui_triangles
-        );
     }
+    let most = quiet
+        .iter()
+        .map(|f| f.stats.ui_triangles)
+        .max()
+        .unwrap_or(0);
+    (whole_triangles, most)
 }
 
 #[test]
 fn damage_tracked_frames_match_whole_frames_and_paint_less() {
     for backend in common::backends() {
-        let stats = compare(backend, [1280, 800], 1.0, false);
-        check_savings(backend, &stats, 5);
-    }
-}
-
-#[test]
-fn with_the_legend_over_the_scene_a_quiet_frame_still_paints_less_than_half() {
-    for backend in common::backends() {
-        let stats = compare(backend, [1280, 800], 1.0, true);
-        check_savings(backend, &stats, 2);
+        let (whole, quiet) = check_savings(backend, &compare(backend, [1280, 800], 1.0, false));
+        assert!(
+            quiet * 5 < whole,
+            "{backend}: a quiet frame painted {quiet} of the whole frame's {whole} UI triangles"
+        );
+        // The legend over the scene is painted again with it, and nothing else is.
+        let (whole_legend, quiet_legend) =
+            check_savings(backend, &compare(backend, [1280, 800], 1.0, true));
+        let legend = whole_legend.saturating_sub(whole);
+        assert!(legend > 0, "{backend}: the legend drew nothing");
+        assert!(
+            quiet_legend <= quiet + legend + legend / 20,
+            "{backend}: with the legend a quiet frame painted {quiet_legend} UI triangles, more than \
+             {quiet} without it plus the legend's {legend}"
+        );
     }
 }
 
 #[test]
 fn damage_tracking_holds_at_a_hidpi_scale() {
     for backend in common::backends() {
-        let stats = compare(backend, [1280, 800], 2.0, false);
-        check_savings(backend, &stats, 5);
+        // 880×550 points: the desktop layout (below 800 points wide it is the phone's).
+        let (whole, quiet) = check_savings(backend, &compare(backend, [1760, 1100], 2.0, false));
+        assert!(
+            quiet * 5 < whole,
+            "{backend}: a quiet frame painted {quiet} of the whole frame's {whole} UI triangles"
+        );
     }
 }

@@ -418,6 +418,37 @@ fn open_reads_the_picked_file(backend: &str) {
     assert_eq!(f(&status["slope_rad"]), 0.3);
 }
 
+/// At a phone's size (390×844 CSS px, three device pixels each, touch): the scene takes the full width, a
+/// finger dragged across it orbits the camera, and a tap opens the control panel's drawer.
+fn phone_layout_scene_touch_and_drawer(backend: &str) {
+    let step = run(backend).step("phone");
+    let before = &step["before"];
+    assert!(errors(before).is_empty(), "{:?}", errors(before));
+    let scene = before["scene_px"]
+        .as_array()
+        .expect("scene_px")
+        .iter()
+        .map(f)
+        .collect::<Vec<_>>();
+    assert!(
+        scene[0] <= 1.0 && scene[2] >= 389.0,
+        "the scene spans x {}..{} of 390 CSS px",
+        scene[0],
+        scene[2]
+    );
+    let turned = f(&step["dragged"]["camera_azimuth_rad"]) - f(&before["camera_azimuth_rad"]);
+    assert!(
+        turned.abs() > 0.1,
+        "a 100 px touch drag turned the camera by {turned} rad"
+    );
+    assert!(!step["button"].is_null(), "no \"≡ controls\" button");
+    assert_eq!(
+        step["opened"]["drawer_open"], true,
+        "the tap did not open the drawer"
+    );
+    assert!(!step["slider"].is_null(), "the drawer shows no α slider");
+}
+
 macro_rules! on_both {
     ($($name:ident),+) => {
         mod webgl2 {
@@ -430,6 +461,7 @@ macro_rules! on_both {
 }
 
 on_both!(
+    phone_layout_scene_touch_and_drawer,
     loads_and_draws,
     time_advances,
     slider_changes_the_slope,

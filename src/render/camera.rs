@@ -34,7 +34,8 @@ pub enum CameraPreset {
     Chase,
     /// Straight down.
     Top,
-    /// From the +X side, so the slope's tilt shows in profile.
+    /// From the +X side, level with the robot, looking along the level direction (−X): the slope in
+    /// profile, its angle as drawn in a textbook.
     Side,
     /// `azimuth_deg,elevation_deg,distance_m`.
     Explicit {
@@ -98,7 +99,7 @@ impl CameraPreset {
                 distance_m: 3.6,
             },
             Self::Top => follow(-90.0, 89.0, 9.0),
-            Self::Side => follow(0.0, 8.0, 7.0),
+            Self::Side => follow(0.0, 1.5, 7.0),
             Self::Explicit {
                 azimuth_deg,
                 elevation_deg,

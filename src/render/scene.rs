@@ -234,9 +234,29 @@ pub struct FrameInput<'a> {
     pub second: Option<SecondRobot<'a>>,
     /// The trail of a run abandoned by "continue from here" (plane m; empty when none), drawn faint.
     pub branch: &'a [Vec2],
+    /// The events so far, oldest first (those after the snapshot's time are not drawn).
+    pub events: &'a [EventMark],
     /// The last event that fired: its name and time, s.
     pub last_event: Option<(&'a str, f64)>,
 }
+
+/// Where an event fired: drawn as a pin on the path, and a push as an arrow at the robot for a second.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EventMark {
+    /// When it fired, simulated s.
+    pub t_s: f64,
+    /// Where the robot was, plane m.
+    pub at_m: Vec2,
+    /// Its name.
+    pub name: String,
+    /// A push's linear impulse in plane coordinates, N·s (none for other events).
+    pub impulse_ns: Option<Vec2>,
+}
+
+/// How long a push's arrow shows after it, simulated s.
+pub const PUSH_SHOWN_S: f64 = 1.0;
+/// A push arrow's length per N·s of impulse, m (clamped to 0.4–2.5 m).
+pub const PUSH_M_PER_NS: f32 = 0.06;
 
 /// The second robot of a comparison.
 #[derive(Debug, Clone, Copy)]
@@ -302,6 +322,10 @@ pub const UPHILL_COLOR: (u8, u8, u8) = (40, 120, 60);
 pub const GHOST_COLOR: (u8, u8, u8) = (80, 175, 235);
 pub const GRAVITY_COLOR: (u8, u8, u8) = (145, 60, 200);
 pub const COG_YELLOW: (u8, u8, u8) = (250, 200, 0);
+/// The pins where events fired.
+pub const EVENT_COLOR: (u8, u8, u8) = (150, 30, 40);
+/// A push's arrow.
+pub const PUSH_COLOR: (u8, u8, u8) = (220, 40, 90);
 /// The second robot of a comparison: a colour no other part of the scene uses.
 pub const COMPARE_COLOR: (u8, u8, u8) = (200, 70, 170);
 const FLOOR_COLOR: (u8, u8, u8) = (176, 186, 170);
@@ -389,7 +413,61 @@ impl FrameScene {
         scene.build_plane_quads(input.extent, &plane_m, up);
         scene.build_terrain(input.extent, alpha);
         scene.build_slope_angle(Vec2::new(s.pose.x as f32, s.pose.y as f32), alpha);
+        scene.build_events(input, &plane_m, up);
         scene
+    }
+
+    /// A pin on the path where each event fired (the last four named), and a push's arrow at the robot,
+    /// sized by its impulse and labelled in N·s, for [`PUSH_SHOWN_S`] after it.
+    fn build_events(&mut self, input: &FrameInput<'_>, plane_m: &Mat4, up: Vec3) {
+        let now = input.snapshot.t_s;
+        let shown: Vec<&EventMark> = input.events.iter().filter(|e| e.t_s <= now).collect();
+        let color = rgb(EVENT_COLOR);
+        for (k, mark) in shown.iter().enumerate() {
+            let foot = plane_m.transform_point3(mark.at_m.extend(0.0));
+            let top = foot + up * 0.55;
+            self.robot
+                .cylinder(&Mat4::IDENTITY, foot, top, 0.012, 6, color, Material::Lit);
+            self.robot
+                .sphere(&Mat4::IDENTITY, top, 0.05, 8, |_| color, Material::Lit);
+            if k + 4 >= shown.len() {
+                self.labels.push(SceneLabel {
+                    world_m: top + up * 0.2,
+                    text: format!("{} @ {:.2} s", mark.name, mark.t_s),
+                    color: [EVENT_COLOR.0, EVENT_COLOR.1, EVENT_COLOR.2],
+                });
+            }
+        }
+        let push = shown
+            .iter()
+            .rev()
+            .find_map(|e| e.impulse_ns.map(|p| (e, p)))
+            .filter(|(e, p)| now - e.t_s < PUSH_SHOWN_S && p.length() > 0.0);
+        if let Some((_, p)) = push {
+            let s = input.snapshot;
+            let robot = Vec2::new(s.pose.x as f32, s.pose.y as f32);
+            let dir_plane = p.normalize();
+            let length = (p.length() * PUSH_M_PER_NS).clamp(0.4, 2.5);
+            let height = deck_top_m(input.plant) + 0.15;
+            // The arrow ends at the robot's centre, coming from where the push came from.
+            let tip = plane_m.transform_point3(robot.extend(height));
+            let dir = plane_m.transform_vector3(dir_plane.extend(0.0));
+            let start = tip - dir * length;
+            arrow(
+                &mut self.robot,
+                &Mat4::IDENTITY,
+                start,
+                dir,
+                length,
+                ARROW_RADIUS_M * 1.6,
+                rgb(PUSH_COLOR),
+            );
+            self.labels.push(SceneLabel {
+                world_m: start - dir * 0.25 + up * 0.15,
+                text: format!("push {:.1} N·s", p.length()),
+                color: [PUSH_COLOR.0, PUSH_COLOR.1, PUSH_COLOR.2],
+            });
+        }
     }
 
     /// The second robot: translucent in its own colour, with its trail, its arrows (optional) and its name.
@@ -433,7 +511,8 @@ impl FrameScene {
             return;
         }
         let plane_m = world_from_plane(slope_rad);
-        let apex_plane = robot + Vec2::new(1.3, 1.0 * slope_rad.signum() as f32);
+        // Far enough to the side that neither its lines nor its arc cross the robot (half-width 0.4 m).
+        let apex_plane = robot + Vec2::new(2.2, 1.0 * slope_rad.signum() as f32);
         let apex = plane_m.transform_point3(apex_plane.extend(0.01));
         let downhill = -(slope_rad.signum() as f32);
         let length = 2.2_f32;

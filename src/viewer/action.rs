@@ -55,6 +55,8 @@ pub enum Action {
     ToggleLecture,
     /// Show or hide the control panel (hidden, it is a narrow strip).
     TogglePanel,
+    /// Open or close the control panel's drawer (a phone-sized window).
+    ToggleDrawer,
     /// Load a sweep table (a `sweep.csv` or its directory) to show as a heat map.
     OpenSweep(PathBuf),
     /// What only the host can do.

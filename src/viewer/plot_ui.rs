@@ -343,11 +343,17 @@ pub fn shown_specs(panels: &PlotPanels) -> Vec<PlotSpec> {
 /// The narrowest a plot is drawn, points: narrower, and the shown plots become tabs.
 const MIN_PLOT_WIDTH: f32 = 170.0;
 
-/// Draws the visible plots side by side; when they do not all fit at [`MIN_PLOT_WIDTH`], as many as fit,
-/// chosen by a row of tabs (`first` is the first one shown).
-pub fn plots_ui(ui: &mut egui::Ui, data: &PlotData<'_>, panels: &PlotPanels, first: &mut usize) {
+/// Draws the visible plots side by side; when they do not all fit at [`MIN_PLOT_WIDTH`] (or are more than
+/// `most`), as many as fit, chosen by a row of tabs (`first` is the first one shown).
+pub fn plots_ui(
+    ui: &mut egui::Ui,
+    data: &PlotData<'_>,
+    panels: &PlotPanels,
+    first: &mut usize,
+    most: usize,
+) {
     let specs = shown_specs(panels);
-    let fit = ((ui.available_width() / MIN_PLOT_WIDTH).floor() as usize).max(1);
+    let fit = ((ui.available_width() / MIN_PLOT_WIDTH).floor() as usize).clamp(1, most.max(1));
     let shown = specs.len().min(fit).max(1);
     if specs.len() > shown {
         *first = (*first).min(specs.len() - shown);

@@ -1,6 +1,6 @@
 //! The central area: where the 3D scene is shown (an `egui_wgpu::Callback` the compositor draws) and the
 //! mouse moves the camera: drag to orbit, right-drag or shift-drag to pan, scroll to zoom, double-click to
-//! re-frame.
+//! re-frame; on a touch screen one finger orbits, a pinch zooms and two fingers pan.
 
 use super::action::Action;
 use super::compositor::SceneCallback;
@@ -31,16 +31,25 @@ impl SceneView {
         self.shape = Some((rect, shape.clone()));
         ui.painter().add(shape);
 
+        // Two fingers: pinch zooms, moving both pans (one finger orbits, as a mouse drag does).
+        if let Some(touch) = ui.input(|i| i.multi_touch())
+            && response.contains_pointer()
+        {
+            if touch.zoom_delta != 1.0 && touch.zoom_delta > 0.0 {
+                camera.zoom(1.0 / touch.zoom_delta);
+            }
+            let d = touch.translation_delta;
+            if d != egui::Vec2::ZERO {
+                pan(camera, d);
+            }
+            return None;
+        }
         let shift = ui.input(|i| i.modifiers.shift);
         let delta = response.drag_delta();
         if response.dragged_by(egui::PointerButton::Secondary)
             || (shift && response.dragged_by(egui::PointerButton::Primary))
         {
-            let azimuth = camera.azimuth_rad();
-            let right = Vec3::new(-azimuth.sin(), azimuth.cos(), 0.0);
-            let forward = Vec3::new(-azimuth.cos(), -azimuth.sin(), 0.0);
-            let scale = camera.distance_m() * 0.002;
-            camera.pan((-right * delta.x + forward * delta.y) * scale);
+            pan(camera, delta);
         } else if response.dragged_by(egui::PointerButton::Primary) {
             camera.orbit(-delta.x * 0.008, delta.y * 0.006);
         }
@@ -52,4 +61,13 @@ impl SceneView {
         }
         response.double_clicked().then_some(Action::Reframe)
     }
+}
+
+/// Pans `camera` by a drag of `delta` points across the screen.
+fn pan(camera: &mut CameraRig, delta: egui::Vec2) {
+    let azimuth = camera.azimuth_rad();
+    let right = Vec3::new(-azimuth.sin(), azimuth.cos(), 0.0);
+    let forward = Vec3::new(-azimuth.cos(), -azimuth.sin(), 0.0);
+    let scale = camera.distance_m() * 0.002;
+    camera.pan((-right * delta.x + forward * delta.y) * scale);
 }

@@ -129,6 +129,8 @@ impl Session {
         {
             let event = &self.sim.events()[i];
             let name = event.name(i);
+            self.world
+                .mark_event(&self.sim.snapshot(), event, name.clone());
             self.events.push((self.sim.time_s(), name.clone()));
             self.fired.push(name);
         }
@@ -263,6 +265,8 @@ impl Session {
         {
             self.status = format!("{}: {e}", second.label);
         }
+        self.world
+            .mark_event(&self.sim.snapshot(), event, name.clone());
         self.events.push((self.sim.time_s(), name.clone()));
         self.fired.push(name);
     }

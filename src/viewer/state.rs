@@ -93,10 +93,17 @@ pub struct ViewerState {
     dismissed_lost: Option<String>,
     /// The legend over the scene (on by default).
     pub legend: bool,
+    /// The legend on a phone-sized window (folded by default).
+    pub legend_narrow: bool,
+    /// On a phone-sized window, the control panel's drawer is open.
+    pub drawer_open: bool,
     /// The UI scale last set for lecture mode (so that Ctrl+plus and minus are not undone every frame).
     applied_zoom: Option<bool>,
 }
 
+/// Below this window width (points, CSS px on the page) the layout is a phone's: the panel is a drawer,
+/// the scene takes the full width, the plots show one at a time.
+pub const NARROW_WIDTH_PT: f32 = 800.0;
 /// The UI scale in lecture mode: egui's 12.5 pt body text becomes 20.6 px at one pixel per point.
 pub const LECTURE_ZOOM: f32 = 1.65;
 /// How much closer the camera comes in lecture mode.
@@ -150,6 +157,8 @@ impl ViewerState {
             status_seen: String::new(),
             dismissed_lost: None,
             legend: true,
+            legend_narrow: false,
+            drawer_open: false,
             applied_zoom: None,
         })
     }
@@ -304,6 +313,7 @@ impl ViewerState {
                 }
             }
             Action::TogglePanel => self.panel_collapsed = !self.panel_collapsed,
+            Action::ToggleDrawer => self.drawer_open = !self.drawer_open,
             Action::OpenSweep(path) => match super::sweep_panel::LoadedSweep::load(&path) {
                 Ok(sweep) => {
                     self.session.status.clear();
@@ -551,6 +561,101 @@ impl ViewerState {
         }
         let mut actions = ui::shortcuts::shortcuts(&ctx, self.scrub.is_some(), self.platform);
         let panel_frame = super::style::unfilled_panel(&ctx.global_style());
+        let narrow = ctx.content_rect().width() < NARROW_WIDTH_PT;
+        if narrow {
+            actions.extend(self.phone_bar(root, panel_frame));
+        } else {
+            actions.extend(self.side_panel(root, panel_frame));
+        }
+        egui::Panel::bottom("timeline")
+            .frame(panel_frame)
+            .show(root, |ui| actions.extend(self.timeline_ui(ui)));
+        if self.panels.any() {
+            self.shown();
+            let (robot_plots, second_plots) =
+                match self.scrub.as_ref().and_then(|s| s.view.as_ref()) {
+                    Some((plots, second)) => (plots, second.as_ref()),
+                    None => (
+                        &self.session.plots,
+                        self.session.second.as_ref().map(|s| &s.plots),
+                    ),
+                };
+            let label = self.session.second.as_ref().map(|s| s.label.as_str());
+            let data = PlotData {
+                line_width: if self.lecture {
+                    LECTURE_LINE_WIDTH
+                } else {
+                    1.5
+                },
+                robot: robot_plots,
+                second: second_plots.zip(label),
+                events: &self.session.events,
+                branch: self.session.branch.as_ref().map(|b| &b.plots),
+            };
+            let panels = self.panels;
+            let mut first_plot = self.first_plot;
+            egui::Panel::bottom(if self.lecture {
+                "plots (lecture)"
+            } else {
+                "plots"
+            })
+            .frame(panel_frame)
+            .resizable(true)
+            .default_size(if self.lecture || narrow { 160.0 } else { 280.0 })
+            .show(root, |ui| {
+                // On a phone one plot at a time, chosen by its tab.
+                let most = if narrow { 1 } else { usize::MAX };
+                super::plot_ui::plots_ui(ui, &data, &panels, &mut first_plot, most);
+            });
+            self.first_plot = first_plot;
+        }
+        egui::CentralPanel::default()
+            .frame(egui::Frame::NONE)
+            .show(root, |ui| {
+                actions.extend(self.scene_view.show(ui, &mut self.camera));
+                if let (Some(rect), Some(camera)) = (self.scene_view.rect, &self.labels.1) {
+                    crate::render::hud::paint_labels(
+                        &ui.painter_at(rect),
+                        &self.labels.0,
+                        camera,
+                        rect,
+                    );
+                }
+            });
+        if let Some(rect) = self.scene_view.rect {
+            let facts = ui::legend::LegendFacts {
+                second: self.session.second.as_ref().map(|s| s.label.as_str()),
+                branch: self.session.branch.is_some(),
+                gravity: self.session.world.options.show_gravity,
+                force_scale_n_per_m: self.session.world.options.force_scale_n_per_m,
+            };
+            // On a phone the legend starts folded (it would cover most of the scene); one tap opens it.
+            let shown = if narrow {
+                self.legend_narrow
+            } else {
+                self.legend
+            };
+            if ui::legend::legend(&ctx, rect, shown, &facts) {
+                if narrow {
+                    self.legend_narrow = !self.legend_narrow;
+                } else {
+                    self.legend = !self.legend;
+                }
+            }
+            actions.extend(self.corner_messages(&ctx, rect));
+        }
+        if narrow && self.drawer_open {
+            actions.extend(self.drawer(&ctx));
+        }
+        if self.show_help {
+            actions.extend(ui::help::help(&ctx, self.platform));
+        }
+        actions
+    }
+
+    /// The control panel on a wide window: a resizable side panel, or the strip it collapses to.
+    fn side_panel(&mut self, root: &mut egui::Ui, panel_frame: egui::Frame) -> Vec<Action> {
+        let mut actions = Vec::new();
         if self.panel_collapsed {
             egui::Panel::left("controls strip")
                 .frame(panel_frame)
@@ -599,74 +704,61 @@ impl ViewerState {
                         .show(ui, |ui| actions.extend(self.controls_ui(ui)));
                 });
         }
-        egui::Panel::bottom("timeline")
+        actions
+    }
+
+    /// On a phone: a bar along the top with the drawer's button, play/pause and the clock.
+    fn phone_bar(&mut self, root: &mut egui::Ui, panel_frame: egui::Frame) -> Vec<Action> {
+        let mut actions = Vec::new();
+        egui::Panel::top("phone bar")
             .frame(panel_frame)
-            .show(root, |ui| actions.extend(self.timeline_ui(ui)));
-        if self.panels.any() {
-            self.shown();
-            let (robot_plots, second_plots) =
-                match self.scrub.as_ref().and_then(|s| s.view.as_ref()) {
-                    Some((plots, second)) => (plots, second.as_ref()),
-                    None => (
-                        &self.session.plots,
-                        self.session.second.as_ref().map(|s| &s.plots),
-                    ),
-                };
-            let label = self.session.second.as_ref().map(|s| s.label.as_str());
-            let data = PlotData {
-                line_width: if self.lecture {
-                    LECTURE_LINE_WIDTH
-                } else {
-                    1.5
-                },
-                robot: robot_plots,
-                second: second_plots.zip(label),
-                events: &self.session.events,
-                branch: self.session.branch.as_ref().map(|b| &b.plots),
-            };
-            let panels = self.panels;
-            let mut first_plot = self.first_plot;
-            egui::Panel::bottom(if self.lecture {
-                "plots (lecture)"
-            } else {
-                "plots"
-            })
-            .frame(panel_frame)
-            .resizable(true)
-            .default_size(if self.lecture { 160.0 } else { 280.0 })
             .show(root, |ui| {
-                super::plot_ui::plots_ui(ui, &data, &panels, &mut first_plot);
+                ui.horizontal(|ui| {
+                    let label = if self.drawer_open {
+                        "× close"
+                    } else {
+                        "≡ controls"
+                    };
+                    if ui.button(label).clicked() {
+                        actions.push(Action::ToggleDrawer);
+                    }
+                    let play = if self.playback.playing {
+                        "Pause"
+                    } else {
+                        "Play"
+                    };
+                    if ui.button(play).clicked() {
+                        actions.push(Action::TogglePlay);
+                    }
+                    let live = self.scrub.as_ref().map(|s| s.live.0.time_s());
+                    ui.label(ui::controls::clock_text(self.session.sim.time_s(), live));
+                });
             });
-            self.first_plot = first_plot;
-        }
-        egui::CentralPanel::default()
-            .frame(egui::Frame::NONE)
-            .show(root, |ui| {
-                actions.extend(self.scene_view.show(ui, &mut self.camera));
-                if let (Some(rect), Some(camera)) = (self.scene_view.rect, &self.labels.1) {
-                    crate::render::hud::paint_labels(
-                        &ui.painter_at(rect),
-                        &self.labels.0,
-                        camera,
-                        rect,
-                    );
-                }
+        actions
+    }
+
+    /// On a phone: the control panel as a drawer over the scene's left side.
+    fn drawer(&mut self, ctx: &egui::Context) -> Vec<Action> {
+        let mut actions = Vec::new();
+        let screen = ctx.content_rect();
+        let top = self
+            .scene_view
+            .rect
+            .map_or(screen.top() + 40.0, |r| r.top());
+        let width = (screen.width() * 0.92).min(340.0);
+        egui::Area::new(egui::Id::unique("controls drawer"))
+            .fixed_pos(egui::pos2(screen.left(), top))
+            .order(egui::Order::Foreground)
+            .show(ctx, |ui| {
+                egui::Frame::side_top_panel(&ctx.global_style())
+                    .stroke(egui::Stroke::new(1.0, egui::Color32::from_gray(150)))
+                    .show(ui, |ui| {
+                        ui.set_width(width);
+                        egui::ScrollArea::vertical()
+                            .max_height(screen.bottom() - top - 16.0)
+                            .show(ui, |ui| actions.extend(self.controls_ui(ui)));
+                    });
             });
-        if let Some(rect) = self.scene_view.rect {
-            let facts = ui::legend::LegendFacts {
-                second: self.session.second.as_ref().map(|s| s.label.as_str()),
-                branch: self.session.branch.is_some(),
-                gravity: self.session.world.options.show_gravity,
-                force_scale_n_per_m: self.session.world.options.force_scale_n_per_m,
-            };
-            if ui::legend::legend(&ctx, rect, self.legend, &facts) {
-                self.legend = !self.legend;
-            }
-            actions.extend(self.corner_messages(&ctx, rect));
-        }
-        if self.show_help {
-            actions.extend(ui::help::help(&ctx, self.platform));
-        }
         actions
     }
 }

@@ -199,6 +199,12 @@ impl WebHost {
             s.status_line = state.session.status.clone();
             s.playing = state.running();
             s.robot_px = state.robot_point().map(|p| [p.x, p.y]);
+            s.scene_px = state
+                .scene_view
+                .rect
+                .map(|r| [r.min.x, r.min.y, r.max.x, r.max.y]);
+            s.camera_azimuth_rad = state.camera.azimuth_rad();
+            s.drawer_open = state.drawer_open;
         });
     }
 

@@ -5,7 +5,9 @@
 //! messages the page shows the user, in order), `status` (the viewer's status line), `playing`, `frames`
 //! (presented so far), `first_frame_ms` (when the first was presented, ms since the page started loading) and
 //! `frame_ms_median` (the median interval of the last 120 presents, ms), `robot_px` (where the robot's deck
-//! centre is drawn, CSS px from the page's top left; `null` off screen).
+//! centre is drawn, CSS px from the page's top left; `null` off screen), `scene_px` (the 3D scene's rectangle,
+//! `[x0, y0, x1, y1]` CSS px), `camera_azimuth_rad` (where the camera looks from) and `drawer_open` (the
+//! control panel's drawer on a phone-sized page).
 //!
 //! `window.mecanumWidgets()`: the panel's widgets as a JSON list of `{role, label, value, rect}` (`rect` =
 //! `[x0, y0, x1, y1]`, CSS px), from egui's AccessKit tree, for scripts that click and drag by label. The
@@ -41,6 +43,12 @@ pub struct Status {
     pub frame_ms_median: Option<f64>,
     /// Where the robot's deck centre is drawn, CSS px.
     pub robot_px: Option<[f32; 2]>,
+    /// The 3D scene's rectangle, CSS px: x0, y0, x1, y1.
+    pub scene_px: Option<[f32; 4]>,
+    /// The camera's azimuth, rad.
+    pub camera_azimuth_rad: f32,
+    /// The control panel's drawer is open (phone-sized page).
+    pub drawer_open: bool,
 }
 
 /// One widget of the panel.

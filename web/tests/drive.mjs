@@ -214,6 +214,50 @@ try {
     save();
     await page.close();
   }
+  // A phone: 390×844 CSS px at 3 device pixels per CSS pixel, with touch. The scene fills the width, one
+  // finger dragged over it orbits, and the drawer opens with a tap.
+  {
+    const phone = await browser.newContext({
+      viewport: { width: 390, height: 844 }, deviceScaleFactor: 3, isMobile: true, hasTouch: true,
+    });
+    const page = await phone.newPage();
+    page.on("console", (m) => report.console.push(`phone ${m.type()}: ${m.text()}`));
+    page.on("pageerror", (e) => report.console.push(`phone pageerror: ${e.message}`));
+    await page.goto(`${base}?scenario=paper-slope&backend=${backend}&paused`);
+    const first = await until(page, (s) => s.frames >= 3 || s.errors.length > 0, 60000);
+    await settled(page, 3);
+    const before = await status(page);
+    await page.screenshot({ path: join(out, "phone.png") });
+    const [x0, y0, x1, y1] = before.scene_px || [0, 0, 390, 844];
+    const [cx, cy] = [(x0 + x1) / 2, (y0 + y1) / 2];
+    const cdp = await phone.newCDPSession(page);
+    await cdp.send("Input.dispatchTouchEvent", { type: "touchStart", touchPoints: [{ x: cx, y: cy }] });
+    for (let k = 1; k <= 10; k++) {
+      await cdp.send("Input.dispatchTouchEvent", { type: "touchMove", touchPoints: [{ x: cx + 10 * k, y: cy }] });
+      await page.waitForTimeout(20);
+    }
+    await cdp.send("Input.dispatchTouchEvent", { type: "touchEnd", touchPoints: [] });
+    await settled(page, 3);
+    const dragged = await status(page);
+    const button = await widget(page, "Button", "≡ controls");
+    if (button) {
+      const [bx0, by0, bx1, by1] = button.rect;
+      await page.touchscreen.tap((bx0 + bx1) / 2, (by0 + by1) / 2);
+    }
+    await until(page, (s) => s.drawer_open, 10000);
+    await settled(page, 3);
+    const slider = await widget(page, "Slider", "slope α (°)", 10000);
+    const opened = await status(page);
+    await page.screenshot({ path: join(out, "phone-drawer.png") });
+    const dpr = await page.evaluate(() => window.devicePixelRatio);
+    const canvas = await page.evaluate(() => {
+      const c = document.getElementById("mecanum-canvas");
+      return { css_width: c.getBoundingClientRect().width, width: c.width, height: c.height };
+    });
+    report.steps.phone = { first, before, dragged, button, slider, opened, dpr, canvas };
+    save();
+    await phone.close();
+  }
 } catch (e) {
   report.failure = String(e && e.stack ? e.stack : e);
 } finally {

@@ -2,8 +2,8 @@
 //! room can name what it sees without reading `scene.rs`.
 
 use crate::render::scene::{
-    self, BRANCH_COLOR, COG_YELLOW, COMPARE_COLOR, DECK_COLOR, GHOST_COLOR, GRAVITY_COLOR,
-    MARK_COLOR, REFERENCE_COLOR, TRAIL_COLOR, UPHILL_COLOR,
+    self, BRANCH_COLOR, COG_YELLOW, COMPARE_COLOR, DECK_COLOR, EVENT_COLOR, GHOST_COLOR,
+    GRAVITY_COLOR, MARK_COLOR, PUSH_COLOR, REFERENCE_COLOR, TRAIL_COLOR, UPHILL_COLOR,
 };
 
 /// What the scene holds this frame, for the entries that come and go.
@@ -135,6 +135,18 @@ fn entries(facts: &LegendFacts<'_>) -> Vec<(Swatch, String)> {
             "chevrons: uphill (+Y)".to_owned(),
         ),
         (Swatch::Line(MARK_COLOR), "wedge: slope angle α".to_owned()),
+        (
+            Swatch::Fill(EVENT_COLOR),
+            "pin: where an event fired".to_owned(),
+        ),
+        (
+            Swatch::Line(PUSH_COLOR),
+            format!(
+                "push: arrow into the robot for {:.0} s, {} per N·s",
+                scene::PUSH_SHOWN_S,
+                crate::axis::with_unit(f64::from(scene::PUSH_M_PER_NS) * 100.0, "cm")
+            ),
+        ),
     ]);
     if facts.gravity {
         list.push((

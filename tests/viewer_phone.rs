@@ -1,0 +1,126 @@
+//! The viewer at a phone's size (390×844 points, as a phone's CSS pixels), through egui_kittest by accessible
+//! label: the scene takes the full width, the control panel is a drawer that opens and closes, the plots show
+//! one at a time under tabs, and one finger dragged over the scene orbits the camera. (The page itself, in
+//! Chromium with touch emulation, is tests/web.rs's `phone_*`.)
+
+mod common;
+
+use egui_kittest::Harness;
+use egui_kittest::kittest::Queryable;
+use mecanum_mrac::viewer::state::ViewerState;
+
+thread_local! {
+    /// The width the harness gives the viewer's UI (the window less the harness's own margins), points.
+    static UI_WIDTH: std::cell::Cell<f32> = const { std::cell::Cell::new(0.0) };
+}
+
+fn phone() -> Harness<'static, ViewerState> {
+    let state = ViewerState::new(common::scenario("paper-slope", &[]), false).expect("state");
+    Harness::builder()
+        .with_size(egui::vec2(390.0, 844.0))
+        .build_ui_state(
+            |ui, state: &mut ViewerState| {
+                mecanum_mrac::viewer::style::apply_style(ui.ctx());
+                UI_WIDTH.with(|w| w.set(ui.available_width()));
+                let _ = state.frame_scene();
+                for action in state.ui(ui) {
+                    state.apply(action);
+                }
+            },
+            state,
+        )
+}
+
+#[test]
+fn the_scene_takes_the_full_width_and_the_panel_is_a_drawer() {
+    let mut h = phone();
+    h.run();
+    let scene = h.state().scene_view.rect.expect("scene");
+    let width = UI_WIDTH.with(|w| w.get());
+    assert!(
+        width > 350.0 && scene.width() >= width - 1.0,
+        "the scene is {} wide of {width}",
+        scene.width()
+    );
+    assert!(
+        h.query_by_label("slope α (°)").is_none(),
+        "the panel starts closed"
+    );
+    h.get_by_label("≡ controls").click();
+    h.run();
+    common::slider(&h, "slope α (°)");
+    assert!(
+        h.state().scene_view.rect.expect("scene").width() >= width - 1.0,
+        "the drawer lies over the scene, it does not narrow it"
+    );
+    h.get_by_label("× close").click();
+    h.run();
+    assert!(h.query_by_label("slope α (°)").is_none());
+}
+
+#[test]
+fn one_plot_shows_at_a_time_under_tabs() {
+    let mut h = phone();
+    h.run();
+    let tab = h.get_by_label("heading φ");
+    tab.click();
+    h.run();
+    assert_eq!(
+        h.state().first_plot,
+        1,
+        "the heading tab shows the heading plot"
+    );
+}
+
+#[test]
+fn a_finger_dragged_over_the_scene_orbits() {
+    let mut h = phone();
+    h.run();
+    let before = h.state().camera.azimuth_rad();
+    let centre = h.state().scene_view.rect.expect("scene").center();
+    h.drag_at(centre);
+    h.run();
+    h.hover_at(centre + egui::vec2(80.0, 0.0));
+    h.run();
+    h.drop_at(centre + egui::vec2(80.0, 0.0));
+    h.run();
+    let after = h.state().camera.azimuth_rad();
+    assert!((after - before).abs() > 0.1, "azimuth {before} → {after}");
+}
+
+fn touch(h: &Harness<'static, ViewerState>, id: u64, phase: egui::TouchPhase, pos: egui::Pos2) {
+    h.event(egui::Event::Touch {
+        device_id: egui::TouchDeviceId(1),
+        id: egui::TouchId(id),
+        phase,
+        pos,
+        force: None,
+    });
+}
+
+#[test]
+fn two_fingers_pinch_to_zoom() {
+    let mut h = phone();
+    h.run();
+    let before = h.state().camera.distance_m();
+    let c = h.state().scene_view.rect.expect("scene").center();
+    let (a, b) = (egui::vec2(-40.0, 0.0), egui::vec2(40.0, 0.0));
+    h.hover_at(c);
+    touch(&h, 1, egui::TouchPhase::Start, c + a);
+    touch(&h, 2, egui::TouchPhase::Start, c + b);
+    h.run();
+    for k in 1..=5 {
+        let spread = 1.0 + 0.2 * k as f32;
+        touch(&h, 1, egui::TouchPhase::Move, c + a * spread);
+        touch(&h, 2, egui::TouchPhase::Move, c + b * spread);
+        h.step();
+    }
+    touch(&h, 1, egui::TouchPhase::End, c + a * 2.0);
+    touch(&h, 2, egui::TouchPhase::End, c + b * 2.0);
+    h.run();
+    let after = h.state().camera.distance_m();
+    assert!(
+        after < 0.8 * before,
+        "spreading two fingers brings the camera closer: {before} → {after} m"
+    );
+}
