@@ -131,6 +131,11 @@ impl World {
         self.branch.clear();
     }
 
+    /// The events marked so far, oldest first.
+    pub fn events(&self) -> &[EventMark] {
+        &self.events
+    }
+
     /// The abandoned branch's trail, plane m (empty when there is none).
     pub fn branch(&self) -> &[Vec2] {
         &self.branch

@@ -49,3 +49,37 @@ fn lecture_mode_is_large_and_leaves_the_room_to_the_scene() {
     h.get_by_label("◀ hide panel");
     assert!(h.state().lecture);
 }
+
+#[test]
+fn hovering_a_part_of_the_scene_names_it_with_its_value() {
+    let mut h = window();
+    h.state_mut().run_to(2.0).expect("runs");
+    h.run();
+    let state = h.state();
+    let snapshot = state.session.sim.snapshot();
+    let targets = mecanum_mrac::render::picking::targets(
+        &snapshot,
+        state.session.sim.model().params(),
+        state.session.world.options,
+        state.session.world.events(),
+    );
+    let wheel = targets
+        .iter()
+        .find(|t| t.name.starts_with("wheel 1 "))
+        .expect("wheel 1");
+    let at = state.project(wheel.world_m).expect("wheel 1 on screen");
+    let named = state
+        .scene_part_at(at)
+        .expect("a part under the pointer")
+        .clone();
+    assert!(named.name.starts_with("wheel"), "{}", named.name);
+    h.hover_at(at);
+    h.run();
+    h.get_by_label(&named.name);
+    h.get_by_label(&named.detail);
+    assert!(
+        named.detail.contains(" N") && named.detail.contains("μN"),
+        "{}",
+        named.detail
+    );
+}

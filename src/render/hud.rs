@@ -276,7 +276,7 @@ mod tests {
                 "t =   12.35 s",
                 "α =  10.00°  (0.1745 rad)",
                 "CoG true  (+0.100, -0.050) m",
-                "CoG est.  (+0.099, -0.051) m",
+                "CoG from θ\u{302}  (+0.099, -0.051) m",
                 "error x   +1.23 cm  y   -0.40 cm  φ   +2.10 mrad",
             ]
         );
@@ -299,7 +299,7 @@ mod tests {
         let text = hud_text(&i);
         assert_eq!(
             text.lines[3].0,
-            "CoG est.  none yet: mass estimate θ̂1 = -0.30 kg ≤ 0"
+            "CoG from θ\u{302}  none yet: mass estimate θ\u{302}₁ = -0.30 kg ≤ 0"
         );
         assert_eq!(
             text.lines[5],

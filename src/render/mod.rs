@@ -8,5 +8,6 @@ pub mod hud;
 pub mod limits;
 pub mod mesh;
 pub mod offscreen;
+pub mod picking;
 pub mod renderer;
 pub mod scene;

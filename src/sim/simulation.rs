@@ -162,11 +162,14 @@ impl CogEstimate {
     /// One HUD line, given θ̂1 (kg).
     pub fn describe(&self, mass_estimate_kg: f64) -> String {
         match self {
-            Self::Shown([x, y]) => format!("CoG est.  ({x:+.3}, {y:+.3}) m"),
+            Self::Shown([x, y]) => format!("CoG from θ\u{302}  ({x:+.3}, {y:+.3}) m"),
             Self::OffChassis([x, y]) => format!(
-                "CoG est.  ({x:+.1}, {y:+.1}) m: off the robot, θ̂1 = {mass_estimate_kg:.2} kg is far from m"
+                "CoG from θ\u{302}  ({x:+.1}, {y:+.1}) m: off the robot, θ\u{302}₁ = {mass_estimate_kg:.2} kg \
+                 is far from m"
             ),
-            Self::Undefined(m) => format!("CoG est.  none yet: mass estimate θ̂1 = {m:.2} kg ≤ 0"),
+            Self::Undefined(m) => {
+                format!("CoG from θ\u{302}  none yet: mass estimate θ\u{302}₁ = {m:.2} kg ≤ 0")
+            }
         }
     }
 }

@@ -168,7 +168,22 @@ impl<H: Host> App<H> {
         self.input_since_prepare = false;
         // Simulate up to 8 ms per frame so drawing never waits on the simulation.
         self.state.advance(wall_dt, Duration::from_millis(8));
-        let input = running.egui_state.take_egui_input(&running.window);
+        let mut input = running.egui_state.take_egui_input(&running.window);
+        let size_px = running.gpu.size_px();
+        if let Some(native) = self.host.pixels_per_point(size_px)
+            && native > 0.0
+        {
+            let ppp = native * self.egui_ctx.zoom_factor();
+            input.screen_rect = Some(egui::Rect::from_min_size(
+                egui::Pos2::ZERO,
+                egui::vec2(size_px[0] as f32, size_px[1] as f32) / ppp,
+            ));
+            input
+                .viewports
+                .entry(egui::ViewportId::ROOT)
+                .or_default()
+                .native_pixels_per_point = Some(native);
+        }
         let state = &mut self.state;
         let mut actions = Vec::new();
         self.host.before_ui(&self.egui_ctx);

@@ -56,6 +56,13 @@ pub trait Host {
     /// Before a frame's UI runs.
     fn before_ui(&mut self, _ctx: &egui::Context) {}
 
+    /// The surface's physical pixels per CSS / logical pixel, when the platform's reported scale factor
+    /// cannot be trusted (a page whose canvas backing store does not follow `devicePixelRatio`); `None` keeps
+    /// the window's scale factor.
+    fn pixels_per_point(&self, _size_px: [u32; 2]) -> Option<f32> {
+        None
+    }
+
     /// After it ran, with what egui asks of the platform.
     fn after_ui(&mut self, _output: &egui::PlatformOutput) {}
 

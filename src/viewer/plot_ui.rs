@@ -357,14 +357,21 @@ pub fn plots_ui(
     let shown = specs.len().min(fit).max(1);
     if specs.len() > shown {
         *first = (*first).min(specs.len() - shown);
-        ui.horizontal_wrapped(|ui| {
-            for (i, spec) in specs.iter().enumerate() {
-                let visible = (*first..*first + shown).contains(&i);
-                if ui.selectable_label(visible, spec.title).clicked() && !visible {
-                    *first = i.min(specs.len() - shown);
-                }
-            }
-        });
+        // One row of tabs, swiped (or wheel-scrolled) sideways when it is wider than the window (a phone);
+        // no scroll bar over the tabs, where it would take their taps.
+        egui::ScrollArea::horizontal()
+            .id_salt("plot tabs")
+            .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysHidden)
+            .show(ui, |ui| {
+                ui.horizontal(|ui| {
+                    for (i, spec) in specs.iter().enumerate() {
+                        let visible = (*first..*first + shown).contains(&i);
+                        if ui.selectable_label(visible, spec.title).clicked() && !visible {
+                            *first = i.min(specs.len() - shown);
+                        }
+                    }
+                });
+            });
     } else {
         *first = 0;
     }

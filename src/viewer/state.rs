@@ -79,6 +79,8 @@ pub struct ViewerState {
     last_camera_t: Option<f64>,
     /// The centre of the last scene's deck top, world m.
     robot_world_m: Option<glam::Vec3>,
+    /// What the pointer can name in the last scene.
+    pick_targets: Vec<crate::render::picking::PickTarget>,
     /// Playing pauses when the run reaches the scenario's duration (on by default).
     pub pause_at_end: bool,
     /// Lecture mode (see [`Action::ToggleLecture`]).
@@ -150,6 +152,7 @@ impl ViewerState {
             labels: (Vec::new(), None),
             last_camera_t: None,
             robot_world_m: None,
+            pick_targets: Vec::new(),
             pause_at_end: true,
             lecture: false,
             panel_collapsed: false,
@@ -435,6 +438,12 @@ impl ViewerState {
             .frame(&mut self.camera, dt, &robot, second.as_ref());
         self.labels = (scene.labels.clone(), Some(scene.camera));
         let plant = self.session.sim.model().params();
+        self.pick_targets = crate::render::picking::targets(
+            &robot,
+            plant,
+            self.session.world.options,
+            self.session.world.events(),
+        );
         let pose = [robot.pose.x, robot.pose.y, robot.pose.z];
         self.robot_world_m = Some(
             crate::render::scene::world_from_body(plant.slope_rad, pose).transform_point3(
@@ -447,11 +456,23 @@ impl ViewerState {
     /// Where the last scene drew the centre of the robot's deck, egui points (window coordinates); `None`
     /// before a scene, or off the scene's area.
     pub fn robot_point(&self) -> Option<egui::Pos2> {
-        let (rect, camera, world) = (
-            self.scene_view.rect?,
-            self.labels.1.as_ref()?,
-            self.robot_world_m?,
-        );
+        self.project(self.robot_world_m?)
+    }
+
+    /// The part of the last scene the pointer at `point` (egui points) would name: the nearest within 22
+    /// points.
+    pub fn scene_part_at(&self, point: egui::Pos2) -> Option<&crate::render::picking::PickTarget> {
+        crate::render::picking::nearest(
+            &self.pick_targets,
+            glam::Vec2::new(point.x, point.y),
+            22.0,
+            |w| self.project(w).map(|p| glam::Vec2::new(p.x, p.y)),
+        )
+    }
+
+    /// Where the last scene's camera draws `world` (world m), egui points; `None` behind it or off the scene.
+    pub fn project(&self, world: glam::Vec3) -> Option<egui::Pos2> {
+        let (rect, camera) = (self.scene_view.rect?, self.labels.1.as_ref()?);
         let (w, h) = (rect.width().round() as u32, rect.height().round() as u32);
         if w == 0 || h == 0 {
             return None;
@@ -622,6 +643,23 @@ impl ViewerState {
                     );
                 }
             });
+        if let Some(rect) = self.scene_view.rect
+            && let Some(pointer) = ctx.pointer_hover_pos()
+            && rect.contains(pointer)
+            && !ctx.input(|i| i.pointer.any_down())
+            && let Some(part) = self.scene_part_at(pointer)
+        {
+            egui::Area::new(egui::Id::unique("scene hover"))
+                .fixed_pos(pointer + egui::vec2(16.0, 16.0))
+                .order(egui::Order::Tooltip)
+                .interactable(false)
+                .show(&ctx, |ui| {
+                    egui::Frame::popup(&ctx.global_style()).show(ui, |ui| {
+                        ui.label(egui::RichText::new(&part.name).strong());
+                        ui.label(&part.detail);
+                    });
+                });
+        }
         if let Some(rect) = self.scene_view.rect {
             let facts = ui::legend::LegendFacts {
                 second: self.session.second.as_ref().map(|s| s.label.as_str()),
@@ -754,8 +792,10 @@ impl ViewerState {
                     .stroke(egui::Stroke::new(1.0, egui::Color32::from_gray(150)))
                     .show(ui, |ui| {
                         ui.set_width(width);
+                        let height = screen.bottom() - top - 16.0;
                         egui::ScrollArea::vertical()
-                            .max_height(screen.bottom() - top - 16.0)
+                            .max_height(height)
+                            .min_scrolled_height(height)
                             .show(ui, |ui| actions.extend(self.controls_ui(ui)));
                     });
             });

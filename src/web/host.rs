@@ -332,6 +332,15 @@ impl Host for WebHost {
         self.show_fatal(error);
     }
 
+    /// The canvas's backing store per CSS pixel. `devicePixelRatio` is not enough: headless Chromium's phone
+    /// emulation reports 3 while the backing store (from `devicePixelContentBoxSize`) stays at CSS size, and
+    /// egui would then lay out a third of the page's width.
+    fn pixels_per_point(&self, size_px: [u32; 2]) -> Option<f32> {
+        let canvas = dom::canvas()?;
+        let css_width = canvas.client_width() as f32;
+        (css_width > 0.0 && size_px[0] > 0).then(|| size_px[0] as f32 / css_width)
+    }
+
     /// egui describes its widgets once a script asked for them.
     fn before_ui(&mut self, ctx: &egui::Context) {
         if status::widgets_wanted() {

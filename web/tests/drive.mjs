@@ -223,7 +223,10 @@ try {
     const page = await phone.newPage();
     page.on("console", (m) => report.console.push(`phone ${m.type()}: ${m.text()}`));
     page.on("pageerror", (e) => report.console.push(`phone pageerror: ${e.message}`));
-    await page.goto(`${base}?scenario=paper-slope&backend=${backend}&paused`);
+    // Playing, so that frames keep coming (a paused page draws only on input, and the widget list fills
+    // from the frame after it is first asked for).
+    await page.goto(`${base}?scenario=paper-slope&backend=${backend}`);
+    await widgets(page);
     const first = await until(page, (s) => s.frames >= 3 || s.errors.length > 0, 60000);
     await settled(page, 3);
     const before = await status(page);
