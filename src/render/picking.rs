@@ -112,12 +112,12 @@ pub fn targets(
 }
 
 /// The target nearest `point` among those `project` places within `radius` of it.
-pub fn nearest<'a>(
-    targets: &'a [PickTarget],
+pub fn nearest(
+    targets: &[PickTarget],
     point: Vec2,
     radius: f32,
     project: impl Fn(Vec3) -> Option<Vec2>,
-) -> Option<&'a PickTarget> {
+) -> Option<&PickTarget> {
     targets
         .iter()
         .filter_map(|t| project(t.world_m).map(|p| (t, p.distance(point))))
