@@ -422,6 +422,11 @@ impl FrameScene {
     fn build_events(&mut self, input: &FrameInput<'_>, plane_m: &Mat4, up: Vec3) {
         let now = input.snapshot.t_s;
         let shown: Vec<&EventMark> = input.events.iter().filter(|e| e.t_s <= now).collect();
+        let push = shown
+            .iter()
+            .rev()
+            .find_map(|e| e.impulse_ns.map(|p| (*e, p)))
+            .filter(|(e, p)| now - e.t_s < PUSH_SHOWN_S && p.length() > 0.0);
         let color = rgb(EVENT_COLOR);
         for (k, mark) in shown.iter().enumerate() {
             let foot = plane_m.transform_point3(mark.at_m.extend(0.0));
@@ -430,7 +435,9 @@ impl FrameScene {
                 .cylinder(&Mat4::IDENTITY, foot, top, 0.012, 6, color, Material::Lit);
             self.robot
                 .sphere(&Mat4::IDENTITY, top, 0.05, 8, |_| color, Material::Lit);
-            if k + 4 >= shown.len() {
+            // The last four are named; a push whose arrow shows is named by the arrow instead.
+            let arrow_shown = push.is_some_and(|(e, _)| std::ptr::eq(e, *mark));
+            if k + 4 >= shown.len() && !arrow_shown {
                 self.labels.push(SceneLabel {
                     world_m: top + up * 0.2,
                     text: format!("{} @ {:.2} s", mark.name, mark.t_s),
@@ -438,11 +445,6 @@ impl FrameScene {
                 });
             }
         }
-        let push = shown
-            .iter()
-            .rev()
-            .find_map(|e| e.impulse_ns.map(|p| (e, p)))
-            .filter(|(e, p)| now - e.t_s < PUSH_SHOWN_S && p.length() > 0.0);
         if let Some((_, p)) = push {
             let s = input.snapshot;
             let robot = Vec2::new(s.pose.x as f32, s.pose.y as f32);

@@ -93,6 +93,8 @@ pub struct ViewerState {
     status_seen: String,
     /// A lost-robot notice the user dismissed (shown again when the cause changes).
     dismissed_lost: Option<String>,
+    /// What the scene's corner said last frame.
+    corner_said: String,
     /// The legend over the scene (on by default).
     pub legend: bool,
     /// The legend on a phone-sized window (folded by default).
@@ -159,6 +161,7 @@ impl ViewerState {
             status_toast: None,
             status_seen: String::new(),
             dismissed_lost: None,
+            corner_said: String::new(),
             legend: true,
             legend_narrow: false,
             drawer_open: false,
@@ -515,6 +518,13 @@ impl ViewerState {
             }
         }
         let notice = self.notice();
+        // egui shows a new area from its second frame: one more frame when what the corner says changes, or
+        // a paused viewer would never show it.
+        let said = format!("{notice:?}|{:?}|{:?}", self.status_toast, self.toasts);
+        if said != self.corner_said {
+            self.corner_said = said;
+            ctx.request_repaint();
+        }
         let answers = ui::toasts::corner(
             ctx,
             scene,
@@ -707,9 +717,9 @@ impl ViewerState {
                     {
                         actions.push(Action::TogglePanel);
                     }
-                    let lecture = if self.lecture { "L (on)" } else { "L" };
+                    let mut lecture = self.lecture;
                     if ui
-                        .button(lecture)
+                        .toggle_value(&mut lecture, "L")
                         .on_hover_text("lecture mode (L)")
                         .clicked()
                     {

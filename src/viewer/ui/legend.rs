@@ -177,16 +177,30 @@ pub fn legend(
                 .show(ui, |ui| {
                     if shown {
                         let row_h = ui.text_style_height(&egui::TextStyle::Body) + 2.0;
-                        for (swatch, text) in entries(facts) {
-                            ui.horizontal(|ui| {
-                                let (rect, _) = ui.allocate_exact_size(
-                                    egui::vec2(2.2 * row_h, row_h),
-                                    egui::Sense::hover(),
-                                );
-                                paint(ui.painter(), rect, swatch);
-                                ui.label(text);
-                            });
-                        }
+                        let list = entries(facts);
+                        // Two columns on a wide scene, so that the legend covers a band along the bottom
+                        // rather than a third of the view (lecture mode's large text included).
+                        let columns = if scene.width() > 640.0 { 2 } else { 1 };
+                        let per_column = list.len().div_ceil(columns);
+                        egui::Grid::new("legend entries").show(ui, |ui| {
+                            for row in 0..per_column {
+                                for column in 0..columns {
+                                    let Some((swatch, text)) = list.get(column * per_column + row)
+                                    else {
+                                        continue;
+                                    };
+                                    ui.horizontal(|ui| {
+                                        let (rect, _) = ui.allocate_exact_size(
+                                            egui::vec2(2.2 * row_h, row_h),
+                                            egui::Sense::hover(),
+                                        );
+                                        paint(ui.painter(), rect, *swatch);
+                                        ui.label(text.as_str());
+                                    });
+                                }
+                                ui.end_row();
+                            }
+                        });
                     }
                     let label = if shown { "hide legend" } else { "legend" };
                     toggled = ui.small_button(label).clicked();
