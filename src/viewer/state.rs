@@ -677,14 +677,16 @@ impl ViewerState {
                 gravity: self.session.world.options.show_gravity,
                 force_scale_n_per_m: self.session.world.options.force_scale_n_per_m,
             };
-            // On a phone the legend starts folded (it would cover most of the scene); one tap opens it.
-            let shown = if narrow {
+            // On a phone or a small scene the legend starts folded (it would cover most of the scene); one
+            // tap opens it.
+            let compact = narrow || rect.width() < 700.0 || rect.height() < 400.0;
+            let shown = if compact {
                 self.legend_narrow
             } else {
                 self.legend
             };
             if ui::legend::legend(&ctx, rect, shown, &facts) {
-                if narrow {
+                if compact {
                     self.legend_narrow = !self.legend_narrow;
                 } else {
                     self.legend = !self.legend;

@@ -180,7 +180,7 @@ pub fn legend(
                         let list = entries(facts);
                         // Two columns on a wide scene, so that the legend covers a band along the bottom
                         // rather than a third of the view (lecture mode's large text included).
-                        let columns = if scene.width() > 640.0 { 2 } else { 1 };
+                        let columns = if scene.width() > 900.0 { 2 } else { 1 };
                         let per_column = list.len().div_ceil(columns);
                         egui::Grid::new("legend entries").show(ui, |ui| {
                             for row in 0..per_column {
