@@ -233,7 +233,8 @@ fn loads_and_draws(backend: &str) {
         }
         // The left panel has blue-grey widgets of its own, and the scene legend deck-coloured swatches (in the
         // scene's bottom-left corner): only the scene around the robot counts.
-        if f64::from(px) > 400.0 * dpr && f64::from(py) < 460.0 * dpr && dx.hypot(dy) < 200.0 * dpr {
+        if f64::from(px) > 400.0 * dpr && f64::from(py) < 460.0 * dpr && dx.hypot(dy) < 200.0 * dpr
+        {
             sum = [sum[0] + f64::from(px), sum[1] + f64::from(py)];
             count += 1;
         }
