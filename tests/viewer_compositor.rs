@@ -4,7 +4,8 @@
 //! and closes, the pointer hovers a plot and a plot panel is hidden, both must show the same pixels every frame;
 //! and a frame in which only the time (label, timeline, scene) changed must paint far less than the whole window.
 //! The scene legend is UI drawn over the scene, so it is painted again with every scene frame: the savings are
-//! checked without it (what the panels cost) and, looser, with it (the default).
+//! checked without it (what the panels cost) and, looser, with it (the default). Paused, the same script must
+//! keep what is drawn over the still scene.
 
 mod common;
 
@@ -81,6 +82,7 @@ fn compare(
     size_px: [u32; 2],
     pixels_per_point: f32,
     legend: bool,
+    play: bool,
 ) -> Vec<Tracked> {
     let gpu = GpuContext::headless(backend).unwrap_or_else(|e| panic!("backend {backend}: {e}"));
     let egui_ctx = egui::Context::default();
@@ -89,7 +91,7 @@ fn compare(
     let mut tracked = Compositor::new(&gpu.device, &gpu.queue, FORMAT, 1, background);
     let mut whole = Compositor::new(&gpu.device, &gpu.queue, FORMAT, 1, background);
     whole.set_damage_tracking(false);
-    let mut state = ViewerState::new(common::scenario("paper-slope", &[]), true).expect("state");
+    let mut state = ViewerState::new(common::scenario("paper-slope", &[]), play).expect("state");
     state.legend = legend;
     let size_points = vec2(size_px[0] as f32, size_px[1] as f32) / pixels_per_point;
     let mut stats = Vec::new();
@@ -216,14 +218,15 @@ fn check_savings(backend: BackendChoice, frames: &[Tracked]) -> (usize, usize) {
 #[test]
 fn damage_tracked_frames_match_whole_frames_and_paint_less() {
     for backend in common::backends() {
-        let (whole, quiet) = check_savings(backend, &compare(backend, [1280, 800], 1.0, false));
+        let (whole, quiet) =
+            check_savings(backend, &compare(backend, [1280, 800], 1.0, false, true));
         assert!(
             quiet * 5 < whole,
             "{backend}: a quiet frame painted {quiet} of the whole frame's {whole} UI triangles"
         );
         // The legend over the scene is painted again with it, and nothing else is.
         let (whole_legend, quiet_legend) =
-            check_savings(backend, &compare(backend, [1280, 800], 1.0, true));
+            check_savings(backend, &compare(backend, [1280, 800], 1.0, true, true));
         let legend = whole_legend.saturating_sub(whole);
         assert!(legend > 0, "{backend}: the legend drew nothing");
         assert!(
@@ -238,10 +241,27 @@ fn damage_tracked_frames_match_whole_frames_and_paint_less() {
 fn damage_tracking_holds_at_a_hidpi_scale() {
     for backend in common::backends() {
         // 880×550 points: the desktop layout (below 800 points wide it is the phone's).
-        let (whole, quiet) = check_savings(backend, &compare(backend, [1760, 1100], 2.0, false));
+        let (whole, quiet) =
+            check_savings(backend, &compare(backend, [1760, 1100], 2.0, false, true));
         assert!(
             quiet * 5 < whole,
             "{backend}: a quiet frame painted {quiet} of the whole frame's {whole} UI triangles"
+        );
+    }
+}
+
+/// Paused, the scene is not drawn again, yet the help window and the hover repaint regions that reach into it:
+/// only those regions' part of the scene may be copied back, or the labels drawn over the rest of the scene
+/// (the uphill label, the α label) vanish until the next scene frame.
+#[test]
+fn a_paused_scene_keeps_what_is_drawn_over_it() {
+    for backend in common::backends() {
+        let frames = compare(backend, [1280, 800], 1.0, true, false);
+        assert!(
+            frames[HELP_OPENS + 2..]
+                .iter()
+                .any(|f| !f.stats.full && f.stats.regions > 0),
+            "{backend}: no frame repainted part of the window"
         );
     }
 }

@@ -114,6 +114,7 @@ impl Compositor {
             target: None,
             pending: None,
             window: None,
+            regions: Vec::new(),
         });
         Self {
             device: device.clone(),
@@ -192,6 +193,7 @@ impl Compositor {
         {
             resources.pending = new_scene;
             resources.window = self.window.as_ref().map(|w| w.texture().clone());
+            resources.regions = plan.regions.clone();
         }
 
         // Each region: the backdrop where the scene is not (a copy shades no pixel), then every shape that

@@ -15,11 +15,15 @@ pub(super) struct SceneResources {
     pub(super) pending: Option<FrameScene>,
     /// The window image the scene is copied into.
     pub(super) window: Option<wgpu::Texture>,
+    /// This frame's repainted regions: only their part of the scene is copied, since outside them the window
+    /// image keeps what was drawn over the scene last frame (labels, the legend). Emptied by the first copy.
+    pub(super) regions: Vec<PixelRect>,
 }
 
 impl SceneResources {
-    /// Renders the pending scene (if there is one) into the scene texture and copies the texture into the
-    /// window image at `rect`; with none pending, the last scene drawn is copied again (what the region held).
+    /// Renders the pending scene (if there is one) into the scene texture and copies the part of it inside this
+    /// frame's regions into the window image at `rect`; with none pending, the last scene drawn is copied again
+    /// (what the regions held).
     fn draw(&mut self, device: &wgpu::Device, encoder: &mut wgpu::CommandEncoder, rect: PixelRect) {
         let Some(window) = self.window.clone() else {
             return;
@@ -38,24 +42,39 @@ impl SceneResources {
             None if fresh => return,
             None => {}
         }
-        encoder.copy_texture_to_texture(
-            texture.as_image_copy(),
-            wgpu::TexelCopyTextureInfo {
-                texture: &window,
-                mip_level: 0,
-                origin: wgpu::Origin3d {
-                    x: rect.min[0],
-                    y: rect.min[1],
-                    z: 0,
+        for piece in std::mem::take(&mut self.regions)
+            .iter()
+            .filter_map(|region| region.intersection(&rect))
+        {
+            let [width, height] = piece.size();
+            encoder.copy_texture_to_texture(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &texture,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d {
+                        x: piece.min[0] - rect.min[0],
+                        y: piece.min[1] - rect.min[1],
+                        z: 0,
+                    },
+                    aspect: wgpu::TextureAspect::All,
                 },
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-        );
+                wgpu::TexelCopyTextureInfo {
+                    texture: &window,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d {
+                        x: piece.min[0],
+                        y: piece.min[1],
+                        z: 0,
+                    },
+                    aspect: wgpu::TextureAspect::All,
+                },
+                wgpu::Extent3d {
+                    width,
+                    height,
+                    depth_or_array_layers: 1,
+                },
+            );
+        }
     }
 
     /// The scene texture for `size_px`, re-created when the size changes.
