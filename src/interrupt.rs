@@ -47,6 +47,17 @@ pub fn check() -> Result<(), Interrupted> {
     }
 }
 
+/// Asks the work loops to stop as if Ctrl-C had arrived, for a host that catches signals itself (the Python
+/// package turns Python's `KeyboardInterrupt` into this); [`clear`] undoes it once the work has unwound.
+pub fn request_ctrl_c() {
+    RECEIVED.store(signal_hook::consts::SIGINT, Ordering::Relaxed);
+}
+
+/// Forgets a [`request_ctrl_c`], so that the next run starts afresh.
+pub fn clear() {
+    RECEIVED.store(0, Ordering::Relaxed);
+}
+
 /// Installs the handlers (once, early in `main`). `SIGXFSZ` (a file grew past `RLIMIT_FSIZE`) is caught too,
 /// so that the write fails with an error the run reports instead of killing the process.
 ///

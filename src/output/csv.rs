@@ -15,8 +15,36 @@ pub fn write_header(out: &mut (impl Write + ?Sized)) -> io::Result<()> {
     writeln!(out, "{HEADER}")
 }
 
+/// The column names, in [`HEADER`]'s order.
+pub fn column_names() -> impl Iterator<Item = &'static str> {
+    HEADER.split(',')
+}
+
+/// A sample's values in [`HEADER`]'s order: what a CSV row says, before formatting (the Python package hands
+/// these over as arrays).
+pub fn row_values(s: &Snapshot) -> [f64; COLUMNS] {
+    let mut values = [0.0_f64; COLUMNS];
+    values[0] = s.t_s;
+    let groups: [&[f64]; 8] = [
+        s.pose.as_slice(),
+        s.desired.pose.as_slice(),
+        s.velocity_b.as_slice(),
+        s.command_n.as_slice(),
+        s.applied_n.as_slice(),
+        s.limits_n.as_slice(),
+        s.theta_hat.as_slice(),
+        &[s.lyapunov, s.rho, s.info_min],
+    ];
+    let mut n = 1;
+    for g in groups {
+        values[n..n + g.len()].copy_from_slice(g);
+        n += g.len();
+    }
+    values
+}
+
 /// Columns of a row.
-const COLUMNS: usize = 32;
+pub const COLUMNS: usize = 32;
 /// Longest text `zmij` writes for an f64.
 const NUMBER_BYTES: usize = 32;
 
@@ -62,23 +90,7 @@ impl RowWriter {
     /// # Errors
     /// Any write error.
     pub fn write(&mut self, out: &mut (impl Write + ?Sized), s: &Snapshot) -> io::Result<()> {
-        let mut values = [0.0_f64; COLUMNS];
-        values[0] = s.t_s;
-        let groups: [&[f64]; 8] = [
-            s.pose.as_slice(),
-            s.desired.pose.as_slice(),
-            s.velocity_b.as_slice(),
-            s.command_n.as_slice(),
-            s.applied_n.as_slice(),
-            s.limits_n.as_slice(),
-            s.theta_hat.as_slice(),
-            &[s.lyapunov, s.rho, s.info_min],
-        ];
-        let mut n = 1;
-        for g in groups {
-            values[n..n + g.len()].copy_from_slice(g);
-            n += g.len();
-        }
+        let values = row_values(s);
         self.line.clear();
         for (i, v) in values.iter().enumerate() {
             if i > 0 {

@@ -510,6 +510,19 @@ impl Simulation {
         None
     }
 
+    /// The closed loop's right-hand side ẋ = f(t, x) with this simulation's plant, controller and reference:
+    /// what [`Simulation::step`] integrates, for checking it against another integrator (the projection box
+    /// and events, applied between steps, are not part of it).
+    pub fn derivative(&self, t_s: f64, x: &State) -> State {
+        closed_loop(
+            &self.model,
+            &self.controller,
+            &self.reference.sample(t_s),
+            x,
+        )
+        .derivative
+    }
+
     /// The current instant: state, forces, limits, estimates and V.
     pub fn snapshot(&self) -> Snapshot {
         let e = &self.current;

@@ -1,0 +1,102 @@
+//! `sweep`: the command line's sweep (the same plan, runner and table), run into a temporary directory and
+//! read back, so that its rows are the command line's rows.
+
+use crate::detach::detached;
+use crate::errors;
+use crate::scenario::PyScenario;
+use mecanum_mrac::sweep::plan::Plan;
+use mecanum_mrac::sweep::runner::{SweepOptions, run_sweep};
+use mecanum_mrac::sweep::spec::Vary;
+use mecanum_mrac::sweep::table::Table;
+use numpy::PyArray1;
+use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Runs a sweep of `scenario` over `vary` (`key → spec`, the `--vary KEY=SPEC` grammar, in order), on `jobs`
+/// threads (None: one per core), the grid or `random` samples with `seed`. Returns the `sweep.csv` table as
+/// a dict: column name → float64 array where every cell is a number or empty (NaN: a metric never reached),
+/// a bool array where every cell is true or false, else a list of str.
+#[pyfunction]
+#[pyo3(signature = (scenario, vary, jobs = None, random = None, seed = 0, yes = false))]
+pub fn sweep<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    vary: Vec<(String, String)>,
+    jobs: Option<usize>,
+    random: Option<u64>,
+    seed: u64,
+    yes: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let varies = vary
+        .iter()
+        .map(|(key, spec)| Vary::parse(&format!("{key}={spec}")))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| PyValueError::new_err(mecanum_mrac::error_text(&e)))?;
+    let plan = Plan::with_source(
+        &scenario.spec,
+        scenario.source(),
+        &scenario.overrides,
+        varies,
+        random.map(|n| (n, seed)),
+        yes,
+    )
+    .map_err(|e| match e {
+        mecanum_mrac::sweep::SweepError::Scenario(e) => errors::scenario(&e),
+        other => PyValueError::new_err(mecanum_mrac::error_text(&other)),
+    })?;
+    if jobs == Some(0) {
+        return Err(PyValueError::new_err(
+            "jobs = 0: must be at least 1 (None for one per core)",
+        ));
+    }
+    let dir = tempfile::tempdir()
+        .map_err(|e| PyOSError::new_err(format!("a temporary directory for the sweep: {e}")))?;
+    let options = SweepOptions {
+        plan,
+        metrics: Vec::new(),
+        out: dir.path().join("sweep"),
+        jobs: jobs.unwrap_or(0),
+        shard: None,
+        resume: false,
+        skip_invalid: false,
+    };
+    let summary =
+        detached(py, || run_sweep(&options, |_, _| {}))?.map_err(|e| errors::sweep(&e))?;
+    let text = std::fs::read_to_string(&summary.table)
+        .map_err(|e| PyOSError::new_err(format!("{}: {e}", summary.table.display())))?;
+    let table = Table::parse(&text);
+    let out = PyDict::new(py);
+    for (i, name) in table.header.iter().enumerate() {
+        let cells: Vec<&str> = table
+            .rows
+            .iter()
+            .map(|row| row.get(i).map_or("", String::as_str))
+            .collect();
+        // An empty cell is a metric with no value (a settling time never reached): NaN.
+        let numbers: Option<Vec<f64>> = cells
+            .iter()
+            .map(|c| {
+                if c.is_empty() {
+                    Some(f64::NAN)
+                } else {
+                    c.parse::<f64>().ok()
+                }
+            })
+            .collect();
+        let flags: Option<Vec<bool>> = cells
+            .iter()
+            .map(|c| match *c {
+                "true" => Some(true),
+                "false" => Some(false),
+                _ => None,
+            })
+            .collect();
+        match (numbers, flags) {
+            (Some(values), _) => out.set_item(name, PyArray1::from_vec(py, values))?,
+            (None, Some(values)) => out.set_item(name, PyArray1::from_vec(py, values))?,
+            (None, None) => out.set_item(name, cells)?,
+        }
+    }
+    Ok(out)
+}
