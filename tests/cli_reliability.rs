@@ -36,13 +36,19 @@ fn wait_at_most(mut child: Child, limit: Duration, what: &str) -> Output {
 }
 
 fn run(mut cmd: Command, what: &str) -> Output {
-    let child = cmd
-        .stdin(Stdio::null())
+    cmd.stdin(Stdio::null())
         .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
-    wait_at_most(child, Duration::from_secs(120), what)
+        .stderr(Stdio::piped());
+    // A binary copied for `unprivileged` can be busy for a moment: a process another test thread forked while
+    // the copy was open for writing holds it until it execs, and exec then fails with ETXTBSY (status 126).
+    for _ in 0..10 {
+        let o = wait_at_most(cmd.spawn().expect("spawn"), Duration::from_secs(120), what);
+        if !(o.status.code() == Some(126) && stderr(&o).contains("Text file busy")) {
+            return o;
+        }
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    panic!("{what}: the copied binary stayed busy (ETXTBSY) for a second");
 }
 
 fn stderr(o: &Output) -> String {

@@ -17,7 +17,7 @@ import numpy as np
 import mecanum_mrac as mm
 from mecanum_mrac import _native
 
-REPEATS = 7
+REPEATS = 21
 scenario = mm.Scenario.load("paper-slope")
 
 
@@ -31,8 +31,14 @@ def median_s(f, repeats=REPEATS):
 
 
 mm.simulate(scenario)  # warm-up
-rust_s = statistics.median(_native.time_rust_run(scenario) for _ in range(REPEATS))
-python_s = median_s(lambda: mm.simulate(scenario))
+# Interleaved, so that a slow spell of the machine hits both alike.
+rust, python = [], []
+for _ in range(REPEATS):
+    rust.append(_native.time_rust_run(scenario))
+    start = time.perf_counter()
+    mm.simulate(scenario)
+    python.append(time.perf_counter() - start)
+rust_s, python_s = statistics.median(rust), statistics.median(python)
 print(f"paper-slope, 40 s at dt = 1 ms, 100 samples/s ({REPEATS} runs each, medians):")
 print(f"  Rust run() alone        {rust_s * 1e3:8.1f} ms")
 print(f"  mm.simulate             {python_s * 1e3:8.1f} ms   overhead {100 * (python_s / rust_s - 1):+.1f} %")
@@ -46,8 +52,11 @@ def two_threads():
         t.join()
 
 
-one = median_s(lambda: (mm.simulate(scenario), mm.simulate(scenario)), repeats=5)
-two = median_s(two_threads, repeats=5)
+ones, twos = [], []
+for _ in range(9):
+    ones.append(median_s(lambda: (mm.simulate(scenario), mm.simulate(scenario)), repeats=1))
+    twos.append(median_s(two_threads, repeats=1))
+one, two = statistics.median(ones), statistics.median(twos)
 print(f"  two runs, one thread    {one * 1e3:8.1f} ms")
 print(f"  two runs, two threads   {two * 1e3:8.1f} ms   speed-up {one / two:.2f}x")
 
@@ -71,4 +80,4 @@ solution = solve_ivp(rhs, (0.0, scenario.duration_s), sim.state, method="RK45", 
 scipy_s = time.perf_counter() - start
 error_m = float(np.max(np.hypot(solution.y[0] - run.x, solution.y[1] - run.y)))
 print(f"  scipy solve_ivp RK45    {scipy_s * 1e3:8.1f} ms   ({calls[0]} right-hand-side calls; "
-      f"{scipy_s / python_s:.0f}x mm.simulate; largest position difference {error_m * 1e3:.3f} mm)")
+      f"{scipy_s / python_s:.1f}x mm.simulate; largest position difference {error_m * 1e6:.2f} µm)")
