@@ -12,7 +12,11 @@ See ``docs/PYTHON.md`` in the repository for the whole API.
 
 from __future__ import annotations
 
+import atexit
 import json
+import os
+import shutil
+import tempfile
 from dataclasses import dataclass
 from typing import Any, Dict, Iterator, List, Mapping, Optional, Sequence, Tuple, Union
 
@@ -78,6 +82,17 @@ def _compare(compare: Compare) -> Optional[List[str]]:
     if isinstance(compare, str):
         return [compare]
     return [str(c) for c in compare]
+
+
+def _ensure_runtime_dir() -> None:
+    """Points ``XDG_RUNTIME_DIR`` at a private (0700) directory, removed at exit, when it is unset or empty, as
+    the command line does for the commands that draw: without one, the Wayland client library that Mesa's
+    Vulkan drivers load prints "error: XDG_RUNTIME_DIR is invalid or not set" although nothing is wrong."""
+    if os.environ.get("XDG_RUNTIME_DIR"):
+        return
+    path = tempfile.mkdtemp(prefix="mecanum-mrac-runtime-")
+    os.environ["XDG_RUNTIME_DIR"] = path
+    atexit.register(shutil.rmtree, path, True)
 
 
 def scenarios() -> Dict[str, str]:
@@ -339,8 +354,10 @@ def render(
     software adapters where there is no GPU): ``uint8`` arrays of shape (height, width, 4), RGBA.
 
     ``camera``: default, chase, top, side, or ``"AZIMUTH_DEG,ELEVATION_DEG,DISTANCE_M"``. The camera follows
-    the robot from frame to frame, so the times of ``render --fps F`` give its frames exactly.
+    the robot from frame to frame, so the times of ``render --fps F`` give its frames exactly. Where
+    ``XDG_RUNTIME_DIR`` is unset, it is pointed at a private directory first (as the command line does).
     """
+    _ensure_runtime_dir()
     return _native.render(
         _scenario(scenario),
         [float(t) for t in times_s],
@@ -368,6 +385,7 @@ def video(
 ) -> int:
     """Writes a video (MP4, WebM or GIF by ``path``'s extension) through ``render --video``'s path, ffmpeg
     included; the file appears whole or not at all. Returns the number of frames."""
+    _ensure_runtime_dir()
     return _native.video(
         _scenario(scenario),
         str(path),

@@ -45,3 +45,19 @@ def test_video_writes_the_file_whole(tmp_path):
     out = tmp_path / "clip.gif"
     frames = mm.video("paper-slope", out, fps=10, end_s=0.3, size=(64, 48), msaa=1)
     assert frames == 4 and out.read_bytes()[:6] == b"GIF89a"
+
+
+def test_no_runtime_directory_prints_no_error(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if k != "XDG_RUNTIME_DIR"}
+    code = ("import os, mecanum_mrac as mm; f = mm.render('paper-slope', [0.0], size=(32, 24), msaa=1); "
+            "d = os.environ['XDG_RUNTIME_DIR']; print(d, oct(os.stat(d).st_mode & 0o777), f[0].shape)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "error" not in done.stderr.lower(), done.stderr
+    path, mode, shape = done.stdout.split(" ", 2)
+    assert mode == "0o700" and shape.strip() == "(24, 32, 4)"
+    assert not os.path.exists(path), "the private runtime directory is removed at exit"
