@@ -4,6 +4,9 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use mecanum_mrac::run::{self, Sampling};
 use mecanum_mrac::scenario::Scenario;
+use mecanum_mrac::sim::allocation;
+use mecanum_mrac::sim::information::InformationWindow;
+use mecanum_mrac::sim::regressor::Regressor;
 use mecanum_mrac::sim::{ParamError, Simulation};
 use std::hint::black_box;
 
@@ -70,6 +73,64 @@ fn bench(c: &mut Criterion) {
             k = (k + 1) % recorded.len();
             rows.write(&mut out, black_box(&recorded[k]))
                 .expect("write");
+        })
+    });
+    group.finish();
+    // What the diagnostics cost beside a step (goal: ρ and λ_min together at most 10 % of one): ρ is one
+    // min-max over c per snapshot; λ_min is one YᵀY update per step and an eigenvalue solve per block.
+    let mut group = c.benchmark_group("diagnostics against one step");
+    let mut sim = Simulation::new(scenario.config.clone()).expect("valid");
+    for _ in 0..2000 {
+        sim.step().expect("finite");
+    }
+    let snapshots: Vec<_> = (0..1000)
+        .map(|_| {
+            sim.step().expect("finite");
+            sim.snapshot()
+        })
+        .collect();
+    group.bench_function("Simulation::step (one step of 1 ms)", |b| {
+        b.iter(|| {
+            if sim.step_count() > 100_000 {
+                sim.reset();
+            }
+            sim.step().expect("finite")
+        })
+    });
+    group.bench_function("rho: allocation::min_max_offset", |b| {
+        let mut k = 0;
+        b.iter(|| {
+            k = (k + 1) % snapshots.len();
+            let s = &snapshots[k];
+            let u = sim.model().wheel_from_body() * (sim.model().body_from_wheel() * s.command_n);
+            black_box(allocation::min_max_offset(&u, &s.limits_n))
+        })
+    });
+    group.bench_function("lambda_min: InformationWindow::push (per step)", |b| {
+        // Regressors of a real run, one per step, through a window of 1 ms steps: the eigenvalue solve
+        // every 50th push is part of the mean.
+        let regressors: Vec<Regressor> = snapshots
+            .iter()
+            .map(|s| {
+                let mut y = Regressor::zeros();
+                y[(0, 0)] = s.s.x;
+                y[(1, 0)] = s.s.y;
+                y[(2, 1)] = s.s.z;
+                y[(0, 4)] = s.desired.accel.x + 0.1;
+                y[(1, 4)] = s.desired.accel.y + 0.2;
+                y[(2, 5)] = s.pose.x;
+                y[(2, 6)] = s.pose.y;
+                y[(2, 2)] = s.velocity_b.x;
+                y[(2, 3)] = s.velocity_b.y;
+                y
+            })
+            .collect();
+        let mut window = InformationWindow::new(0.001);
+        let mut k = 0;
+        b.iter(|| {
+            k = (k + 1) % regressors.len();
+            window.push(black_box(&regressors[k]));
+            black_box(window.lambda_min())
         })
     });
     group.finish();

@@ -1,5 +1,5 @@
-//! Speed of `sweep`: 400 points of `paper-slope` (K × λ, 20 × 20, 40 s each) with one and two worker threads,
-//! alternating, in one sitting, beside the cost of one `run()` of the same scenario. Prints points per second,
+//! Speed of `sweep`: 64 points of `paper-slope` (K × λ, 8 × 8, 40 s each) with one and two worker threads,
+//! alternating over five rounds, in one sitting, beside the cost of one `run()` of the same scenario. Prints points per second,
 //! the parallel speed-up and the cost of a point against a single run (goals: speed-up ≥ 1.8× on two cores, a
 //! point ≤ run() + 10 %). Run with `cargo bench --bench sweep`.
 
@@ -19,8 +19,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn main() {
     let varies = vec![
-        Vary::parse("controller.k[*]=lin:20:200:20").expect("spec"),
-        Vary::parse("controller.lambda[*]=log:0.1:2:20").expect("spec"),
+        Vary::parse("controller.k[*]=lin:20:200:8").expect("spec"),
+        Vary::parse("controller.lambda[*]=log:0.1:2:8").expect("spec"),
     ];
     let plan = Plan::new("paper-slope", &[], varies, None, false).expect("plan");
     let scenario = Scenario::load("paper-slope", &[]).expect("scenario");
@@ -41,7 +41,7 @@ fn main() {
     };
     let mut run_s = single(20);
     let mut rates: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
-    for _round in 0..2 {
+    for _round in 0..5 {
         for (k, jobs) in [1_usize, 2].into_iter().enumerate() {
             let dir = tempfile::tempdir().expect("dir");
             let options = SweepOptions {
@@ -56,7 +56,7 @@ fn main() {
             let summary = run_sweep(&options, |_, _| {}).expect("sweep");
             rates[k].push(summary.computed as f64 / summary.wall_s);
         }
-        run_s.extend(single(10));
+        run_s.extend(single(4));
     }
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
@@ -74,11 +74,11 @@ fn main() {
         std::thread::available_parallelism().map_or(0, |n| n.get())
     );
     println!(
-        "sweep 400 points, --jobs 1: {r1:.1} points/s (rounds {:?})",
+        "sweep 64 points, --jobs 1: {r1:.1} points/s (rounds {:?})",
         rates[0]
     );
     println!(
-        "sweep 400 points, --jobs 2: {r2:.1} points/s (rounds {:?})",
+        "sweep 64 points, --jobs 2: {r2:.1} points/s (rounds {:?})",
         rates[1]
     );
     println!("speed-up --jobs 2 / --jobs 1: {:.2}x", r2 / r1);

@@ -147,6 +147,19 @@ pub struct Metrics {
     pub information: InformationMetrics,
 }
 
+/// The part of the latest state that [`MetricsAccumulator::finish`] reports (a quarter of a [`Snapshot`],
+/// copied at every step).
+#[derive(Debug, Clone, Copy)]
+struct EndState {
+    t_s: f64,
+    limits_n: nalgebra::Vector4<f64>,
+    pose_error: nalgebra::Vector3<f64>,
+    theta_hat: crate::sim::model::Theta,
+    theta: crate::sim::model::Theta,
+    lyapunov: f64,
+    info_min: f64,
+}
+
 /// Accumulates [`Metrics`] one snapshot at a time, in constant memory.
 #[derive(Debug, Clone)]
 pub struct MetricsAccumulator {
@@ -154,7 +167,8 @@ pub struct MetricsAccumulator {
     states: u64,
     /// Time of the last state violating each threshold (`None` = never).
     last_violation_s: [Option<f64>; 5],
-    last: Option<Snapshot>,
+    /// What the end of the run reports, from the latest state.
+    last: Option<EndState>,
     last_saturated: bool,
     peak_applied: [(f64, f64); 4],
     peak_command: [f64; 4],
@@ -257,7 +271,15 @@ impl MetricsAccumulator {
         if t >= INFORMATION_WINDOW_S - 0.5 * self.dt_s {
             self.info_min = Some(self.info_min.map_or(s.info_min, |m| m.min(s.info_min)));
         }
-        self.last = Some(*s);
+        self.last = Some(EndState {
+            t_s: t,
+            limits_n: s.limits_n,
+            pose_error: s.pose_error,
+            theta_hat: s.theta_hat,
+            theta: s.theta,
+            lyapunov: s.lyapunov,
+            info_min: s.info_min,
+        });
         self.states += 1;
     }
 

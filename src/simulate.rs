@@ -119,20 +119,73 @@ fn check_outputs(outputs: &[(&str, &Path)]) -> Result<(), OutputError> {
     Ok(())
 }
 
-/// Runs `scenario` writing its CSV into `file`.
+/// Rows handed to the CSV thread at a time.
+const ROW_BATCH: usize = 256;
+
+/// Why the simulating side of [`simulate_into`] stopped early.
+enum Stop {
+    /// An error of its own.
+    Failed(SimulateError),
+    /// The CSV thread has stopped (its error is the one to report).
+    WriterGone,
+}
+
+impl From<ParamError> for Stop {
+    fn from(e: ParamError) -> Self {
+        Self::Failed(e.into())
+    }
+}
+
+/// Runs `scenario` writing its CSV into `file`. The rows are formatted and written on a second thread while
+/// the simulation goes on, in batches through a bounded channel, so that neither waits for the other.
 fn simulate_into(
     scenario: &Scenario,
     sampling: Sampling,
     file: &mut AtomicFile,
 ) -> Result<RunSummary, SimulateError> {
     csv::write_header(file.writer()).map_err(|e| file.io_error(e))?;
-    let mut rows = csv::RowWriter::new();
-    let summary = run::run(scenario, sampling, |s| -> Result<(), SimulateError> {
-        interrupt::check()?;
-        rows.write(file.writer(), s).map_err(|e| file.io_error(e))?;
-        Ok(())
-    })?;
-    Ok(summary)
+    std::thread::scope(|scope| {
+        let (batches, received) = std::sync::mpsc::sync_channel::<Vec<[f64; csv::COLUMNS]>>(4);
+        let writer = scope.spawn(move || -> Result<(), OutputError> {
+            let mut rows = csv::RowWriter::new();
+            for batch in received {
+                for values in &batch {
+                    rows.write_values(file.writer(), values)
+                        .map_err(|e| file.io_error(e))?;
+                }
+            }
+            Ok(())
+        });
+        let mut batch = Vec::with_capacity(ROW_BATCH);
+        let mut summary = run::run(scenario, sampling, |s| -> Result<(), Stop> {
+            interrupt::check().map_err(|e| Stop::Failed(e.into()))?;
+            batch.push(csv::row_values(s));
+            if batch.len() == ROW_BATCH {
+                let full = std::mem::replace(&mut batch, Vec::with_capacity(ROW_BATCH));
+                batches.send(full).map_err(|_| Stop::WriterGone)?;
+            }
+            Ok(())
+        });
+        if summary.is_ok() && !batch.is_empty() && batches.send(batch).is_err() {
+            summary = Err(Stop::WriterGone);
+        }
+        drop(batches);
+        let written = match writer.join() {
+            Ok(written) => written,
+            Err(panic) => std::panic::resume_unwind(panic),
+        };
+        match (summary, written) {
+            (_, Err(e)) => Err(e.into()),
+            (Ok(summary), Ok(())) => Ok(summary),
+            (Err(Stop::Failed(e)), Ok(())) => Err(e),
+            // The writer ended without an error only after every batch was sent.
+            (Err(Stop::WriterGone), Ok(())) => Err(OutputError::io(
+                Path::new("--out"),
+                std::io::Error::other("the CSV writer stopped"),
+            )
+            .into()),
+        }
+    })
 }
 
 /// Runs `scenario` (and its second robot) into the outputs of `options`, all of them put in place together

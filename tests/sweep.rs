@@ -286,7 +286,11 @@ fn the_cluster_examples_cover_every_point_exactly_once() {
         .find_map(|l| l.strip_prefix("#SBATCH --array=0-"))
         .expect("an --array=0-M line");
     let n: u64 = array.trim().parse::<u64>().expect("M") + 1;
-    assert!(slurm.contains("--shard \"$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT\""));
+    assert!(slurm.contains("--shard \"$SLURM_ARRAY_TASK_ID/$SHARDS\""));
+    assert!(
+        slurm.contains(&format!("\nSHARDS={n}\n")),
+        "SHARDS is the --array length"
+    );
     let work = tempfile::tempdir().expect("dir");
     run_cluster_example(
         work.path(),
@@ -294,7 +298,6 @@ fn the_cluster_examples_cover_every_point_exactly_once() {
         |i| {
             vec![
                 ("SLURM_ARRAY_TASK_ID".into(), i.to_string()),
-                ("SLURM_ARRAY_TASK_COUNT".into(), n.to_string()),
                 ("SLURM_CPUS_PER_TASK".into(), "1".into()),
             ]
         },

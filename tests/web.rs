@@ -50,9 +50,14 @@ fn answer(root: &Path, mut stream: TcpStream) -> std::io::Result<()> {
     let mut reader = BufReader::new(stream.try_clone()?);
     let mut request = String::new();
     reader.read_line(&mut request)?;
-    // The headers, up to the empty line.
+    // The headers, up to the empty line; only whether gzip is accepted matters here.
     let mut line = String::new();
+    let mut accepts_gzip = false;
     while reader.read_line(&mut line)? > 2 {
+        let lower = line.to_ascii_lowercase();
+        if lower.starts_with("accept-encoding:") && lower.contains("gzip") {
+            accepts_gzip = true;
+        }
         line.clear();
     }
     let target = request.split_whitespace().nth(1).unwrap_or("/");
@@ -63,9 +68,18 @@ fn answer(root: &Path, mut stream: TcpStream) -> std::io::Result<()> {
         path.trim_start_matches('/')
     };
     let file = root.join(name);
+    // What a static server with pre-compression on does (nginx `gzip_static`, Caddy `precompressed`): the
+    // `.gz` that web/build.sh wrote beside a file, to a browser that accepts gzip.
+    let compressed = root.join(format!("{name}.gz"));
+    let gzip = accepts_gzip && !name.contains("..") && compressed.is_file();
     let body = (!name.contains(".."))
-        .then(|| std::fs::read(&file).ok())
+        .then(|| std::fs::read(if gzip { &compressed } else { &file }).ok())
         .flatten();
+    let encoding = if gzip && body.is_some() {
+        "Content-Encoding: gzip\r\nVary: Accept-Encoding\r\n"
+    } else {
+        ""
+    };
     let (status, mime, body) = match body {
         Some(body) => {
             let mime = match file.extension().and_then(|e| e.to_str()) {
@@ -81,7 +95,7 @@ fn answer(root: &Path, mut stream: TcpStream) -> std::io::Result<()> {
     };
     write!(
         stream,
-        "HTTP/1.1 {status}\r\nContent-Type: {mime}\r\nContent-Length: {}\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n",
+        "HTTP/1.1 {status}\r\nContent-Type: {mime}\r\n{encoding}Content-Length: {}\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n",
         body.len()
     )?;
     stream.write_all(&body)?;
@@ -378,6 +392,32 @@ fn screenshot_downloads_a_png(backend: &str) {
 }
 
 /// A browser without WebGPU, on a link that asks for it: the page says so, never a blank canvas.
+/// The page's download: web/build.sh writes the `.wasm` gzipped beside it (what the server above and a
+/// static server with pre-compression send), within the budget of docs/PERFORMANCE.md, and equal to the
+/// `.wasm` once decompressed.
+#[test]
+fn the_wasm_is_precompressed_within_its_budget() {
+    const BUDGET_BYTES: usize = 1_500_000;
+    let site = site();
+    let wasm = std::fs::read(site.join("mecanum_mrac_bg.wasm")).expect("the .wasm");
+    let gz_path = site.join("mecanum_mrac_bg.wasm.gz");
+    let gz = std::fs::read(&gz_path)
+        .unwrap_or_else(|e| panic!("{}: {e} (web/build.sh writes it)", gz_path.display()));
+    assert!(
+        gz.len() <= BUDGET_BYTES,
+        "the .wasm is {} bytes gzipped ({} raw), over the budget of {BUDGET_BYTES}",
+        gz.len(),
+        wasm.len()
+    );
+    let unpacked = Command::new("gzip")
+        .arg("-dc")
+        .arg(&gz_path)
+        .output()
+        .expect("gzip");
+    assert!(unpacked.status.success(), "gzip -dc failed");
+    assert!(unpacked.stdout == wasm, "the .gz is not the .wasm");
+}
+
 #[test]
 fn no_adapter_is_explained_in_the_page() {
     let step = run("webgl2").step("no_adapter");

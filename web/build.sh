@@ -57,6 +57,10 @@ else
     fi
 fi
 
+# WebAssembly SIMD (every browser since 2023: Chrome 91, Firefox 89, Safari 16.4): egui's glyph rasteriser
+# (vello_cpu, through fearless_simd) then compiles its 128-bit path only, instead of a scalar fallback that is
+# several times larger.
+export RUSTFLAGS="${RUSTFLAGS:-} -C target-feature=+simd128"
 CARGO_TARGET_DIR="$root/target/web" "${build[@]}" --lib --crate-type cdylib --target "$target" \
     --profile "$profile" --locked "${build_std[@]}"
 
@@ -64,12 +68,19 @@ CARGO_TARGET_DIR="$root/target/web" "${build[@]}" --lib --crate-type cdylib --ta
 mkdir -p "$(dirname "$out")"
 staging=$(mktemp -d "$(dirname "$out")/.web-build.XXXXXX")
 trap 'rm -rf "$staging"' EXIT
-"$bindgen" --target web --no-typescript --out-dir "$staging" "$wasm_dir/mecanum_mrac.wasm"
+# Without the name section (function names for a debugger's stack traces): a fifth of the file.
+"$bindgen" --target web --no-typescript --remove-name-section --remove-producers-section \
+    --out-dir "$staging" "$wasm_dir/mecanum_mrac.wasm"
 cp web/index.html web/style.css "$staging/"
+# Pre-compressed copies beside the files, for servers that send them (nginx `gzip_static on`, Caddy
+# `precompressed gzip`); -n keeps the bytes the same from build to build.
+for file in "$staging"/mecanum_mrac_bg.wasm "$staging"/mecanum_mrac.js "$staging"/index.html "$staging"/style.css; do
+    gzip -9 -n -k "$file"
+done
 rm -rf "$out"
 mv "$staging" "$out"
 trap - EXIT
 chmod 755 "$out"
 raw=$(stat -c %s "$out/mecanum_mrac_bg.wasm")
-gz=$(gzip -9 -c "$out/mecanum_mrac_bg.wasm" | wc -c)
+gz=$(stat -c %s "$out/mecanum_mrac_bg.wasm.gz")
 echo "wrote $out (mecanum_mrac_bg.wasm: $raw bytes, $gz gzipped)"

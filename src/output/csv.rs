@@ -90,7 +90,18 @@ impl RowWriter {
     /// # Errors
     /// Any write error.
     pub fn write(&mut self, out: &mut (impl Write + ?Sized), s: &Snapshot) -> io::Result<()> {
-        let values = row_values(s);
+        self.write_values(out, &row_values(s))
+    }
+
+    /// Writes one row of [`row_values`].
+    ///
+    /// # Errors
+    /// Any write error.
+    pub fn write_values(
+        &mut self,
+        out: &mut (impl Write + ?Sized),
+        values: &[f64; COLUMNS],
+    ) -> io::Result<()> {
         self.line.clear();
         for (i, v) in values.iter().enumerate() {
             if i > 0 {

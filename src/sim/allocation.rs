@@ -1,6 +1,6 @@
 //! Wheel-force allocation along B's null direction: B is 3×4, so u = B⁺·F + c·n gives the same wrench for every
 //! c. Choosing c to minimise max_i |u_i|/w_i is a one-dimensional convex piecewise-linear problem, solved
-//! exactly by checking its breakpoints.
+//! exactly in closed form (the largest of six pairwise bounds).
 
 use nalgebra::Vector4;
 
@@ -28,38 +28,39 @@ pub fn weighted_peak(u: &Vector4<f64>, c: f64, weights: &Vector4<f64>) -> f64 {
 }
 
 /// The c that minimises [`weighted_peak`] for `u` (any allocation of the wrench) and positive `weights`, with
-/// the minimum. Each |u_i + c·n_i|/w_i is a V of two lines ±(u_i + c·n_i)/w_i; the maximum of the eight lines
-/// is convex and piecewise linear, so its minimum lies where two of them cross: the 28 crossings are the only
-/// candidates (no iteration, no tolerance). Ties keep the first candidate, so the result is deterministic.
+/// the minimum.
+///
+/// With n_i = ±1, |u_i + c·n_i| = |c − p_i| for p_i = −n_i·u_i, so the peak is the upper envelope of eight
+/// lines ±(c − p_i)/w_i. For any c and two wheels i, j, |p_i − p_j| ≤ |c − p_i| + |c − p_j| bounds the peak
+/// from below by |p_i − p_j|/(w_i + w_j). No line is flat, so at the envelope's minimum one rising and one
+/// falling line meet, and there the bound of their two wheels is reached: the minimum is the largest of the
+/// six pairwise bounds, at c = p_i + w_i·ρ for the lower point p_i of that pair. Six subtractions and
+/// divisions, no candidate evaluated, no iteration and no tolerance; ties keep the first pair, so the result
+/// is deterministic. A non-finite `u` gives NaN.
 #[inline]
 pub fn min_max_offset(u: &Vector4<f64>, weights: &Vector4<f64>) -> (f64, f64) {
-    // Line k: a_k + b_k·c, for wheel i = k / 2 and sign ±.
-    let mut a = [0.0; 8];
-    let mut b = [0.0; 8];
-    for i in 0..4 {
-        a[2 * i] = u[i] / weights[i];
-        b[2 * i] = NULL_DIRECTION[i] / weights[i];
-        a[2 * i + 1] = -a[2 * i];
-        b[2 * i + 1] = -b[2 * i];
+    let p = [
+        -NULL_DIRECTION[0] * u[0],
+        -NULL_DIRECTION[1] * u[1],
+        -NULL_DIRECTION[2] * u[2],
+        -NULL_DIRECTION[3] * u[3],
+    ];
+    if !(p[0] + p[1] + p[2] + p[3]).is_finite() {
+        return (f64::NAN, f64::NAN);
     }
-    let mut best = (0.0, weighted_peak(u, 0.0, weights));
-    for j in 0..8 {
-        for k in (j + 1)..8 {
-            let slope = b[j] - b[k];
-            if slope == 0.0 {
-                continue;
-            }
-            let c = (a[k] - a[j]) / slope;
-            if !c.is_finite() {
-                continue;
-            }
-            let peak = weighted_peak(u, c, weights);
-            if peak < best.1 {
-                best = (c, peak);
+    // (bound, the wheel with the lower point).
+    let mut best = (-1.0_f64, 0_usize);
+    for i in 0..4 {
+        for j in (i + 1)..4 {
+            let gap = p[j] - p[i];
+            let bound = gap.abs() / (weights[i] + weights[j]);
+            if bound > best.0 {
+                best = (bound, if gap >= 0.0 { i } else { j });
             }
         }
     }
-    best
+    let (rho, low) = best;
+    (p[low] + weights[low] * rho, rho)
 }
 
 /// The min-max allocation of `u` (any allocation of the wrench, usually B⁺·F): u + c*·n.
@@ -80,6 +81,68 @@ mod tests {
             let wrench = wheel_to_body(arm) * NULL_DIRECTION;
             assert!(wrench.norm() < 1e-15, "B·n = {wrench:?} for L = {arm}");
         }
+    }
+
+    /// The earlier solver: the peak at each of the 28 crossings of the eight lines, the lowest kept.
+    fn min_max_by_crossings(u: &Vector4<f64>, weights: &Vector4<f64>) -> (f64, f64) {
+        let mut a = [0.0; 8];
+        let mut b = [0.0; 8];
+        for i in 0..4 {
+            a[2 * i] = u[i] / weights[i];
+            b[2 * i] = NULL_DIRECTION[i] / weights[i];
+            a[2 * i + 1] = -a[2 * i];
+            b[2 * i + 1] = -b[2 * i];
+        }
+        let mut best = (0.0, weighted_peak(u, 0.0, weights));
+        for j in 0..8 {
+            for k in (j + 1)..8 {
+                let slope = b[j] - b[k];
+                if slope != 0.0 {
+                    let c = (a[k] - a[j]) / slope;
+                    let peak = weighted_peak(u, c, weights);
+                    if peak < best.1 {
+                        best = (c, peak);
+                    }
+                }
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn the_pairwise_bound_is_the_minimum_over_every_crossing() {
+        // A small deterministic generator (xorshift), so that the cases are the same on every run.
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1_u64 << 53) as f64
+        };
+        for _ in 0..20_000 {
+            let u = Vector4::from_fn(|_, _| (next() - 0.5) * 200.0);
+            let w = Vector4::from_fn(|_, _| 0.5 + next() * 80.0);
+            let (c, rho) = min_max_offset(&u, &w);
+            let (c_ref, rho_ref) = min_max_by_crossings(&u, &w);
+            assert!(
+                (rho - rho_ref).abs() <= 1e-12 * rho_ref.max(1.0),
+                "{rho} vs {rho_ref} for {u:?} {w:?}"
+            );
+            assert!(
+                (c - c_ref).abs() <= 1e-9 * c_ref.abs().max(1.0),
+                "c {c} vs {c_ref}"
+            );
+            assert!((weighted_peak(&u, c, &w) - rho).abs() <= 1e-12 * rho.max(1.0));
+        }
+    }
+
+    #[test]
+    fn a_non_finite_command_gives_nan() {
+        let (c, rho) = min_max_offset(
+            &Vector4::new(f64::NAN, 1.0, 2.0, 3.0),
+            &Vector4::repeat(1.0),
+        );
+        assert!(c.is_nan() && rho.is_nan(), "{c} {rho}");
     }
 
     #[test]

@@ -100,16 +100,16 @@ pub fn reference_velocity(
     }
 }
 
-/// Evaluates the control law and the adaptation law.
+/// Evaluates the control law and the adaptation law; `heading` must be that of `measured.pose.z`.
 #[inline(always)]
 pub fn control(
     config: &ControllerConfig,
     known: KnownPlant<'_>,
     measured: &Measured,
+    heading: Heading,
     desired: &ReferenceSample,
 ) -> ControlOutput {
     let gains = &config.gains;
-    let heading = Heading::new(measured.pose.z);
     let ReferenceVelocity {
         pose_rate,
         pose_error,

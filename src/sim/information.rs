@@ -6,7 +6,7 @@
 //! each time a block completes (every T/200, 50 ms for the 10 s window), which keeps its cost per step small.
 
 use super::regressor::Regressor;
-use nalgebra::{SMatrix, SymmetricEigen};
+use nalgebra::SMatrix;
 
 /// The window length T, s.
 pub const WINDOW_S: f64 = 10.0;
@@ -64,12 +64,23 @@ impl InformationWindow {
     /// Adds one step's regressor.
     #[inline]
     pub fn push(&mut self, y: &Regressor) {
-        self.partial += y.tr_mul(y) * self.dt_s;
+        // The upper triangle of YᵀY only (the Gram is symmetric), without dt: a block is mirrored and scaled
+        // once, when it completes.
+        let ys = y.as_slice();
+        let partial = self.partial.as_mut_slice();
+        for b in 0..7 {
+            let (y0b, y1b, y2b) = (ys[3 * b], ys[3 * b + 1], ys[3 * b + 2]);
+            for a in 0..=b {
+                partial[7 * b + a] += ys[3 * a] * y0b + ys[3 * a + 1] * y1b + ys[3 * a + 2] * y2b;
+            }
+        }
         self.partial_steps += 1;
         if self.partial_steps < self.block_steps {
             return;
         }
-        let block = std::mem::replace(&mut self.partial, Gram::zeros());
+        let mut block = std::mem::replace(&mut self.partial, Gram::zeros());
+        block.fill_lower_triangle_with_upper_triangle();
+        block *= self.dt_s;
         self.partial_steps = 0;
         let capacity = (self.window_steps / self.block_steps) as usize;
         if self.blocks.len() < capacity {
@@ -85,9 +96,10 @@ impl InformationWindow {
                 self.sum = self.blocks.iter().sum();
             }
         }
-        let eigen = SymmetricEigen::new(self.sum);
-        let smallest = eigen
-            .eigenvalues
+        // Eigenvalues only: nothing reads the eigenvectors.
+        let smallest = self
+            .sum
+            .symmetric_eigenvalues()
             .iter()
             .copied()
             .fold(f64::INFINITY, f64::min);
@@ -131,6 +143,40 @@ mod tests {
             window.push(&unit(1 + k % 6));
         }
         assert_eq!(window.lambda_min(), 0.0, "column 0 has left the window");
+    }
+
+    #[test]
+    fn the_window_equals_the_gram_summed_directly() {
+        // Regressors that change from step to step (a deterministic xorshift), 3 s at 1 ms.
+        let mut state = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1_u64 << 53) as f64 - 0.5
+        };
+        let dt = 0.001;
+        let mut window = InformationWindow::new(dt);
+        let mut direct = Gram::zeros();
+        for _ in 0..3000 {
+            let y = Regressor::from_fn(|_, _| next());
+            window.push(&y);
+            direct += y.transpose() * y * dt;
+        }
+        let expected = nalgebra::SymmetricEigen::new(direct)
+            .eigenvalues
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        let lambda = window.lambda_min();
+        assert!(
+            expected > 0.1,
+            "the regressors excite every direction: {expected}"
+        );
+        assert!(
+            (lambda - expected).abs() < 1e-12 * expected.max(1.0),
+            "{lambda} vs {expected}"
+        );
     }
 
     #[test]

@@ -27,6 +27,28 @@ impl Heading {
         Self { sin, cos }
     }
 
+    /// The heading at yaw `to_rad`, from this one at `from_rad`, by the angle-sum formulas with sin Δ and
+    /// cos Δ as Taylor series when the turn Δ is at most 1/64 rad (an RK4 stage turns far less): cheaper than
+    /// a library sin_cos, and within a few ulp of it (the series' first omitted terms are below 1e-21). A
+    /// larger or non-finite turn calls sin_cos.
+    #[inline]
+    pub fn turned(&self, from_rad: f64, to_rad: f64) -> Self {
+        let d = to_rad - from_rad;
+        if !(d.abs() <= 1.0 / 64.0) {
+            return Self::new(to_rad);
+        }
+        let d2 = d * d;
+        let sin_d =
+            d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+        let cos_d = 1.0
+            - d2 * 0.5
+                * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0) * (1.0 - d2 * (1.0 / 56.0))));
+        Self {
+            sin: self.sin * cos_d + self.cos * sin_d,
+            cos: self.cos * cos_d - self.sin * sin_d,
+        }
+    }
+
     /// R(φ): maps body-frame velocities to slope-plane velocities.
     #[inline]
     pub fn plane_from_body(&self) -> Matrix3<f64> {
@@ -281,6 +303,36 @@ pub fn coriolis_matrix(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_turned_heading_matches_sin_cos() {
+        for from in [-3.0, -0.4, 0.0, 0.7, 2.9, 1234.5] {
+            let start = Heading::new(from);
+            for turn in [
+                0.0,
+                1e-9,
+                -3e-6,
+                4e-4,
+                -0.01,
+                1.0 / 64.0,
+                -1.0 / 64.0,
+                0.02,
+                -1.5,
+            ] {
+                let turned = start.turned(from, from + turn);
+                let exact = Heading::new(from + turn);
+                assert!(
+                    (turned.sin - exact.sin).abs() < 1e-15,
+                    "sin at {from} + {turn}: {turned:?} vs {exact:?}"
+                );
+                assert!(
+                    (turned.cos - exact.cos).abs() < 1e-15,
+                    "cos at {from} + {turn}: {turned:?} vs {exact:?}"
+                );
+            }
+        }
+        assert!(Heading::new(0.0).turned(0.0, f64::NAN).sin.is_nan());
+    }
 
     #[test]
     fn heading_rotations_match_the_matrices() {

@@ -10,7 +10,7 @@ use super::controller::{ControlOutput, KnownPlant, Measured, control};
 use super::events::Event;
 use super::information::InformationWindow;
 use super::integrator::{StageTime, rk4_step};
-use super::model::{Model, Theta};
+use super::model::{Heading, Model, Theta};
 use super::param_error::ParamError;
 use super::params::{ControllerConfig, Gains, PlantParams, RegressorVariant};
 use super::reference::{Reference, ReferenceSample};
@@ -257,6 +257,7 @@ impl Simulation {
             &config.controller,
             &config.reference.sample(0.0),
             &state,
+            Heading::new(state[2]),
         );
         let mut events = config.events;
         events.sort_by_key(|e| e.step);
@@ -349,13 +350,16 @@ impl Simulation {
         let mid = self.reference.sample(t + 0.5 * self.dt_s);
         let end = self.reference.sample(t_end);
         let (model, controller) = (&self.model, &self.controller);
+        // The stages' headings turn the step's own by a little: angle sums, not a sin_cos each.
+        let (start_phi, start_heading) = (self.state[2], self.current.control.heading);
         let next = rk4_step(
             |stage, x| {
                 let desired = match stage {
                     StageTime::Mid => &mid,
                     StageTime::End => &end,
                 };
-                closed_loop(model, controller, desired, x).derivative
+                let heading = start_heading.turned(start_phi, x[2]);
+                closed_loop(model, controller, desired, x, heading).derivative
             },
             &self.state,
             &self.current.derivative,
@@ -373,7 +377,13 @@ impl Simulation {
         }
         self.step_count += 1;
         self.fire_due_events();
-        self.current = closed_loop(&self.model, &self.controller, &end, &self.state);
+        self.current = closed_loop(
+            &self.model,
+            &self.controller,
+            &end,
+            &self.state,
+            Heading::new(self.state[2]),
+        );
         self.information.push(&self.current.control.y);
         self.divergence = self.check_state();
         match &self.divergence {
@@ -491,11 +501,25 @@ impl Simulation {
 
     fn refresh(&mut self) {
         let desired = self.reference.sample(self.time_s());
-        self.current = closed_loop(&self.model, &self.controller, &desired, &self.state);
+        self.current = closed_loop(
+            &self.model,
+            &self.controller,
+            &desired,
+            &self.state,
+            Heading::new(self.state[2]),
+        );
         self.divergence = self.check_state();
     }
 
     fn check_state(&self) -> Option<Divergence> {
+        // All components at once first (NaN fails the comparison too); which one is bad only when one is.
+        let mut within = true;
+        for i in 0..STATE_NAMES.len() {
+            within &= self.state[i].abs() <= STATE_LIMITS[i];
+        }
+        if within {
+            return None;
+        }
         for i in 0..STATE_NAMES.len() {
             let value = self.state[i];
             if !value.is_finite() || value.abs() > STATE_LIMITS[i] {
@@ -519,6 +543,7 @@ impl Simulation {
             &self.controller,
             &self.reference.sample(t_s),
             x,
+            Heading::new(x[2]),
         )
         .derivative
     }
@@ -646,13 +671,14 @@ impl Simulation {
 
 /// The closed-loop right-hand side at x with the reference sampled at the same time, with the intermediate
 /// signals kept for output. Always inlined, so that the RK4 stages, which only read the derivative, do not
-/// compute or store the rest.
+/// compute or store the rest. `heading` must be that of x's yaw.
 #[inline(always)]
 fn closed_loop(
     model: &Model,
     controller: &ControllerConfig,
     desired: &ReferenceSample,
     x: &State,
+    heading: Heading,
 ) -> Evaluation {
     let measured = Measured {
         pose: x.fixed_rows::<3>(0).into(),
@@ -666,7 +692,7 @@ fn closed_loop(
         coriolis: params.coriolis,
         friction_limits_n: model.friction_limits_n(),
     };
-    let control = control(controller, known, &measured, desired);
+    let control = control(controller, known, &measured, heading, desired);
     let applied_n = model.saturate(&control.command_n);
     let accel = model.body_acceleration(&measured.velocity_b, control.heading, &applied_n);
     let mut derivative = State::zeros();

@@ -94,12 +94,14 @@ def rhs(t, x, p, H_inv, limits):
     return np.concatenate([R @ vb, vb_dot, th_dot])
 
 
-def solve(name):
+def solve(name, method="DOP853", rtol=1e-10, atol=1e-12, max_step=1e-3):
+    """The 100 Hz rows of scenario `name`; the reference's integrator unless told otherwise (benches/scipy_ratio.py
+    times a user's RK45 at rtol 1e-6 with this)."""
     p = SCENARIOS[name]
     H, H_inv, limits, theta = plant(p)
     t_eval = np.arange(4001) / 100.0
-    sol = solve_ivp(rhs, (0.0, 40.0), np.zeros(13), method="DOP853", t_eval=t_eval, rtol=1e-10,
-                    atol=1e-12, max_step=1e-3, args=(p, H_inv, limits))
+    sol = solve_ivp(rhs, (0.0, 40.0), np.zeros(13), method=method, t_eval=t_eval, rtol=rtol,
+                    atol=atol, max_step=max_step, args=(p, H_inv, limits))
     rows = []
     for k, t in enumerate(sol.t):
         x = sol.y[:, k]
@@ -131,9 +133,13 @@ def main():
         return
     if len(sys.argv) != 2 or sys.argv[1] not in SCENARIOS:
         sys.exit(f"usage: {sys.argv[0]} paper-flat|paper-slope  (or --check)")
-    out = csv.writer(sys.stdout, lineterminator="\n")
+    write_csv(sys.stdout, solve(sys.argv[1]))
+
+
+def write_csv(stream, rows):
+    out = csv.writer(stream, lineterminator="\n")
     out.writerow(HEADER)
-    for row in solve(sys.argv[1]):
+    for row in rows:
         out.writerow([f"{v:.10g}" for v in row])
 
 
