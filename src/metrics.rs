@@ -224,10 +224,12 @@ impl MetricsAccumulator {
                 *slot = Some(t);
             }
         }
-        let position_error = s.pose_error.x.hypot(s.pose_error.y);
-        for (at, _, last) in &mut self.events {
-            if t >= *at && position_error >= RECOVERY_THRESHOLD_M {
-                *last = Some(t);
+        if !self.events.is_empty() {
+            let position_error = s.pose_error.x.hypot(s.pose_error.y);
+            for (at, _, last) in &mut self.events {
+                if t >= *at && position_error >= RECOVERY_THRESHOLD_M {
+                    *last = Some(t);
+                }
             }
         }
         let phi_error = s.pose_error.z.abs();

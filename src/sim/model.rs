@@ -34,7 +34,7 @@ impl Heading {
     #[inline]
     pub fn turned(&self, from_rad: f64, to_rad: f64) -> Self {
         let d = to_rad - from_rad;
-        if !(d.abs() <= 1.0 / 64.0) {
+        if d.is_nan() || d.abs() > 1.0 / 64.0 {
             return Self::new(to_rad);
         }
         let d2 = d * d;

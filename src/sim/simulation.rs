@@ -514,8 +514,8 @@ impl Simulation {
     fn check_state(&self) -> Option<Divergence> {
         // All components at once first (NaN fails the comparison too); which one is bad only when one is.
         let mut within = true;
-        for i in 0..STATE_NAMES.len() {
-            within &= self.state[i].abs() <= STATE_LIMITS[i];
+        for (value, limit) in self.state.iter().zip(STATE_LIMITS) {
+            within &= value.abs() <= limit;
         }
         if within {
             return None;
