@@ -111,14 +111,7 @@ mod tests {
 
     #[test]
     fn the_pairwise_bound_is_the_minimum_over_every_crossing() {
-        // A small deterministic generator (xorshift), so that the cases are the same on every run.
-        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1_u64 << 53) as f64
-        };
+        let mut next = crate::sim::uniform_sequence(0x9e37_79b9_7f4a_7c15);
         for _ in 0..20_000 {
             let u = Vector4::from_fn(|_, _| (next() - 0.5) * 200.0);
             let w = Vector4::from_fn(|_, _| 0.5 + next() * 80.0);

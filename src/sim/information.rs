@@ -147,14 +147,9 @@ mod tests {
 
     #[test]
     fn the_window_equals_the_gram_summed_directly() {
-        // Regressors that change from step to step (a deterministic xorshift), 3 s at 1 ms.
-        let mut state = 0x2545_f491_4f6c_dd1d_u64;
-        let mut next = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1_u64 << 53) as f64 - 0.5
-        };
+        // Regressors that change from step to step (deterministic), 3 s at 1 ms.
+        let mut uniform = crate::sim::uniform_sequence(0x2545_f491_4f6c_dd1d);
+        let mut next = move || uniform() - 0.5;
         let dt = 0.001;
         let mut window = InformationWindow::new(dt);
         let mut direct = Gram::zeros();

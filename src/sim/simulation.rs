@@ -377,13 +377,7 @@ impl Simulation {
         }
         self.step_count += 1;
         self.fire_due_events();
-        self.current = closed_loop(
-            &self.model,
-            &self.controller,
-            &end,
-            &self.state,
-            Heading::new(self.state[2]),
-        );
+        self.current = self.evaluate_now(&end);
         self.information.push(&self.current.control.y);
         self.divergence = self.check_state();
         match &self.divergence {
@@ -500,15 +494,19 @@ impl Simulation {
     }
 
     fn refresh(&mut self) {
-        let desired = self.reference.sample(self.time_s());
-        self.current = closed_loop(
+        self.current = self.evaluate_now(&self.reference.sample(self.time_s()));
+        self.divergence = self.check_state();
+    }
+
+    /// The closed loop at the current state with the reference sampled at `desired`.
+    fn evaluate_now(&self, desired: &ReferenceSample) -> Evaluation {
+        closed_loop(
             &self.model,
             &self.controller,
-            &desired,
+            desired,
             &self.state,
             Heading::new(self.state[2]),
-        );
-        self.divergence = self.check_state();
+        )
     }
 
     fn check_state(&self) -> Option<Divergence> {
