@@ -136,10 +136,56 @@ fn bench(c: &mut Criterion) {
     group.finish();
 }
 
+/// Recordings: `simulate --out run.mcap` of paper-slope (40 s, 100 Hz) beside the same run into a CSV, and
+/// opening payload-shift with its second robot in the viewer (simulating both again and checking 8,002
+/// samples).
+fn recordings(c: &mut Criterion) {
+    use mecanum_mrac::simulate::{SimulateOptions, simulate};
+    let scenario = match Scenario::load("paper-slope", &[]) {
+        Ok(s) => s,
+        Err(e) => panic!("built-in scenario: {e}"),
+    };
+    let dir = tempfile::tempdir().expect("tmp");
+    let options = |name: &str| SimulateOptions {
+        out: dir.path().join(name),
+        metrics: None,
+        compare: None,
+        sample_hz: 100.0,
+    };
+    let mut group = c.benchmark_group("recordings");
+    group.sample_size(20);
+    group.bench_function("simulate paper-slope 40 s into run.csv", |b| {
+        let options = options("run.csv");
+        b.iter(|| black_box(simulate(&scenario, &options).expect("writes")))
+    });
+    group.bench_function("simulate paper-slope 40 s into run.mcap", |b| {
+        let options = options("run.mcap");
+        b.iter(|| black_box(simulate(&scenario, &options).expect("writes")))
+    });
+    let shift = match Scenario::load("payload-shift", &[]) {
+        Ok(s) => s,
+        Err(e) => panic!("built-in scenario: {e}"),
+    };
+    let comparison = shift.comparison(&[]).expect("second robot");
+    let mut recorded = options("shift.mcap");
+    recorded.compare = Some((comparison, dir.path().join("unused.csv")));
+    simulate(&shift, &recorded).expect("writes");
+    let run = mecanum_mrac::recording::open(&recorded.out).expect("reads");
+    group.bench_function("open payload-shift --compare 40 s in the viewer", |b| {
+        b.iter(|| {
+            black_box(
+                mecanum_mrac::viewer::session::Session::open_run(&run, "shift.mcap")
+                    .expect("replays"),
+            )
+        })
+    });
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     // No HTML plots: criterion's plotters needs system fonts, which this project does not rely on.
     config = Criterion::default().without_plots();
-    targets = bench
+    targets = bench, recordings
 }
 criterion_main!(benches);

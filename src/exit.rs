@@ -103,7 +103,7 @@ fn own_class(e: &(dyn std::error::Error + 'static)) -> Option<ExitClass> {
             S::Param(_) | S::Usage(_) => ExitClass::Invalid,
             S::Output(o) => output_class(o),
             S::Interrupted(i) => ExitClass::Signal(i.signal),
-            S::Json(_) => ExitClass::Failure,
+            S::Json(_) | S::Recording(_) | S::Toml(_) => ExitClass::Failure,
         });
     }
     if let Some(e) = e.downcast_ref::<crate::figures::FiguresError>() {
@@ -134,6 +134,8 @@ fn own_class(e: &(dyn std::error::Error + 'static)) -> Option<ExitClass> {
         return Some(ExitClass::Diverged);
     }
     if e.is::<ScenarioError>()
+        || e.is::<crate::recording::ReadError>()
+        || e.is::<crate::viewer::replay::ReplayError>()
         || e.is::<ParamError>()
         || e.is::<SweepError>()
         || e.is::<UsageError>()

@@ -18,6 +18,7 @@
 //! - [`palette`]: the colours of axes, wheels and parameters in every plot; [`plot_spec`]: what each plot
 //!   shows, for the live plots and the figures alike.
 //! - [`polyline`]: line simplification for the 3D ribbons and the live plots.
+//! - [`recording`]: runs as MCAP recordings (Foxglove's schemas); [`recorded`]: a run read back.
 //! - [`sweep`]: many runs over a grid of parameter values, in parallel or in shards.
 //! - [`input`]: input files read with a bound (scenarios, manifests, sweep tables).
 //! - [`text`]: numbers and values as messages and files show them.
@@ -42,6 +43,9 @@ pub mod output;
 pub mod palette;
 pub mod plot_spec;
 pub mod polyline;
+pub mod recorded;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod recording;
 pub mod render;
 pub mod run;
 pub mod scenario;

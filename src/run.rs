@@ -60,29 +60,90 @@ pub fn run<E: From<ParamError>>(
     sampling: Sampling,
     mut on_sample: impl FnMut(&Snapshot) -> Result<(), E>,
 ) -> Result<RunSummary, E> {
-    let mut sim = Simulation::new(scenario.config.clone())?;
-    let mut metrics = MetricsAccumulator::new(sim.dt_s(), sim.events());
-    let mut divergence = sim.divergence().cloned();
-    let first = sim.snapshot();
-    metrics.add(&first);
-    if divergence.is_none() {
-        on_sample(&first)?;
+    run_observed(scenario, sampling, |_, snapshot| on_sample(snapshot))
+}
+
+/// As [`run`], handing `on_sample` the simulation too (the plant in effect, the events fired so far).
+///
+/// # Errors
+/// As [`run`].
+pub fn run_observed<E: From<ParamError>>(
+    scenario: &Scenario,
+    sampling: Sampling,
+    mut on_sample: impl FnMut(&Simulation, &Snapshot) -> Result<(), E>,
+) -> Result<RunSummary, E> {
+    let mut runner = Runner::new(scenario, sampling)?;
+    while let Some(snapshot) = runner.next_sample() {
+        on_sample(runner.simulation(), &snapshot)?;
     }
-    while divergence.is_none() && sim.step_count() < scenario.steps {
-        if let Err(d) = sim.step() {
-            divergence = Some(d);
-            break;
+    Ok(runner.finish())
+}
+
+/// A run handed out one sample at a time, so that two runs can go in step (a recording of two robots
+/// writes their samples in time order).
+pub struct Runner {
+    sim: Simulation,
+    metrics: MetricsAccumulator,
+    divergence: Option<Divergence>,
+    steps: u64,
+    steps_per_sample: u64,
+    /// The sample at t = 0, until it is handed out.
+    first: Option<Snapshot>,
+}
+
+impl Runner {
+    /// A run of `scenario` at t = 0.
+    ///
+    /// # Errors
+    /// An invalid configuration.
+    pub fn new(scenario: &Scenario, sampling: Sampling) -> Result<Self, ParamError> {
+        let sim = Simulation::new(scenario.config.clone())?;
+        let mut metrics = MetricsAccumulator::new(sim.dt_s(), sim.events());
+        let divergence = sim.divergence().cloned();
+        let first = sim.snapshot();
+        metrics.add(&first);
+        Ok(Self {
+            first: divergence.is_none().then_some(first),
+            sim,
+            metrics,
+            divergence,
+            steps: scenario.steps,
+            steps_per_sample: sampling.steps_per_sample,
+        })
+    }
+
+    /// The next sample: t = 0, then every `sampling` steps (the last step included when the duration is a
+    /// multiple of the sample period); `None` at the end or once the state diverged.
+    pub fn next_sample(&mut self) -> Option<Snapshot> {
+        if let Some(first) = self.first.take() {
+            return Some(first);
         }
-        let snapshot = sim.snapshot();
-        metrics.add(&snapshot);
-        if sim.step_count() % sampling.steps_per_sample == 0 {
-            on_sample(&snapshot)?;
+        while self.divergence.is_none() && self.sim.step_count() < self.steps {
+            if let Err(d) = self.sim.step() {
+                self.divergence = Some(d);
+                return None;
+            }
+            let snapshot = self.sim.snapshot();
+            self.metrics.add(&snapshot);
+            if self.sim.step_count().is_multiple_of(self.steps_per_sample) {
+                return Some(snapshot);
+            }
+        }
+        None
+    }
+
+    /// The simulation, at the sample last handed out.
+    pub fn simulation(&self) -> &Simulation {
+        &self.sim
+    }
+
+    /// The metrics over every step computed, and the divergence if there was one.
+    pub fn finish(self) -> RunSummary {
+        RunSummary {
+            metrics: self.metrics.finish(),
+            divergence: self.divergence,
         }
     }
-    Ok(RunSummary {
-        metrics: metrics.finish(),
-        divergence,
-    })
 }
 
 /// What `simulate --metrics` writes for one run: the scenario, its timing, whether it completed, the

@@ -7,10 +7,14 @@ use crate::interrupt::{self, Interrupted};
 use crate::output::atomic::{self, AtomicFile};
 use crate::output::target::{self, Target};
 use crate::output::{OutputError, csv};
+use crate::recording::scene::{self as recorded, RobotFrames};
+use crate::recording::{Recorder, RecordingError, topics};
+use crate::render::scene::{DEFAULT_FORCE_SCALE_N_PER_M, SceneOptions};
 use crate::run::{self, RunSummary, Sampling};
 use crate::scenario::Scenario;
 use crate::scenario::compare::Comparison;
 use crate::sim::ParamError;
+use crate::world::{Horizon, World};
 use std::path::{Path, PathBuf};
 
 /// Where `simulate` writes and how it samples.
@@ -53,7 +57,15 @@ pub enum SimulateError {
     /// The metrics could not be serialised.
     #[error("serialising the metrics failed")]
     Json(#[source] serde_json::Error),
+    /// The recording's writer failed.
+    #[error(transparent)]
+    Recording(#[from] RecordingError),
+    /// The scenario could not be written back as TOML (not expected).
+    #[error("writing the scenario as TOML failed")]
+    Toml(#[source] toml::ser::Error),
 }
+
+pub use crate::recording::is_recording;
 
 /// The sampling of the second robot, which may have its own sim.dt.
 ///
@@ -206,13 +218,19 @@ pub fn simulate(
         .transpose()?;
     let mut outputs: Vec<(&str, &Path)> = vec![("--out", &options.out)];
     outputs.extend(options.metrics.iter().map(|p| ("--metrics", p.as_path())));
+    // A recording holds the second robot itself.
+    let recording = is_recording(&options.out);
     outputs.extend(
         options
             .compare
             .iter()
+            .filter(|_| !recording)
             .map(|(_, p)| ("--compare-out", p.as_path())),
     );
     check_outputs(&outputs)?;
+    if recording {
+        return simulate_recording(scenario, options, sampling, compare_sampling);
+    }
     // All outputs exist as temporary files before the run, and are renamed into place together after it.
     let mut csv_file = AtomicFile::create("--out", &options.out)?;
     let mut metrics_file = options
@@ -239,6 +257,138 @@ pub fn simulate(
         files.push(file);
     }
     files.extend(compare_file);
+    interrupt::check()?;
+    atomic::commit_all(files)?;
+    Ok(SimulateSummary {
+        robot,
+        compare: compared.map(|(c, s)| (c.label.clone(), s)),
+    })
+}
+
+/// One robot being recorded: its run and its channels.
+struct Recorded {
+    runner: run::Runner,
+    track: crate::recording::Track,
+    frames: RobotFrames,
+    done: bool,
+}
+
+impl Recorded {
+    fn new(
+        recorder: &Recorder,
+        frames: RobotFrames,
+        scenario: &Scenario,
+        sampling: Sampling,
+    ) -> Result<Self, ParamError> {
+        Ok(Self {
+            runner: run::Runner::new(scenario, sampling)?,
+            track: recorder.track(frames, f64::from(DEFAULT_FORCE_SCALE_N_PER_M)),
+            frames,
+            done: false,
+        })
+    }
+
+    /// Records its next sample; false once it has none left.
+    fn advance(&mut self) -> bool {
+        if self.done {
+            return false;
+        }
+        match self.runner.next_sample() {
+            Some(s) => self.track.sample(self.runner.simulation(), &s),
+            None => self.done = true,
+        }
+        !self.done
+    }
+
+    /// Ends its channels; a divergence is logged at the last finite state.
+    fn finish(mut self, recorder: &Recorder) -> RunSummary {
+        self.track.finish();
+        let summary = self.runner.finish();
+        if let Some(d) = &summary.divergence {
+            recorder.log(
+                summary.metrics.end_time_s,
+                foxglove::schemas::log::Level::Error,
+                self.frames.prefix,
+                d.to_string(),
+            );
+        }
+        summary
+    }
+}
+
+/// `simulate --out run.mcap`: both robots into one recording, with the scenarios and metrics attached; the
+/// recording (and `--metrics`, if asked for) are put in place together at the end.
+fn simulate_recording(
+    scenario: &Scenario,
+    options: &SimulateOptions,
+    sampling: Sampling,
+    compare_sampling: Option<Sampling>,
+) -> Result<SimulateSummary, SimulateError> {
+    let mut recording_file = AtomicFile::create("--out", &options.out)?;
+    let mut metrics_file = options
+        .metrics
+        .as_deref()
+        .map(|path| AtomicFile::create("--metrics", path))
+        .transpose()?;
+    let recorder = Recorder::new()?;
+    let world = World::new(scenario, SceneOptions::default(), Horizon::Scenario);
+    recorder.static_scene(&recorded::static_scene(
+        &scenario.config.plant,
+        world.extent(),
+        world.reference_path(),
+    ));
+    // Both robots sample at the same rate: taking a sample of each in turn writes the messages in time order.
+    let mut first = Recorded::new(&recorder, recorded::ROBOT, scenario, sampling)?;
+    let mut second = match (&options.compare, compare_sampling) {
+        (Some((c, _)), Some(sampling)) => Some((
+            c,
+            Recorded::new(&recorder, recorded::COMPARE, &c.scenario, sampling)?,
+        )),
+        _ => None,
+    };
+    loop {
+        interrupt::check()?;
+        let more = first.advance();
+        let more_second = second.as_mut().is_some_and(|(_, r)| r.advance());
+        if !more && !more_second {
+            break;
+        }
+    }
+    let robot = first.finish(&recorder);
+    let compared = second.map(|(c, r)| (c, r.finish(&recorder)));
+    let metrics = metrics_json(scenario, &robot, compared.as_ref().map(|(c, s)| (*c, s)))
+        .map_err(SimulateError::Json)?;
+    recorder.attach(
+        topics::SCENARIO_ATTACHMENT,
+        "application/toml",
+        scenario.to_toml().map_err(SimulateError::Toml)?.as_bytes(),
+    )?;
+    if let Some((c, _)) = &compared {
+        recorder.attach(
+            topics::COMPARE_SCENARIO_ATTACHMENT,
+            "application/toml",
+            c.scenario
+                .to_toml()
+                .map_err(SimulateError::Toml)?
+                .as_bytes(),
+        )?;
+    }
+    recorder.attach(topics::METRICS_ATTACHMENT, "application/json", &metrics)?;
+    let mut metadata = std::collections::BTreeMap::new();
+    metadata.insert("scenario".to_string(), scenario.slug.clone());
+    metadata.insert("name".to_string(), scenario.file.name.clone());
+    metadata.insert("sample_hz".to_string(), options.sample_hz.to_string());
+    metadata.insert("version".to_string(), env!("CARGO_PKG_VERSION").to_string());
+    if let Some((c, _)) = &compared {
+        metadata.insert("compare".to_string(), c.label.clone());
+    }
+    recorder.metadata(topics::METADATA, metadata)?;
+    recording_file.write_all(&recorder.finish()?)?;
+    let mut files = vec![recording_file];
+    if let Some(mut file) = metrics_file.take() {
+        file.write_all(&metrics)?;
+        files.push(file);
+    }
     interrupt::check()?;
     atomic::commit_all(files)?;
     Ok(SimulateSummary {

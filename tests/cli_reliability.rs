@@ -247,6 +247,18 @@ fn a_full_disk_ends_render_simulate_and_figures_with_status_1_and_only_whole_fil
     assert!(stderr(&o).contains("run.csv") && stderr(&o).contains("File too large"));
     assert!(!d.path().join("run.csv").exists() && !d.path().join("m.json").exists());
 
+    // A recording (about 1.2 MB for the 40 s) is written in one go at the end: it fails there, as whole.
+    let mut cmd = with_file_size_limit(100_000);
+    cmd.args(["simulate", "--out"])
+        .arg(d.path().join("run.mcap"))
+        .arg("--metrics")
+        .arg(d.path().join("m.json"));
+    let o = run(cmd, "simulate a recording on a full disk");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("run.mcap") && stderr(&o).contains("File too large"));
+    assert!(!d.path().join("run.mcap").exists() && !d.path().join("m.json").exists());
+    assert_no_temporaries(d.path());
+
     let mut cmd = with_file_size_limit(30_000);
     cmd.args(["figures", "--set", "sim.duration=2", "--out"])
         .arg(d.path().join("figs"));
@@ -599,6 +611,19 @@ fn signals_remove_temporaries_and_exit_128_plus_the_signal() {
     let o = wait_at_most(child, Duration::from_secs(60), "simulate after SIGTERM");
     assert_eq!(o.status.code(), Some(143), "{}", stderr(&o));
     assert!(!d.path().join("run.csv").exists());
+    assert_no_temporaries(d.path());
+
+    let mut cmd = bin();
+    cmd.arg("simulate")
+        .args(long_run)
+        .arg("--out")
+        .arg(d.path().join("run.mcap"));
+    let mut child = spawn(cmd);
+    wait_for_temporary(d.path(), "run.mcap", &mut child);
+    signal(&child, "TERM");
+    let o = wait_at_most(child, Duration::from_secs(60), "a recording after SIGTERM");
+    assert_eq!(o.status.code(), Some(143), "{}", stderr(&o));
+    assert!(!d.path().join("run.mcap").exists());
     assert_no_temporaries(d.path());
 
     // figures writes nothing until it has simulated; SIGHUP arrives while it does.

@@ -58,6 +58,7 @@ pub fn simulate(error: &mecanum_mrac::simulate::SimulateError) -> PyErr {
         E::Output(e) => output(e),
         E::Interrupted(_) => interrupted(),
         E::Json(e) => PyRuntimeError::new_err(text(e)),
+        E::Recording(_) | E::Toml(_) => PyRuntimeError::new_err(text(error)),
     }
 }
 

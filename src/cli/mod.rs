@@ -3,6 +3,7 @@
 //! progress bars).
 
 pub mod figures;
+pub mod inspect;
 pub mod render;
 pub mod scenarios;
 pub mod simulate;
@@ -59,6 +60,8 @@ pub enum Command {
     Sweep(sweep::SweepArgs),
     /// Merge the shards of one sweep in DIR into sweep.csv and the heat map.
     SweepMerge(sweep_merge::SweepMergeArgs),
+    /// Say what a recording (run.mcap) or a run.csv + run.json pair holds, checking that it reads back.
+    Inspect(inspect::InspectArgs),
 }
 
 impl Command {
@@ -80,6 +83,7 @@ impl Command {
             Self::View(args) => view::exec(&args),
             Self::Sweep(args) => sweep::exec(&args),
             Self::SweepMerge(args) => sweep_merge::exec(&args),
+            Self::Inspect(args) => inspect::exec(&args),
         }
     }
 }

@@ -4,7 +4,7 @@ use super::{CompareArgs, Outcome, ScenarioArgs};
 use clap::Args;
 use mecanum_mrac::exit::{Diverged, UsageError};
 use mecanum_mrac::run::RunSummary;
-use mecanum_mrac::simulate::{SimulateOptions, simulate};
+use mecanum_mrac::simulate::{SimulateOptions, is_recording, simulate};
 use mecanum_mrac::text::seconds;
 use std::path::PathBuf;
 
@@ -15,10 +15,11 @@ pub struct SimulateArgs {
     scenario: ScenarioArgs,
     #[command(flatten)]
     compare: CompareArgs,
-    /// The second robot's CSV (same columns); required with --compare.
+    /// The second robot's CSV (same columns); required with --compare unless --out is a recording.
     #[arg(long)]
     compare_out: Option<PathBuf>,
-    /// Output CSV path (missing directories are created), or `-` for standard output.
+    /// Output path (missing directories are created): a CSV, `-` for standard output, or a `.mcap` recording
+    /// (Foxglove and Rerun open it; it holds both robots with --compare).
     #[arg(long, short = 'o')]
     out: PathBuf,
     /// Rows per simulated second; must divide 1/sim.dt evenly.
@@ -60,7 +61,18 @@ pub fn diverged(
 pub fn exec(args: &SimulateArgs) -> Outcome {
     let scenario = args.scenario.load()?;
     let comparison = args.compare.resolve(&scenario)?;
+    let recording = is_recording(&args.out);
     let compare = match (comparison, &args.compare_out) {
+        (Some(_), Some(path)) if recording => {
+            return Err(UsageError(format!(
+                "--compare-out {}: the second robot is recorded in --out {} itself; leave --compare-out out",
+                path.display(),
+                args.out.display()
+            ))
+            .into());
+        }
+        // A recording holds both robots; the path is not used.
+        (Some(c), None) if recording => Some((c, args.out.clone())),
         (Some(c), Some(path)) => Some((c, path.clone())),
         (Some(_), None) => {
             return Err(UsageError(

@@ -4,7 +4,9 @@ use super::{CompareArgs, Outcome, ScenarioArgs, parse_msaa, parse_size};
 use clap::Args;
 use mecanum_mrac::exit::{Diverged, UsageError};
 use mecanum_mrac::native::{self, NativeOptions};
+use mecanum_mrac::recording;
 use mecanum_mrac::render::context::BackendChoice;
+use mecanum_mrac::viewer::action::Action;
 use mecanum_mrac::viewer::app::ViewerOptions;
 use mecanum_mrac::viewer::state::ViewerState;
 use std::path::PathBuf;
@@ -38,9 +40,24 @@ pub struct ViewArgs {
     /// llvmpipe, where multisampling costs a large share of the frame).
     #[arg(long, default_value = "auto", allow_hyphen_values = true)]
     msaa: String,
-    /// Simulate to this time (s) before the first frame, so the plots' 30 s window is already full.
+    /// Simulate to this time (s) before the first frame, so the plots' 30 s window is already full (with --run:
+    /// show the recorded moment at this time).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     start_at: f64,
+    /// Open this recorded run (`run.mcap`, or `run.csv` with its `run.json` beside it) instead of -s.
+    #[arg(long, value_name = "FILE")]
+    run: Option<PathBuf>,
+    /// Compare with this recorded run of the same scenario: it becomes the second robot.
+    #[arg(long, value_name = "FILE")]
+    compare_run: Option<PathBuf>,
+}
+
+/// A file's name, for messages.
+fn file_name(path: &std::path::Path) -> String {
+    path.file_name().map_or_else(
+        || path.display().to_string(),
+        |n| n.to_string_lossy().into_owned(),
+    )
 }
 
 /// Runs `view`.
@@ -82,9 +99,22 @@ pub fn exec(args: &ViewArgs) -> Outcome {
         state.session.compare_overrides = args.compare.compare_set.clone();
         state.session.set_compare(true);
     }
-    state
-        .run_to(args.start_at)
-        .map_err(|e| Diverged(format!("--start-at {}: {e}", args.start_at)))?;
+    let recorded = args.run.is_some() || args.compare_run.is_some();
+    if let Some(path) = &args.run {
+        let run = recording::open(path)?;
+        state.show_run(&run, &file_name(path), false)?;
+    }
+    if let Some(path) = &args.compare_run {
+        let run = recording::open(path)?;
+        state.show_run(&run, &file_name(path), true)?;
+    }
+    if recorded {
+        state.apply(Action::ScrubTo(Some(args.start_at)));
+    } else {
+        state
+            .run_to(args.start_at)
+            .map_err(|e| Diverged(format!("--start-at {}: {e}", args.start_at)))?;
+    }
     let summary = native::run(
         state,
         NativeOptions {

@@ -107,6 +107,31 @@ pub fn save_settings(state: &mut ViewerState, path: &std::path::Path) {
     };
 }
 
+/// Reads the recording (or CSV + JSON) at `path` and shows it (`compare`: as the second robot), or says in
+/// the status why it cannot be.
+pub fn open_run(state: &mut ViewerState, path: &std::path::Path, compare: bool) {
+    if path.as_os_str().is_empty() {
+        state.session.status =
+            "run: type the path of a recording (run.mcap), or of a CSV with its JSON beside it, first"
+                .to_string();
+        return;
+    }
+    match crate::recording::open(path) {
+        Ok(run) => {
+            let name = path.file_name().map_or_else(
+                || path.display().to_string(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+            state.apply(crate::viewer::action::Action::ShowRun {
+                run: Box::new(run),
+                name,
+                compare,
+            });
+        }
+        Err(e) => state.session.status = crate::error_text(&e),
+    }
+}
+
 impl Host for NativeHost {
     fn window_attributes(&self, attributes: WindowAttributes) -> WindowAttributes {
         let (w, h) = self.size;
@@ -135,6 +160,7 @@ impl Host for NativeHost {
             HostAction::Screenshot => self.screenshot_requested = true,
             HostAction::Record(path) => self.record_to = Some(path),
             HostAction::Save(path) => save_settings(state, &path),
+            HostAction::OpenRun { path, compare } => open_run(state, &path, compare),
             // The desktop has paths to type and no address bar: the panel offers neither.
             HostAction::PickScenarioFile | HostAction::CopyLink => {}
         }

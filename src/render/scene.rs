@@ -293,8 +293,14 @@ pub fn cog_marker_height_m(plant: &PlantParams) -> f32 {
     deck_top_m(plant) + 0.14
 }
 
-/// Arrow colour for a utilisation |u_s|/(μN): green at 0, amber near 0.6, red at saturation.
+/// Arrow colour for a utilisation |u_s|/(μN): green at 0, amber near 0.6, red at saturation (linear RGBA).
 pub fn utilisation_color(utilisation: f64) -> [f32; 4] {
+    let [r, g, b] = utilisation_srgb(utilisation);
+    srgb(r, g, b, 1.0)
+}
+
+/// [`utilisation_color`] as 8-bit sRGB (what recordings and plots use).
+pub fn utilisation_srgb(utilisation: f64) -> [u8; 3] {
     let u = utilisation.clamp(0.0, 1.0) as f32;
     let (g, a, r) = (
         [40.0, 175.0, 60.0],
@@ -307,7 +313,7 @@ pub fn utilisation_color(utilisation: f64) -> [f32; 4] {
     } else {
         mix(a, r, ((u - 0.6) / 0.4).min(1.0))
     };
-    srgb(c[0] as u8, c[1] as u8, c[2] as u8, 1.0)
+    c.map(|v| v as u8)
 }
 
 const PLANE_COLOR: (u8, u8, u8) = (214, 218, 222);

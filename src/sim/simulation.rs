@@ -465,6 +465,15 @@ impl Simulation {
         }
     }
 
+    /// The plant and controller a reset returns to: those from before the run's first event, if one fired,
+    /// else the current ones.
+    pub fn reset_params(&self) -> (&PlantParams, &ControllerConfig) {
+        match &self.before_events {
+            Some((plant, controller)) => (plant, controller),
+            None => (self.model.params(), &self.controller),
+        }
+    }
+
     /// Goes to `checkpoint` (recorded from this simulation) with `plant` and `controller` as they were then;
     /// the events after it will fire again when their step comes.
     ///

@@ -61,6 +61,16 @@ pub enum Action {
     OpenSweep(PathBuf),
     /// What only the host can do.
     Host(HostAction),
+    /// Show a recorded run read by the host (`name`: its file name): on its own, or (`compare`) as the
+    /// second robot beside the run shown, both from t = 0 on one timeline.
+    ShowRun {
+        /// The run.
+        run: Box<crate::recorded::Recording>,
+        /// Its file name, for messages.
+        name: String,
+        /// As the second robot.
+        compare: bool,
+    },
     /// Apply row `row` of the loaded sweep to the running robot, or (`second`) to the comparison robot.
     ApplySweepPoint {
         /// The row.
@@ -83,4 +93,11 @@ pub enum HostAction {
     Screenshot,
     /// Start or stop recording the window as a video to this path.
     Record(Option<PathBuf>),
+    /// Read a recorded run (`run.mcap`, or `run.csv` with its `run.json`) and show it ([`Action::ShowRun`]).
+    OpenRun {
+        /// The file.
+        path: PathBuf,
+        /// As the second robot beside the run shown.
+        compare: bool,
+    },
 }

@@ -24,6 +24,7 @@ pub mod platform;
 pub mod playback;
 pub mod plot_ui;
 pub mod plots;
+pub mod replay;
 pub mod scene_view;
 pub mod session;
 pub mod state;

@@ -73,13 +73,21 @@ impl Session {
     /// # Errors
     /// An invalid scenario configuration.
     pub fn new(scenario: Scenario) -> Result<Self, ParamError> {
+        Self::with_second(scenario, None)
+    }
+
+    /// A session on `scenario` at t = 0 with `second` (at t = 0 too) beside it from the first moment.
+    ///
+    /// # Errors
+    /// An invalid scenario configuration.
+    pub fn with_second(scenario: Scenario, second: Option<Second>) -> Result<Self, ParamError> {
         let sim = Simulation::new(scenario.config.clone())?;
         let world = World::new(&scenario, SceneOptions::default(), Horizon::Rolling);
         let mut session = Self {
             timeline: Timeline::new(sim.dt_s()),
             scenario,
             sim,
-            second: None,
+            second,
             compare_overrides: Vec::new(),
             world,
             plots: PlotBuffers::default(),

@@ -132,6 +132,7 @@ impl ViewerState {
         let files = FileFields {
             open_path: String::new(),
             sweep_path: String::new(),
+            run_path: String::new(),
             save_path: format!("{}-edited.toml", scenario.slug),
         };
         Ok(Self {
@@ -248,6 +249,32 @@ impl ViewerState {
         }
     }
 
+    /// Shows a recorded run (`name`: its file name) from its first moment, paused (Play replays it): on its
+    /// own, or (`compare`) as the second robot beside the live settings. A moment shown is left first;
+    /// nothing else changes on failure.
+    ///
+    /// # Errors
+    /// [`ReplayError`](super::replay::ReplayError): the run is of another scenario (to compare), or does not
+    /// replay here.
+    pub fn show_run(
+        &mut self,
+        run: &crate::recorded::Recording,
+        name: &str,
+        compare: bool,
+    ) -> Result<(), super::replay::ReplayError> {
+        self.leave_scrub();
+        let opened = if compare {
+            self.session.compare_run(run, name)
+        } else {
+            Session::open_run(run, name)
+        }?;
+        self.session = opened;
+        self.files.save_path = format!("{}-edited.toml", self.session.scenario.slug);
+        self.playback.clear_debt();
+        self.scrub_to(0);
+        Ok(())
+    }
+
     /// Carries out `action`, except a [`HostAction`], which it returns for the host to carry out.
     pub fn apply(&mut self, action: Action) -> Option<HostAction> {
         match action {
@@ -327,6 +354,11 @@ impl ViewerState {
                 }
                 Err(e) => self.session.status = e.to_string(),
             },
+            Action::ShowRun { run, name, compare } => {
+                if let Err(e) = self.show_run(&run, &name, compare) {
+                    self.session.status = e.to_string();
+                }
+            }
             Action::ApplySweepPoint { row, second } => {
                 self.leave_scrub();
                 if let Some(sweep) = &self.sweep {

@@ -367,6 +367,11 @@ impl Host for WebHost {
                                         ffmpeg); Screenshot works here"
                         .to_string();
             }
+            // The panel offers no "Open run…" in a browser yet (docs/RECORDINGS.md).
+            HostAction::OpenRun { .. } => {
+                state.session.status =
+                    "opening a recorded run needs the desktop viewer for now".to_string();
+            }
         }
     }
 

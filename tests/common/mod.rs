@@ -95,7 +95,7 @@ pub enum ViewerPart {
 
 /// An egui_kittest harness on the viewer of `scenario` (paused), `size` points, drawing `part` as the window
 /// does: the viewer's style, and the UI's actions carried out after it is drawn; of the desktop host's, saving
-/// the settings (the others need a window).
+/// the settings and opening a recorded run (the others need a window).
 pub fn viewer_harness(
     scenario: &str,
     size: egui::Vec2,
@@ -114,10 +114,15 @@ pub fn viewer_harness(
                     ViewerPart::Whole => state.ui(ui),
                 };
                 for action in actions {
-                    if let Some(mecanum_mrac::viewer::action::HostAction::Save(path)) =
-                        state.apply(action)
-                    {
-                        mecanum_mrac::native::host::save_settings(state, &path);
+                    use mecanum_mrac::viewer::action::HostAction;
+                    match state.apply(action) {
+                        Some(HostAction::Save(path)) => {
+                            mecanum_mrac::native::host::save_settings(state, &path);
+                        }
+                        Some(HostAction::OpenRun { path, compare }) => {
+                            mecanum_mrac::native::host::open_run(state, &path, compare);
+                        }
+                        _ => {}
                     }
                 }
             },

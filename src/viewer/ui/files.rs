@@ -13,6 +13,8 @@ pub struct FileFields {
     pub save_path: String,
     /// Path typed into "sweep".
     pub sweep_path: String,
+    /// Path typed into "run".
+    pub run_path: String,
 }
 
 impl Controls<'_> {
@@ -64,6 +66,46 @@ impl Controls<'_> {
                 actions.push(Action::Load(files.open_path.trim().to_string()));
             }
         });
+        if !self.platform.is_browser() {
+            ui.horizontal(|ui| {
+                let label = ui.label("run");
+                ui.add(
+                    egui::TextEdit::singleline(&mut files.run_path)
+                        .hint_text("run.mcap or run.csv")
+                        .desired_width(150.0),
+                )
+                .labelled_by(label.id);
+            });
+            ui.horizontal(|ui| {
+                let path = std::path::PathBuf::from(files.run_path.trim());
+                if ui
+                    .button("Open run…")
+                    .on_hover_text(
+                        "a recording (simulate --out run.mcap), or a CSV with its metrics JSON beside it: \
+                         replayed on the timeline",
+                    )
+                    .clicked()
+                {
+                    actions.push(Action::Host(HostAction::OpenRun {
+                        path: path.clone(),
+                        compare: false,
+                    }));
+                }
+                if ui
+                    .button("Compare with run…")
+                    .on_hover_text(
+                        "a recording of this scenario as the second robot, beside the settings shown, \
+                         both from t = 0",
+                    )
+                    .clicked()
+                {
+                    actions.push(Action::Host(HostAction::OpenRun {
+                        path,
+                        compare: true,
+                    }));
+                }
+            });
+        }
         ui.horizontal(|ui| {
             let label = ui.label("save");
             ui.add(egui::TextEdit::singleline(&mut files.save_path).desired_width(150.0))

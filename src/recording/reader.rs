@@ -1,0 +1,369 @@
+//! Recordings read back: the scenario and metrics from the attachments, every sample of each robot, the
+//! events; and the same from a `simulate --out run.csv --metrics run.json` pair. Damaged, foreign and huge
+//! files are refused with the reason, never half-read.
+
+use super::sample::RobotSample;
+use super::topics;
+use crate::input::{self, InputError};
+use crate::output::csv;
+pub use crate::recorded::{RecordedRobot, Recording};
+use crate::scenario::{Scenario, ScenarioError};
+use foxglove::Decode;
+use foxglove::schemas::Log;
+use std::collections::BTreeMap;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+/// Most bytes of a recording read (about 40 simulated minutes of two robots at 100 Hz).
+pub const RECORDING_LIMIT_BYTES: u64 = 1 << 30;
+
+/// MCAP's magic, at both ends of a finished file.
+const MAGIC: &[u8] = b"\x89MCAP0\r\n";
+
+/// Why a recording (or a CSV + metrics pair) could not be read. Every variant names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum ReadError {
+    /// The file cannot be read at all.
+    #[error("cannot read {}: {source}", path.display())]
+    Input {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: InputError,
+    },
+    /// Not an MCAP file (another format, perhaps renamed).
+    #[error("{} is not an MCAP recording (it does not start with MCAP's magic bytes)", path.display())]
+    NotMcap {
+        /// The file.
+        path: PathBuf,
+    },
+    /// An MCAP file that was never finished or was cut short.
+    #[error("{} is damaged or cut short ({reason}); it was not finished by `simulate`, or was truncated since", path.display())]
+    Damaged {
+        /// The file.
+        path: PathBuf,
+        /// What the MCAP reader said.
+        reason: String,
+    },
+    /// An attachment every recording of this program has is missing.
+    #[error("{} has no attachment `{name}`: it was not written by `mecanum-mrac simulate`, or was edited since", path.display())]
+    MissingAttachment {
+        /// The file.
+        path: PathBuf,
+        /// The attachment's name.
+        name: &'static str,
+    },
+    /// A message that does not decode against its schema.
+    #[error("{}: a message on `{topic}` does not decode: {reason}", path.display())]
+    Message {
+        /// The file.
+        path: PathBuf,
+        /// Its topic.
+        topic: String,
+        /// What the decoder said.
+        reason: String,
+    },
+    /// No samples of the first robot.
+    #[error("{} holds no samples on `/robot/sample`", path.display())]
+    NoSamples {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The attached or named scenario does not load.
+    #[error("{}: its scenario does not load", path.display())]
+    Scenario {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: Box<ScenarioError>,
+    },
+    /// The metrics JSON does not parse, or does not name a scenario.
+    #[error("{}: {reason}", path.display())]
+    Metrics {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        reason: String,
+    },
+    /// A CSV opened without the metrics JSON that names its scenario.
+    #[error("{} opens with its metrics JSON beside it ({}, written by `simulate --metrics`), and there is none", csv.display(), metrics.display())]
+    MissingMetrics {
+        /// The CSV.
+        csv: PathBuf,
+        /// Where its JSON was looked for.
+        metrics: PathBuf,
+    },
+    /// A CSV whose header or rows are not `simulate`'s.
+    #[error("{} line {line}: {reason}", path.display())]
+    Csv {
+        /// The CSV.
+        path: PathBuf,
+        /// The line, from 1.
+        line: usize,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// Opens a recording (`.mcap`) or a CSV with its metrics JSON beside it (`run.csv` + `run.json`).
+///
+/// # Errors
+/// [`ReadError`] naming the file and what is wrong with it.
+pub fn open(path: &Path) -> Result<Recording, ReadError> {
+    if super::is_recording(path) {
+        read_mcap(path)
+    } else {
+        let metrics = path.with_extension("json");
+        read_csv_pair(path, &metrics)
+    }
+}
+
+fn read_bounded(path: &Path, limit_bytes: u64, what: &'static str) -> Result<Vec<u8>, ReadError> {
+    let fail = |source| ReadError::Input {
+        path: path.to_path_buf(),
+        source,
+    };
+    let meta = std::fs::metadata(path).map_err(|e| fail(InputError::Io(e)))?;
+    if meta.is_dir() {
+        return Err(fail(InputError::Directory));
+    }
+    if meta.len() > limit_bytes {
+        return Err(fail(InputError::TooLarge { limit_bytes, what }));
+    }
+    let file = std::fs::File::open(path).map_err(|e| fail(InputError::Io(e)))?;
+    let mut bytes = Vec::new();
+    file.take(limit_bytes + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| fail(InputError::Io(e)))?;
+    if bytes.len() as u64 > limit_bytes {
+        return Err(fail(InputError::TooLarge { limit_bytes, what }));
+    }
+    Ok(bytes)
+}
+
+/// Reads a recording written by `simulate --out run.mcap`.
+///
+/// # Errors
+/// [`ReadError`] naming the file and what is wrong with it.
+pub fn read_mcap(path: &Path) -> Result<Recording, ReadError> {
+    let bytes = read_bounded(path, RECORDING_LIMIT_BYTES, "recording")?;
+    let file = || path.to_path_buf();
+    if !bytes.starts_with(MAGIC) {
+        return Err(ReadError::NotMcap { path: file() });
+    }
+    let damaged = |reason: String| ReadError::Damaged {
+        path: file(),
+        reason,
+    };
+    if !bytes.ends_with(MAGIC) {
+        return Err(damaged(format!(
+            "{} bytes, without the closing magic bytes",
+            bytes.len()
+        )));
+    }
+    let summary = mcap::Summary::read(&bytes)
+        .map_err(|e| damaged(e.to_string()))?
+        .ok_or_else(|| damaged("no summary section".into()))?;
+    let mut attachments = BTreeMap::new();
+    for index in &summary.attachment_indexes {
+        let a = mcap::read::attachment(&bytes, index).map_err(|e| damaged(e.to_string()))?;
+        attachments.insert(a.name.clone(), a.data.into_owned());
+    }
+    let mut metadata = BTreeMap::new();
+    for index in &summary.metadata_indexes {
+        let m = mcap::read::metadata(&bytes, index).map_err(|e| damaged(e.to_string()))?;
+        metadata.insert(m.name, m.metadata);
+    }
+    let attachment = |name: &'static str| {
+        attachments
+            .get(name)
+            .ok_or(ReadError::MissingAttachment { path: file(), name })
+    };
+    let scenario_of = |name: &'static str, text: &[u8]| {
+        let text = String::from_utf8_lossy(text);
+        Scenario::from_toml("recording", name, &text, &[]).map_err(|e| ReadError::Scenario {
+            path: file(),
+            source: Box::new(e),
+        })
+    };
+    let mut scenario = scenario_of(
+        topics::SCENARIO_ATTACHMENT,
+        attachment(topics::SCENARIO_ATTACHMENT)?,
+    )?;
+    let metrics: serde_json::Value =
+        serde_json::from_slice(attachment(topics::METRICS_ATTACHMENT)?).map_err(|e| {
+            ReadError::Metrics {
+                path: file(),
+                reason: format!(
+                    "its attachment `{}` is not JSON: {e}",
+                    topics::METRICS_ATTACHMENT
+                ),
+            }
+        })?;
+    if let Some(slug) = metrics.get("scenario").and_then(|s| s.as_str()) {
+        scenario.slug = slug.to_string();
+    }
+    let compare_scenario = attachments
+        .get(topics::COMPARE_SCENARIO_ATTACHMENT)
+        .map(|text| scenario_of(topics::COMPARE_SCENARIO_ATTACHMENT, text))
+        .transpose()?;
+    let mut robot = RecordedRobot { rows: Vec::new() };
+    let mut compare = RecordedRobot { rows: Vec::new() };
+    let mut events = Vec::new();
+    let mut topic_counts = BTreeMap::new();
+    let robot_topic = format!("/{}/{}", super::scene::ROBOT.prefix, topics::SAMPLE);
+    let compare_topic = format!("/{}/{}", super::scene::COMPARE.prefix, topics::SAMPLE);
+    for message in mcap::MessageStream::new(&bytes).map_err(|e| damaged(e.to_string()))? {
+        let message = message.map_err(|e| damaged(e.to_string()))?;
+        let topic = &message.channel.topic;
+        *topic_counts.entry(topic.clone()).or_insert(0) += 1;
+        let undecodable = |reason: String| ReadError::Message {
+            path: file(),
+            topic: topic.clone(),
+            reason,
+        };
+        if *topic == robot_topic || *topic == compare_topic {
+            let sample = RobotSample::decode(message.data.as_ref())
+                .map_err(|e| undecodable(e.to_string()))?;
+            let rows = if *topic == robot_topic {
+                &mut robot.rows
+            } else {
+                &mut compare.rows
+            };
+            rows.push(sample.values());
+        } else if topic == topics::EVENTS {
+            let log = Log::decode(message.data.as_ref()).map_err(|e| undecodable(e.to_string()))?;
+            events.push((message.log_time as f64 / 1e9, log.name, log.message));
+        }
+    }
+    if robot.rows.is_empty() {
+        return Err(ReadError::NoSamples { path: file() });
+    }
+    let by_time = |a: &[f64; csv::COLUMNS], b: &[f64; csv::COLUMNS]| a[0].total_cmp(&b[0]);
+    robot.rows.sort_by(by_time);
+    compare.rows.sort_by(by_time);
+    events.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let sample_hz = metadata
+        .get(topics::METADATA)
+        .and_then(|m| m.get("sample_hz"))
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| rate_of(&robot.rows));
+    Ok(Recording {
+        scenario,
+        compare_scenario,
+        metrics,
+        robot,
+        compare: (!compare.rows.is_empty()).then_some(compare),
+        events,
+        topics: topic_counts,
+        sample_hz,
+    })
+}
+
+/// Samples per second from the first two rows' times (1 for a single row).
+fn rate_of(rows: &[[f64; csv::COLUMNS]]) -> f64 {
+    match rows {
+        [a, b, ..] if b[0] > a[0] => (1.0 / (b[0] - a[0]) * 1e6).round() / 1e6,
+        _ => 1.0,
+    }
+}
+
+/// Most bytes of a CSV read (a day at 100 Hz is about 2.5 GB; this is 40 minutes).
+const CSV_LIMIT_BYTES: u64 = 1 << 30;
+
+/// Reads `simulate --out run.csv --metrics run.json`: the JSON names the scenario (a built-in, or a file
+/// beside the JSON) and its duration and step; other `--set`s of the run are not in it.
+///
+/// # Errors
+/// [`ReadError`] naming the file and what is wrong with it.
+pub fn read_csv_pair(csv_path: &Path, metrics_path: &Path) -> Result<Recording, ReadError> {
+    let text = read_bounded(csv_path, CSV_LIMIT_BYTES, "CSV of samples")?;
+    if !metrics_path.exists() {
+        return Err(ReadError::MissingMetrics {
+            csv: csv_path.to_path_buf(),
+            metrics: metrics_path.to_path_buf(),
+        });
+    }
+    let json = read_bounded(metrics_path, input::MANIFEST_LIMIT_BYTES, "metrics JSON")?;
+    let metrics_error = |reason: String| ReadError::Metrics {
+        path: metrics_path.to_path_buf(),
+        reason,
+    };
+    let metrics: serde_json::Value =
+        serde_json::from_slice(&json).map_err(|e| metrics_error(format!("not JSON: {e}")))?;
+    let slug = metrics
+        .get("scenario")
+        .and_then(|s| s.as_str())
+        .ok_or_else(|| metrics_error("names no scenario (no \"scenario\" field)".into()))?;
+    let beside = metrics_path
+        .parent()
+        .map(|d| d.join(format!("{slug}.toml")))
+        .filter(|p| p.is_file());
+    let spec = beside
+        .as_deref()
+        .map_or_else(|| slug.to_string(), |p| p.display().to_string());
+    // The JSON keeps the run's timing (a `--set sim.duration=…` run is that long), not its other settings.
+    let timing: Vec<String> = [("sim.duration", "duration_s"), ("sim.dt", "dt_s")]
+        .iter()
+        .filter_map(|(key, field)| {
+            let value = metrics.get(*field)?.as_f64()?;
+            Some(format!("{key}={value}"))
+        })
+        .collect();
+    let scenario = Scenario::load(&spec, &timing).map_err(|e| ReadError::Scenario {
+        path: metrics_path.to_path_buf(),
+        source: Box::new(e),
+    })?;
+    let csv_error = |line: usize, reason: String| ReadError::Csv {
+        path: csv_path.to_path_buf(),
+        line,
+        reason,
+    };
+    let text = std::str::from_utf8(&text).map_err(|_| csv_error(1, "not UTF-8 text".into()))?;
+    let mut lines = text.lines();
+    if lines.next() != Some(csv::HEADER) {
+        return Err(csv_error(
+            1,
+            "the header is not `simulate`'s (t,x,y,phi,…,rho,info_min)".into(),
+        ));
+    }
+    let mut rows = Vec::new();
+    for (k, line) in lines.enumerate() {
+        let mut row = [0.0; csv::COLUMNS];
+        let mut fields = line.split(',');
+        for (i, value) in row.iter_mut().enumerate() {
+            let field = fields.next().ok_or_else(|| {
+                csv_error(k + 2, format!("{} columns, expected {}", i, csv::COLUMNS))
+            })?;
+            *value = field.parse().map_err(|_| {
+                csv_error(
+                    k + 2,
+                    format!("column {} is `{field}`, not a number", i + 1),
+                )
+            })?;
+        }
+        if fields.next().is_some() {
+            return Err(csv_error(
+                k + 2,
+                format!("more than {} columns", csv::COLUMNS),
+            ));
+        }
+        rows.push(row);
+    }
+    if rows.is_empty() {
+        return Err(csv_error(2, "no samples".into()));
+    }
+    let sample_hz = rate_of(&rows);
+    Ok(Recording {
+        scenario,
+        compare_scenario: None,
+        metrics,
+        robot: RecordedRobot { rows },
+        compare: None,
+        events: Vec::new(),
+        topics: BTreeMap::new(),
+        sample_hz,
+    })
+}
