@@ -26,6 +26,17 @@ fn simulate(args: &[&str]) {
     ok(bin().arg("simulate").args(args).output().expect("runs"));
 }
 
+/// Records 20 s of payload-shift with its second robot into `path`.
+fn record_shift_with_second(path: &Path) {
+    simulate(
+        &[
+            SHIFT_20_S,
+            &["--compare", "--out", path.to_str().expect("utf-8")],
+        ]
+        .concat(),
+    );
+}
+
 fn rows(path: &Path) -> Vec<Vec<f64>> {
     read_csv(&std::fs::read_to_string(path).expect("csv")).1
 }
@@ -77,13 +88,7 @@ const SHIFT_20_S: &[&str] = &["-s", "payload-shift", "--set", "sim.duration=20"]
 fn an_opened_recording_shows_its_samples_at_every_scrubbed_instant_and_plays() {
     let d = tempfile::tempdir().expect("tmp");
     let mcap = d.path().join("shift.mcap");
-    simulate(
-        &[
-            SHIFT_20_S,
-            &["--compare", "--out", mcap.to_str().expect("utf-8")],
-        ]
-        .concat(),
-    );
+    record_shift_with_second(&mcap);
     let (a, b) = (d.path().join("a.csv"), d.path().join("b.csv"));
     simulate(
         &[
@@ -253,13 +258,7 @@ fn a_shown_moment_of_a_recording_is_what_render_draws_then() {
     use mecanum_mrac::render::scene::SceneOptions;
     let d = tempfile::tempdir().expect("tmp");
     let mcap = d.path().join("shift.mcap");
-    simulate(
-        &[
-            SHIFT_20_S,
-            &["--compare", "--out", mcap.to_str().expect("utf-8")],
-        ]
-        .concat(),
-    );
+    record_shift_with_second(&mcap);
     let run = mecanum_mrac::recording::open(&mcap).expect("reads");
     let mut state = ViewerState::new(common::scenario("paper-flat", &[]), false).expect("state");
     state.show_run(&run, "shift.mcap", false).expect("replays");

@@ -145,22 +145,10 @@ pub fn static_scene(plant: &PlantParams, extent: PlaneExtent, path: &[Vec2]) -> 
         ),
     });
     let mut reference = entity(0.0, ROBOT.plane, "reference".into());
-    reference.lines.push(LinePrimitive {
-        r#type: line_primitive::Type::LineStrip as i32,
-        pose: pose(vector(0.0, 0.0, 0.006), identity()),
-        thickness: 3.0,
-        scale_invariant: true,
-        points: path
-            .iter()
-            .map(|p| Point3 {
-                x: f64::from(p.x),
-                y: f64::from(p.y),
-                z: 0.0,
-            })
-            .collect(),
-        color: color(REFERENCE_COLOR, 1.0),
-        ..LinePrimitive::default()
-    });
+    let points = path.iter().map(|p| [f64::from(p.x), f64::from(p.y)]);
+    reference
+        .lines
+        .push(line_strip(points, 0.006, REFERENCE_COLOR));
     SceneUpdate {
         deletions: Vec::new(),
         entities: vec![ramp, reference],
@@ -255,6 +243,23 @@ pub fn robot_scene(
     }
 }
 
+/// A line through plane points, `height_m` above the plane, 3 px wide at any zoom.
+fn line_strip(
+    points: impl Iterator<Item = [f64; 2]>,
+    height_m: f64,
+    rgb: (u8, u8, u8),
+) -> LinePrimitive {
+    LinePrimitive {
+        r#type: line_primitive::Type::LineStrip as i32,
+        pose: pose(vector(0.0, 0.0, height_m), identity()),
+        thickness: 3.0,
+        scale_invariant: true,
+        points: points.map(|[x, y]| Point3 { x, y, z: 0.0 }).collect(),
+        color: color(rgb, 1.0),
+        ..LinePrimitive::default()
+    }
+}
+
 fn label(at: Vector3, text: &str) -> TextPrimitive {
     TextPrimitive {
         pose: pose(at, identity()),
@@ -269,18 +274,9 @@ fn label(at: Vector3, text: &str) -> TextPrimitive {
 /// The trail travelled so far (plane m, oldest first) as one line.
 pub fn trail_scene(frames: RobotFrames, t_s: f64, trail_m: &[[f64; 2]]) -> SceneUpdate {
     let mut trail = entity(t_s, frames.plane, format!("{}/trail", frames.prefix));
-    trail.lines.push(LinePrimitive {
-        r#type: line_primitive::Type::LineStrip as i32,
-        pose: pose(vector(0.0, 0.0, 0.008), identity()),
-        thickness: 3.0,
-        scale_invariant: true,
-        points: trail_m
-            .iter()
-            .map(|&[x, y]| Point3 { x, y, z: 0.0 })
-            .collect(),
-        color: color(TRAIL_COLOR, 1.0),
-        ..LinePrimitive::default()
-    });
+    trail
+        .lines
+        .push(line_strip(trail_m.iter().copied(), 0.008, TRAIL_COLOR));
     SceneUpdate {
         deletions: Vec::new(),
         entities: vec![trail],
