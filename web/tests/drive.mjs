@@ -170,11 +170,21 @@ try {
     const openButton = pick ? await reveal(page, "Button", "Open TOML…") : null;
     if (openButton) {
       const [x0, y0, x1, y1] = openButton.rect;
-      const chooser = page.waitForEvent("filechooser", { timeout: 30000 });
-      await page.mouse.click((x0 + x1) / 2, (y0 + y1) / 2);
-      await (await chooser).setFiles(pick);
+      // The page opens the picker in the frame that sees the click, which must come within the browser's
+      // user-activation window (about 5 s in Chromium). A software-rendered frame that misses it loses the
+      // click, so the test clicks again, up to three times, and reports how many clicks it took.
+      let chooser = null;
+      let clicks = 0;
+      while (!chooser && clicks < 3) {
+        const waiting = page.waitForEvent("filechooser", { timeout: 15000 }).catch(() => null);
+        await page.mouse.click((x0 + x1) / 2, (y0 + y1) / 2);
+        clicks += 1;
+        chooser = await waiting;
+      }
+      if (!chooser) throw new Error(`no file picker after ${clicks} clicks on "Open TOML…"`);
+      await chooser.setFiles(pick);
       const opened = await until(page, (s) => s.status.startsWith("loaded") || s.status.includes("picked"), 10000);
-      report.steps.open = { button: openButton, status: opened };
+      report.steps.open = { button: openButton, status: opened, clicks };
     }
     const timing = await until(page, (s) => s.frames >= 120, 60000);
     report.steps.timing = { status: timing };
