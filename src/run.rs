@@ -60,21 +60,9 @@ pub fn run<E: From<ParamError>>(
     sampling: Sampling,
     mut on_sample: impl FnMut(&Snapshot) -> Result<(), E>,
 ) -> Result<RunSummary, E> {
-    run_observed(scenario, sampling, |_, snapshot| on_sample(snapshot))
-}
-
-/// As [`run`], handing `on_sample` the simulation too (the plant in effect, the events fired so far).
-///
-/// # Errors
-/// As [`run`].
-pub fn run_observed<E: From<ParamError>>(
-    scenario: &Scenario,
-    sampling: Sampling,
-    mut on_sample: impl FnMut(&Simulation, &Snapshot) -> Result<(), E>,
-) -> Result<RunSummary, E> {
     let mut runner = Runner::new(scenario, sampling)?;
     while let Some(snapshot) = runner.next_sample() {
-        on_sample(runner.simulation(), &snapshot)?;
+        on_sample(&snapshot)?;
     }
     Ok(runner.finish())
 }
