@@ -98,12 +98,17 @@ fn bench(c: &mut Criterion) {
         })
     });
     group.bench_function("rho: allocation::min_max_offset", |b| {
+        // What `Simulation::feasibility` does: the commanded body force split by B⁺, then the min-max.
+        let forces: Vec<_> = snapshots
+            .iter()
+            .map(|s| (sim.model().body_from_wheel() * s.command_n, s.limits_n))
+            .collect();
         let mut k = 0;
         b.iter(|| {
-            k = (k + 1) % snapshots.len();
-            let s = &snapshots[k];
-            let u = sim.model().wheel_from_body() * (sim.model().body_from_wheel() * s.command_n);
-            black_box(allocation::min_max_offset(&u, &s.limits_n))
+            k = (k + 1) % forces.len();
+            let (force, limits) = &forces[k];
+            let u = sim.model().wheel_from_body() * black_box(force);
+            black_box(allocation::min_max_offset(&u, limits))
         })
     });
     group.bench_function("lambda_min: InformationWindow::push (per step)", |b| {

@@ -1,4 +1,5 @@
-//! The UI's fonts: a DejaVu subset for all text, egui's Hack for monospace, egui's icons as the fallback.
+//! The UI's fonts: a DejaVu subset for all text, a Hack subset (ASCII and Latin-1) for monospace, egui's
+//! icons as the fallback.
 //! egui shapes a grapheme cluster in the face that has its base character, and its default proportional
 //! face (Ubuntu Light) lacks the combining circumflex and dot, so "θ̂" and "q̇" would lose their marks;
 //! DejaVu has both and positions the mark over the letter. Ubuntu Light is not included at all (egui's
@@ -11,16 +12,17 @@ use std::sync::Arc;
 /// change from frame to frame do not make the text around them jitter.
 pub const SANS_TTF: &[u8] = include_bytes!("../assets/fonts/DejaVuSans-ui.ttf");
 
-/// The proportional family is the DejaVu subset, the monospace one egui's Hack (egui_plot writes its
-/// readouts in it; no estimate is written in it) with DejaVu behind it; both end with egui's icons (the
-/// symbols of `egui::special_emojis`), as egui's own definitions do.
+/// The monospace face: egui's Hack, cut to ASCII and Latin-1 (licence: `assets/fonts/Hack-LICENSE.txt`).
+pub const MONO_TTF: &[u8] = include_bytes!("../assets/fonts/Hack-ui.ttf");
+
+/// The proportional family is the DejaVu subset, the monospace one the Hack subset (egui_plot writes its
+/// readouts in it; no estimate is written in it) with DejaVu behind it for every other character; both end
+/// with egui's icons (the symbols of `egui::special_emojis`), as egui's own definitions do.
 pub fn definitions() -> egui::FontDefinitions {
     let mut fonts = egui::FontDefinitions::empty();
     let data = |bytes: &'static [u8]| Arc::new(egui::FontData::from_static(bytes));
     fonts.font_data.insert("dejavu-sans".into(), data(SANS_TTF));
-    fonts
-        .font_data
-        .insert("Hack".into(), data(epaint_default_fonts::HACK_REGULAR));
+    fonts.font_data.insert("Hack".into(), data(MONO_TTF));
     // Scaled as egui scales it.
     fonts.font_data.insert(
         "egui-icons".into(),
@@ -109,6 +111,31 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// The Hack subset keeps monospace a fixed pitch for ASCII and Latin-1, and a character it lacks
+    /// still draws, from the DejaVu subset behind it.
+    #[test]
+    fn monospace_is_fixed_pitch_and_falls_back_for_what_hack_lacks() {
+        let mono = egui::FontFamily::Monospace;
+        let width = |text: &str| union(&drawn(definitions(), mono.clone(), text, 1.0)).width();
+        let narrow = width("i.i.i.i.i.i.i.i.i.iX");
+        let wide = width("MWMWMWMWMWMWMWMWMWMX");
+        assert!(
+            (narrow - wide).abs() < 1.5,
+            "monospace is not fixed pitch: {narrow} against {wide}"
+        );
+        assert!(
+            (width("é°±µ×÷Ä00") - width("abcdefgh0")).abs() < 1.5,
+            "Latin-1 is not in the monospace face"
+        );
+        for text in ["θ", "→", "√", "∑", "ω"] {
+            assert_eq!(
+                drawn(definitions(), mono.clone(), text, 1.0).len(),
+                1,
+                "{text:?} draws nothing in monospace"
+            );
         }
     }
 

@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
-# Regenerates the UI's DejaVu subsets (DejaVu fonts licence: DejaVu-LICENSE.txt). egui picks a face per
+# Regenerates the UI's font subsets: DejaVu Sans (licence: DejaVu-LICENSE.txt) and Hack (Hack-LICENSE.txt). egui picks a face per
 # grapheme cluster by its base character, so θ̂, q̇ and ẋ shape with their combining marks only in a face
 # that has both: this subset comes first in the viewer's and the HUD's proportional family. (DejaVu Sans
 # Mono draws a mark in a cell of its own, beside the letter, so the UI sets no estimate in monospace.)
-# Needs fontTools (`pip install fonttools`) and Debian's fonts-dejavu-core (the source).
+# Needs fontTools (`pip install fonttools`), Debian's fonts-dejavu-core and egui's font crate in Cargo's
+# registry (the sources).
 set -euo pipefail
 cd "$(dirname "$0")"
 ranges="U+0020-007E,U+00A0-017F,U+0300-036F,U+0370-03FF,U+1D40,U+1E00-1EFF,U+2000-206F,U+2070-209F,U+2190-21FF,U+2200-22FF,U+2500-259F,U+25A0-25FF"
 pyftsubset /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf --unicodes="$ranges" --layout-features='*' --output-file=DejaVuSans-ui.ttf
+# Hack, the monospace face (egui_plot's readouts), for ASCII and Latin-1 only: egui falls back to the DejaVu
+# subset behind it for any other character, and the page downloads 120 kB less (gzipped).
+hack=$(ls "${CARGO_HOME:-$HOME/.cargo}"/registry/src/*/epaint_default_fonts-0.37.*/fonts/Hack-Regular.ttf | tail -n 1)
+pyftsubset "$hack" --unicodes="U+0020-007E,U+00A0-00FF,U+2026,U+2212" --layout-features='*' --output-file=Hack-ui.ttf
 # θ̂ as one precomposed glyph (θ with the circumflex centred over it, made from the font's own two glyphs),
 # at U+E000 (private use) and as a ccmp ligature of θ + U+0302: egui (0.37) shapes θ̂ into it, because its
 # mark-positioned circumflex is lost at some sizes (12.5 and 13 px, egui's body text, among them; see

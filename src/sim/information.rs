@@ -3,17 +3,16 @@
 //! means every parameter is excited.
 //!
 //! The window is kept as 200 block sums of YᵀY·dt, so its memory does not depend on dt; λ_min is refreshed
-//! each time a block completes (every T/200, 50 ms for the 10 s window), which keeps its cost per step small.
+//! each time a block completes (every T/200, 50 ms for the 10 s window), from the last block's eigenvector
+//! (`smallest_eigenvalue`), which keeps its cost per step small.
 
-use super::regressor::Regressor;
-use nalgebra::SMatrix;
+use super::regressor::{Regressor, XY_ROW_COLUMNS, YAW_ROW_COLUMNS, in_support};
+use super::smallest_eigenvalue::{Eigenvector, Gram, smallest_eigenpair};
 
 /// The window length T, s.
 pub const WINDOW_S: f64 = 10.0;
 /// Number of blocks the window is made of.
 const BLOCKS: usize = 200;
-
-type Gram = SMatrix<f64, 7, 7>;
 
 /// The sliding information window of one simulation.
 #[derive(Debug, Clone)]
@@ -34,6 +33,8 @@ pub struct InformationWindow {
     /// Window length in steps.
     window_steps: u64,
     lambda_min: f64,
+    /// The eigenvector of `lambda_min` (zero before the first block), where the next solve starts.
+    eigenvector: Eigenvector,
 }
 
 impl InformationWindow {
@@ -53,6 +54,7 @@ impl InformationWindow {
             covered_steps: 0,
             window_steps: block_steps.saturating_mul(window_steps.div_ceil(block_steps)),
             lambda_min: 0.0,
+            eigenvector: Eigenvector::zeros(),
         }
     }
 
@@ -61,17 +63,35 @@ impl InformationWindow {
         *self = Self::new(self.dt_s);
     }
 
-    /// Adds one step's regressor.
+    /// Adds one step's regressor, which is zero outside the columns of
+    /// [`XY_ROW_COLUMNS`] and [`YAW_ROW_COLUMNS`], as every variant's is.
     #[inline]
     pub fn push(&mut self, y: &Regressor) {
+        debug_assert!(
+            (0..3).all(|r| (0..7).all(|c| in_support(r, c) || y[(r, c)] == 0.0)),
+            "a regressor non-zero outside its support: {y}"
+        );
         // The upper triangle of YᵀY only (the Gram is symmetric), without dt: a block is mirrored and scaled
-        // once, when it completes.
+        // once, when it completes. Products with an entry outside Y's support (an exact 0) are left out; the
+        // others are added in the same order, so the sums are the same to the bit.
         let ys = y.as_slice();
         let partial = self.partial.as_mut_slice();
-        for b in 0..7 {
-            let (y0b, y1b, y2b) = (ys[3 * b], ys[3 * b + 1], ys[3 * b + 2]);
-            for a in 0..=b {
-                partial[7 * b + a] += ys[3 * a] * y0b + ys[3 * a + 1] * y1b + ys[3 * a + 2] * y2b;
+        let both_rows =
+            |a: usize, b: usize| YAW_ROW_COLUMNS.contains(&a) && YAW_ROW_COLUMNS.contains(&b);
+        for (ib, &b) in XY_ROW_COLUMNS.iter().enumerate() {
+            for &a in &XY_ROW_COLUMNS[..=ib] {
+                let mut sum = ys[3 * a] * ys[3 * b] + ys[3 * a + 1] * ys[3 * b + 1];
+                if both_rows(a, b) {
+                    sum += ys[3 * a + 2] * ys[3 * b + 2];
+                }
+                partial[7 * b + a] += sum;
+            }
+        }
+        for (ib, &b) in YAW_ROW_COLUMNS.iter().enumerate() {
+            for &a in &YAW_ROW_COLUMNS[..=ib] {
+                if !(XY_ROW_COLUMNS.contains(&a) && XY_ROW_COLUMNS.contains(&b)) {
+                    partial[7 * b + a] += ys[3 * a + 2] * ys[3 * b + 2];
+                }
             }
         }
         self.partial_steps += 1;
@@ -96,13 +116,9 @@ impl InformationWindow {
                 self.sum = self.blocks.iter().sum();
             }
         }
-        // Eigenvalues only: nothing reads the eigenvectors.
-        let smallest = self
-            .sum
-            .symmetric_eigenvalues()
-            .iter()
-            .copied()
-            .fold(f64::INFINITY, f64::min);
+        let (smallest, eigenvector) =
+            smallest_eigenpair(&self.sum, &self.eigenvector, self.lambda_min);
+        self.eigenvector = eigenvector;
         // YᵀY is positive semi-definite: a negative eigenvalue is rounding.
         self.lambda_min = smallest.max(0.0);
     }
@@ -122,10 +138,13 @@ impl InformationWindow {
 mod tests {
     use super::*;
 
-    /// A regressor with a single 1 in column `j` (row j mod 3).
+    /// A regressor with a single 1 in column `j` (in the first row where Y's column `j` can be non-zero).
     fn unit(j: usize) -> Regressor {
         let mut y = Regressor::zeros();
-        y[(j % 3, j)] = 1.0;
+        let row = (0..3)
+            .find(|&r| in_support(r, j))
+            .expect("every column has a row");
+        y[(row, j)] = 1.0;
         y
     }
 
@@ -154,7 +173,7 @@ mod tests {
         let mut window = InformationWindow::new(dt);
         let mut direct = Gram::zeros();
         for _ in 0..3000 {
-            let y = Regressor::from_fn(|_, _| next());
+            let y = Regressor::from_fn(|r, c| if in_support(r, c) { next() } else { 0.0 });
             window.push(&y);
             direct += y.transpose() * y * dt;
         }

@@ -14,6 +14,7 @@ pub mod params;
 pub mod reference;
 pub mod regressor;
 pub mod simulation;
+mod smallest_eigenvalue;
 
 pub use adaptation::AdaptationLaw;
 pub use allocation::AllocationMethod;

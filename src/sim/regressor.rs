@@ -10,6 +10,21 @@ use nalgebra::{SMatrix, Vector3};
 /// The 3×7 regressor: rows are the body x, y and yaw equations, columns θ1..θ7.
 pub type Regressor = SMatrix<f64, 3, 7>;
 
+/// The columns where the x and y rows (0 and 1) of Y can be non-zero in any variant: elsewhere in those rows
+/// every variant writes an exact 0, so sums of products over Y can skip the rest.
+pub const XY_ROW_COLUMNS: [usize; 4] = [0, 2, 3, 4];
+/// The same for the yaw row (2).
+pub const YAW_ROW_COLUMNS: [usize; 5] = [1, 2, 3, 5, 6];
+
+/// Whether `Y[row, column]` can be non-zero ([`XY_ROW_COLUMNS`], [`YAW_ROW_COLUMNS`]).
+pub fn in_support(row: usize, column: usize) -> bool {
+    if row < 2 {
+        XY_ROW_COLUMNS.contains(&column)
+    } else {
+        YAW_ROW_COLUMNS.contains(&column)
+    }
+}
+
 /// The signals the regressor is built from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RegressorInput {
@@ -113,4 +128,44 @@ fn printed(input: &RegressorInput) -> Regressor {
         0.0, dwr, y33, y34, 0.0,         g * cos_phi, -g * sin_phi,
     ]);
     y
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_variant_is_zero_outside_the_support() {
+        let mut uniform = crate::sim::uniform_sequence(0x51_7cc1_b727_220a);
+        let mut next = move || 4.0 * uniform() - 2.0;
+        for _ in 0..200 {
+            let phi = 7.0 * next();
+            let input = RegressorInput {
+                heading: Heading {
+                    sin: phi.sin(),
+                    cos: phi.cos(),
+                },
+                omega: next(),
+                v_r: Vector3::new(next(), next(), next()),
+                v_r_dot: Vector3::new(next(), next(), next()),
+                gravity_m_s2: 9.81,
+            };
+            for (variant, coriolis) in [
+                (RegressorVariant::Matched, CoriolisModel::Exact),
+                (RegressorVariant::Matched, CoriolisModel::Paper),
+                (RegressorVariant::Printed, CoriolisModel::Exact),
+            ] {
+                let y = regressor(variant, coriolis, &input);
+                for row in 0..3 {
+                    for column in 0..7 {
+                        assert!(
+                            in_support(row, column) || y[(row, column)] == 0.0,
+                            "{variant:?}/{coriolis:?}: Y[{row}, {column}] = {}",
+                            y[(row, column)]
+                        );
+                    }
+                }
+            }
+        }
+    }
 }
