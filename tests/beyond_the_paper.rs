@@ -259,7 +259,12 @@ fn identify_slope_learns_all_seven_parameters_and_the_parabola_carries_no_inform
     let info = &summary.metrics.information;
     assert!(info.min.is_some_and(|m| m > 1.0), "{info:?}");
     let flat = common::run_collect(&common::scenario("paper-flat", &[]), 10.0).1;
-    assert_eq!(flat.metrics.information.min, Some(0.0));
+    // Zero but for rounding (the window's λ_min is a Rayleigh quotient, about 1e-41 here).
+    let flat_min = flat.metrics.information.min;
+    assert!(
+        flat_min.is_some_and(|m| (0.0..1e-12).contains(&m)),
+        "{flat_min:?}"
+    );
     // With the paper's Γ1 it takes much longer (the study: 176 s).
     let (slow, _) = common::run_collect(
         &common::scenario(

@@ -168,15 +168,19 @@ fn bad_recordings_are_refused_with_their_reason() {
     let zip = d.path().join("zip.mcap");
     std::fs::write(&zip, b"PK\x03\x04 something else entirely").expect("write");
     assert!(refused(&zip).contains("zip.mcap is not an MCAP recording"));
-    // A middle byte flipped inside a compressed chunk: damaged, not a panic.
+    // Two middle bytes flipped inside a compressed chunk: refused as damaged (the chunk's CRC, or its zstd
+    // frame), not read as other numbers and not a panic.
     let mut flipped = bytes.clone();
     let k = bytes.len() / 3;
     flipped[k] ^= 0xff;
     flipped[k + 1] ^= 0x5a;
     let flip = d.path().join("flipped.mcap");
     std::fs::write(&flip, &flipped).expect("write");
-    let o = bin().arg("inspect").arg(&flip).output().expect("runs");
-    assert!(!String::from_utf8_lossy(&o.stderr).contains("panicked"));
+    let err = refused(&flip);
+    assert!(
+        err.contains("flipped.mcap is damaged") && !err.contains("panicked"),
+        "{err}"
+    );
     // An MCAP from elsewhere: no scenario attached.
     let foreign = d.path().join("foreign.mcap");
     {

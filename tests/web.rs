@@ -31,22 +31,23 @@ fn site() -> PathBuf {
 }
 
 /// Serves `root` on 127.0.0.1 (a port of the system's choosing) for the rest of the test process.
-fn serve(root: PathBuf) -> String {
+fn serve(root: PathBuf, runs: PathBuf) -> String {
     let listener = TcpListener::bind("127.0.0.1:0").expect("bind 127.0.0.1");
     let port = listener.local_addr().expect("address").port();
     std::thread::spawn(move || {
         for stream in listener.incoming().flatten() {
-            let root = root.clone();
+            let (root, runs) = (root.clone(), runs.clone());
             std::thread::spawn(move || {
                 // A browser that hangs up mid-answer is nothing to report.
-                let _ = answer(&root, stream);
+                let _ = answer(&root, &runs, stream);
             });
         }
     });
     format!("http://127.0.0.1:{port}/")
 }
 
-fn answer(root: &Path, mut stream: TcpStream) -> std::io::Result<()> {
+/// `runs/NAME` is `runs`' file NAME (recordings beside the site); any other path is `root`'s.
+fn answer(root: &Path, runs: &Path, mut stream: TcpStream) -> std::io::Result<()> {
     let mut reader = BufReader::new(stream.try_clone()?);
     let mut request = String::new();
     reader.read_line(&mut request)?;
@@ -66,6 +67,10 @@ fn answer(root: &Path, mut stream: TcpStream) -> std::io::Result<()> {
         "index.html"
     } else {
         path.trim_start_matches('/')
+    };
+    let (root, name) = match name.strip_prefix("runs/") {
+        Some(run) => (runs, run),
+        None => (root, name),
     };
     let file = root.join(name);
     // What a static server with pre-compression on does (nginx `gzip_static`, Caddy `precompressed`): the
@@ -143,9 +148,21 @@ fn drive(backend: &str) -> Run {
     let _turn = ONE_BROWSER
         .lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner);
-    let base = serve(site());
     let dir = std::env::temp_dir().join(format!("mecanum-web-{backend}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
+    // The recording the page opens by a run= link and through "Open run…": paper-slope at another slope, so
+    // that only a page that read its attached scenario shows that slope.
+    let runs = dir.join("runs");
+    std::fs::create_dir_all(&runs).expect("runs dir");
+    let recording = runs.join(RUN_NAME);
+    let written = Command::new(env!("CARGO_BIN_EXE_mecanum-mrac"))
+        .args(["simulate", "-s", "paper-slope", "--set", "sim.duration=5"])
+        .args(["--set", "terrain.slope=0.2", "--out"])
+        .arg(&recording)
+        .output()
+        .expect("simulate runs");
+    assert!(written.status.success(), "{written:?}");
+    let base = serve(site(), runs);
     let script = repo().join("web/tests/drive.mjs");
     assert!(
         repo()
@@ -163,6 +180,7 @@ fn drive(backend: &str) -> Run {
         .arg(backend)
         .arg(&dir)
         .arg(&pick)
+        .arg(&recording)
         .output()
         .unwrap_or_else(|e| panic!("cannot run node (install Debian's nodejs): {e}"));
     assert!(
@@ -175,6 +193,9 @@ fn drive(backend: &str) -> Run {
     let report: Value = serde_json::from_str(&text).expect("report is JSON");
     Run { report, dir }
 }
+
+/// The recording the page opens.
+const RUN_NAME: &str = "slope-0.2.mcap";
 
 /// The scenario the tests open through the file picker.
 const PICKED_TOML: &str = "name = \"picked robot\"\n[terrain]\nslope = 0.3\n[robot]\nmass = 30.0\n";
@@ -461,6 +482,51 @@ fn open_reads_the_picked_file(backend: &str) {
     assert_eq!(f(&status["slope_rad"]), 0.3);
 }
 
+/// A run= link opens the recording: the page fetched it, decoded it, simulated its attached scenario again
+/// and found every one of its 501 samples equal (the status says so), and shows it paused at t = 0 with the
+/// recording's slope; "Copy link" gives the run= link back, and "Open run…" opens the same file.
+fn run_link_opens_the_recording(backend: &str) {
+    let step = run(backend).step("run_link");
+    let opened = &step["opened"];
+    assert!(
+        errors(opened).is_empty(),
+        "{:?} {}",
+        errors(opened),
+        step["messages"]
+    );
+    let text = opened["status"].as_str().unwrap_or_default();
+    assert!(
+        text.starts_with(&format!("opened {RUN_NAME}: 501 samples at 100 Hz"))
+            && text.contains("each equal to its scenario simulated here"),
+        "{text}"
+    );
+    assert_eq!(opened["scenario"], "paper-slope");
+    assert_eq!(f(&opened["slope_rad"]), 0.2);
+    assert_eq!(f(&opened["t_s"]), 0.0);
+    assert_eq!(opened["playing"], false);
+    let url = step["url"].as_str().unwrap_or_default();
+    assert!(
+        url.ends_with(&format!("?run=runs%2F{RUN_NAME}"))
+            || url.ends_with(&format!("?run=runs/{RUN_NAME}")),
+        "{url}"
+    );
+    let picked = step["picked"]["status"].as_str().unwrap_or_default();
+    assert!(
+        picked.starts_with(&format!("opened {RUN_NAME}: 501 samples")),
+        "{picked}"
+    );
+}
+
+/// A run= link to a file the server does not have: the page says which and why.
+fn missing_run_is_explained(backend: &str) {
+    let step = run(backend).step("run_missing");
+    let shown = step["messages"].to_string();
+    assert!(
+        shown.contains("cannot fetch runs/missing.mcap: the server answered 404"),
+        "{shown}"
+    );
+}
+
 /// At a phone's size (390×844 CSS px, three device pixels each, touch): the scene takes the full width, a
 /// finger dragged across it orbits the camera, and a tap opens the control panel's drawer.
 fn phone_layout_scene_touch_and_drawer(backend: &str) {
@@ -513,5 +579,7 @@ on_both!(
     invalid_set_is_shown,
     screenshot_downloads_a_png,
     save_downloads_the_edited_scenario,
-    open_reads_the_picked_file
+    open_reads_the_picked_file,
+    run_link_opens_the_recording,
+    missing_run_is_explained
 );

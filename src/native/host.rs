@@ -162,7 +162,9 @@ impl Host for NativeHost {
             HostAction::Save(path) => save_settings(state, &path),
             HostAction::OpenRun { path, compare } => open_run(state, &path, compare),
             // The desktop has paths to type and no address bar: the panel offers neither.
-            HostAction::PickScenarioFile | HostAction::CopyLink => {}
+            HostAction::PickScenarioFile
+            | HostAction::CopyLink
+            | HostAction::PickRunFile { .. } => {}
         }
     }
 

@@ -5,8 +5,9 @@
 pub mod reader;
 pub mod sample;
 pub mod scene;
-pub mod topics;
 mod writer;
+
+pub use crate::recorded::topics;
 
 pub use reader::{ReadError, RecordedRobot, Recording, open};
 pub use writer::{Recorder, RecordingError, Track};

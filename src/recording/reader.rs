@@ -2,23 +2,19 @@
 //! events; and the same from a `simulate --out run.csv --metrics run.json` pair. Damaged, foreign and huge
 //! files are refused with the reason, never half-read.
 
-use super::sample::RobotSample;
 use super::topics;
 use crate::input::{self, InputError};
 use crate::output::csv;
+use crate::recorded::mcap::{self, McapError};
+use crate::recorded::rate_of;
 pub use crate::recorded::{RecordedRobot, Recording};
 use crate::scenario::{Scenario, ScenarioError};
-use foxglove::Decode;
-use foxglove::schemas::Log;
 use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
 /// Most bytes of a recording read (about 40 simulated minutes of two robots at 100 Hz).
 pub const RECORDING_LIMIT_BYTES: u64 = 1 << 30;
-
-/// MCAP's magic, at both ends of a finished file.
-const MAGIC: &[u8] = b"\x89MCAP0\r\n";
 
 /// Why a recording (or a CSV + metrics pair) could not be read. Every variant names the file.
 #[derive(Debug, thiserror::Error)]
@@ -149,125 +145,26 @@ fn read_bounded(path: &Path, limit_bytes: u64, what: &'static str) -> Result<Vec
 /// [`ReadError`] naming the file and what is wrong with it.
 pub fn read_mcap(path: &Path) -> Result<Recording, ReadError> {
     let bytes = read_bounded(path, RECORDING_LIMIT_BYTES, "recording")?;
-    let file = || path.to_path_buf();
-    if !bytes.starts_with(MAGIC) {
-        return Err(ReadError::NotMcap { path: file() });
-    }
-    let damaged = |reason: String| ReadError::Damaged {
-        path: file(),
-        reason,
-    };
-    if !bytes.ends_with(MAGIC) {
-        return Err(damaged(format!(
-            "{} bytes, without the closing magic bytes",
-            bytes.len()
-        )));
-    }
-    let summary = mcap::Summary::read(&bytes)
-        .map_err(|e| damaged(e.to_string()))?
-        .ok_or_else(|| damaged("no summary section".into()))?;
-    let mut attachments = BTreeMap::new();
-    for index in &summary.attachment_indexes {
-        let a = mcap::read::attachment(&bytes, index).map_err(|e| damaged(e.to_string()))?;
-        attachments.insert(a.name.clone(), a.data.into_owned());
-    }
-    let mut metadata = BTreeMap::new();
-    for index in &summary.metadata_indexes {
-        let m = mcap::read::metadata(&bytes, index).map_err(|e| damaged(e.to_string()))?;
-        metadata.insert(m.name, m.metadata);
-    }
-    let attachment = |name: &'static str| {
-        attachments
-            .get(name)
-            .ok_or(ReadError::MissingAttachment { path: file(), name })
-    };
-    let scenario_of = |name: &'static str, text: &[u8]| {
-        let text = String::from_utf8_lossy(text);
-        Scenario::from_toml("recording", name, &text, &[]).map_err(|e| ReadError::Scenario {
-            path: file(),
-            source: Box::new(e),
-        })
-    };
-    let mut scenario = scenario_of(
-        topics::SCENARIO_ATTACHMENT,
-        attachment(topics::SCENARIO_ATTACHMENT)?,
-    )?;
-    let metrics: serde_json::Value =
-        serde_json::from_slice(attachment(topics::METRICS_ATTACHMENT)?).map_err(|e| {
-            ReadError::Metrics {
-                path: file(),
-                reason: format!(
-                    "its attachment `{}` is not JSON: {e}",
-                    topics::METRICS_ATTACHMENT
-                ),
-            }
-        })?;
-    if let Some(slug) = metrics.get("scenario").and_then(|s| s.as_str()) {
-        scenario.slug = slug.to_string();
-    }
-    let compare_scenario = attachments
-        .get(topics::COMPARE_SCENARIO_ATTACHMENT)
-        .map(|text| scenario_of(topics::COMPARE_SCENARIO_ATTACHMENT, text))
-        .transpose()?;
-    let mut robot = RecordedRobot { rows: Vec::new() };
-    let mut compare = RecordedRobot { rows: Vec::new() };
-    let mut events = Vec::new();
-    let mut topic_counts = BTreeMap::new();
-    let robot_topic = format!("/{}/{}", super::scene::ROBOT.prefix, topics::SAMPLE);
-    let compare_topic = format!("/{}/{}", super::scene::COMPARE.prefix, topics::SAMPLE);
-    for message in mcap::MessageStream::new(&bytes).map_err(|e| damaged(e.to_string()))? {
-        let message = message.map_err(|e| damaged(e.to_string()))?;
-        let topic = &message.channel.topic;
-        *topic_counts.entry(topic.clone()).or_insert(0) += 1;
-        let undecodable = |reason: String| ReadError::Message {
-            path: file(),
-            topic: topic.clone(),
+    let path = path.to_path_buf();
+    mcap::parse(&bytes).map_err(|e| match e {
+        McapError::NotMcap => ReadError::NotMcap { path },
+        McapError::Damaged(reason) => ReadError::Damaged { path, reason },
+        McapError::MissingAttachment(name) => ReadError::MissingAttachment { path, name },
+        McapError::Message { topic, reason } => ReadError::Message {
+            path,
+            topic,
             reason,
-        };
-        if *topic == robot_topic || *topic == compare_topic {
-            let sample = RobotSample::decode(message.data.as_ref())
-                .map_err(|e| undecodable(e.to_string()))?;
-            let rows = if *topic == robot_topic {
-                &mut robot.rows
-            } else {
-                &mut compare.rows
-            };
-            rows.push(sample.values());
-        } else if topic == topics::EVENTS {
-            let log = Log::decode(message.data.as_ref()).map_err(|e| undecodable(e.to_string()))?;
-            events.push((message.log_time as f64 / 1e9, log.name, log.message));
-        }
-    }
-    if robot.rows.is_empty() {
-        return Err(ReadError::NoSamples { path: file() });
-    }
-    let by_time = |a: &[f64; csv::COLUMNS], b: &[f64; csv::COLUMNS]| a[0].total_cmp(&b[0]);
-    robot.rows.sort_by(by_time);
-    compare.rows.sort_by(by_time);
-    events.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let sample_hz = metadata
-        .get(topics::METADATA)
-        .and_then(|m| m.get("sample_hz"))
-        .and_then(|v| v.parse().ok())
-        .unwrap_or_else(|| rate_of(&robot.rows));
-    Ok(Recording {
-        scenario,
-        compare_scenario,
-        metrics,
-        robot,
-        compare: (!compare.rows.is_empty()).then_some(compare),
-        events,
-        topics: topic_counts,
-        sample_hz,
+        },
+        McapError::NoSamples => ReadError::NoSamples { path },
+        McapError::Scenario(source) => ReadError::Scenario { path, source },
+        McapError::Metrics(e) => ReadError::Metrics {
+            path,
+            reason: format!(
+                "its attachment `{}` is not JSON: {e}",
+                topics::METRICS_ATTACHMENT
+            ),
+        },
     })
-}
-
-/// Samples per second from the first two rows' times (1 for a single row).
-fn rate_of(rows: &[[f64; csv::COLUMNS]]) -> f64 {
-    match rows {
-        [a, b, ..] if b[0] > a[0] => (1.0 / (b[0] - a[0]) * 1e6).round() / 1e6,
-        _ => 1.0,
-    }
 }
 
 /// Most bytes of a CSV read (a day at 100 Hz is about 2.5 GB; this is 40 minutes).

@@ -120,25 +120,12 @@ impl RobotSample {
 }
 
 /// Decoding, for reading recordings back. The derive writes the fields with tags 1..32 in declaration order
-/// (the schema test below checks that order); this reads them with prost's wire-format functions (the ones
-/// prost's own derive expands to), a missing field being 0 as in proto3.
+/// (the schema test below checks that order), which is how [`crate::recorded::wire::decode_row`] reads them.
 impl foxglove::Decode for RobotSample {
     type Error = prost::DecodeError;
 
-    fn decode(mut buf: impl foxglove::bytes::Buf) -> Result<Self, Self::Error> {
-        use prost::encoding::{DecodeContext, decode_key, double, skip_field};
-        let mut values = [0.0_f64; csv::COLUMNS];
-        while buf.has_remaining() {
-            let (tag, wire_type) = decode_key(&mut buf)?;
-            match usize::try_from(tag)
-                .ok()
-                .and_then(|t| values.get_mut(t.wrapping_sub(1)))
-            {
-                Some(value) => double::merge(wire_type, value, &mut buf, DecodeContext::default())?,
-                None => skip_field(wire_type, tag, &mut buf, DecodeContext::default())?,
-            }
-        }
-        Ok(Self::from_values(&values))
+    fn decode(buf: impl foxglove::bytes::Buf) -> Result<Self, Self::Error> {
+        Ok(Self::from_values(&crate::recorded::wire::decode_row(buf)?))
     }
 }
 

@@ -2,6 +2,7 @@
 //! reference path, chassis and wheels, force arrows coloured by friction share, the true and estimated CoG,
 //! the trail). Geometry and colours are the renderer's, so a recording looks like this viewer's picture.
 
+use super::topics;
 use crate::render::scene::{
     COG_YELLOW, DECK_COLOR, PlaneExtent, REFERENCE_COLOR, TRAIL_COLOR, WHEEL_FORCE_SIGNS,
     cog_marker_height_m, deck_top_m, utilisation_srgb,
@@ -33,13 +34,13 @@ pub struct RobotFrames {
 pub const ROBOT: RobotFrames = RobotFrames {
     plane: "plane",
     body: "body",
-    prefix: "robot",
+    prefix: topics::ROBOT_PREFIX,
 };
 /// The comparison robot's frames (it may run on another slope).
 pub const COMPARE: RobotFrames = RobotFrames {
     plane: "compare_plane",
     body: "compare_body",
-    prefix: "compare",
+    prefix: topics::COMPARE_PREFIX,
 };
 
 /// A simulated time as a Foxglove timestamp.

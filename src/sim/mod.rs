@@ -8,6 +8,7 @@ pub mod controller;
 pub mod events;
 pub mod information;
 pub mod integrator;
+pub mod math;
 pub mod model;
 pub mod param_error;
 pub mod params;

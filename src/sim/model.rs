@@ -23,7 +23,7 @@ impl Heading {
     /// The heading of yaw `phi_rad`.
     #[inline]
     pub fn new(phi_rad: f64) -> Self {
-        let (sin, cos) = phi_rad.sin_cos();
+        let (sin, cos) = super::math::sin_cos(phi_rad);
         Self { sin, cos }
     }
 
@@ -160,7 +160,7 @@ impl Model {
         let wheel_from_body = body_from_wheel.transpose() * gram_inv;
         let normal_n = Vector4::from(params.normal_forces_n());
         let limits_n = normal_n * params.friction;
-        let sin_a = params.slope_rad.sin();
+        let sin_a = super::math::sin(params.slope_rad);
         let theta = Theta::from_column_slice(&[
             m,
             params.inertia_kg_m2,

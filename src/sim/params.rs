@@ -147,7 +147,7 @@ impl PlantParams {
 
     /// The static normal force N_i on each wheel, N (docs/MODEL.md numbering; no load transfer).
     pub fn normal_forces_n(&self) -> [f64; 4] {
-        let weight_n = self.mass_kg * self.gravity_m_s2 * self.slope_rad.cos();
+        let weight_n = self.mass_kg * self.gravity_m_s2 * super::math::cos(self.slope_rad);
         let [x_g, y_g] = self.cog_m;
         WHEEL_POSITION_SIGNS.map(|(sx, sy)| {
             weight_n / 4.0 * (1.0 + sx * x_g / self.half_width_m + sy * y_g / self.half_length_m)

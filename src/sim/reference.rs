@@ -54,7 +54,7 @@ impl AxisReference {
         }
         for term in &self.sines {
             let w = term.angular_frequency_rad_s;
-            let (sin_arg, cos_arg) = (w * t_s + term.phase_rad).sin_cos();
+            let (sin_arg, cos_arg) = super::math::sin_cos(w * t_s + term.phase_rad);
             out.value += term.amplitude * sin_arg;
             out.rate += term.amplitude * w * cos_arg;
             out.accel -= term.amplitude * w * w * sin_arg;

@@ -100,4 +100,9 @@ pub enum HostAction {
         /// As the second robot beside the run shown.
         compare: bool,
     },
+    /// Show the browser's file picker for a recording (the page answers with [`Action::ShowRun`]).
+    PickRunFile {
+        /// As the second robot beside the run shown.
+        compare: bool,
+    },
 }

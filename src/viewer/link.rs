@@ -16,6 +16,7 @@ const KEYS: &[&str] = &[
     "compare-set",
     "paused",
     "backend",
+    "run",
 ];
 
 /// Why a link could not be read or written.
@@ -63,6 +64,8 @@ pub struct LinkRequest {
     pub paused: bool,
     /// `backend=webgpu|webgl2|auto`, as typed.
     pub backend: Option<String>,
+    /// `run=URL`: a recording to fetch and open (relative to the page, or any URL the browser may fetch).
+    pub run: Option<String>,
     /// What could not be read: unknown parameters, repeated ones, bad flags.
     pub errors: Vec<String>,
 }
@@ -91,6 +94,10 @@ pub fn parse_query(query: &str) -> LinkRequest {
                 Err(e) => request.errors.push(e.to_string()),
             },
             "backend" => request.backend = Some(value),
+            "run" if request.run.is_some() => request
+                .errors
+                .push("link: `run=` is given twice; a link opens one recording".to_string()),
+            "run" => request.run = Some(value),
             other => request.errors.push(format!(
                 "link: unknown parameter `{other}`{} (valid: {})",
                 nearest(other, KEYS).map_or(String::new(), |n| format!("; did you mean `{n}`?")),
@@ -171,6 +178,11 @@ pub fn link_query(
         query.push_str(&format!("&set={}={}", encode(&key), encode(&value)));
     }
     Ok(query)
+}
+
+/// The query of a link that opens the recording at `url` (`run=URL`).
+pub fn run_query(url: &str) -> String {
+    format!("run={}", encode(url))
 }
 
 /// `KEY=VALUE` for every leaf of `edited` that `base` lacks or holds with another value.

@@ -112,6 +112,20 @@ pub fn pick_text_file(
     accept: &str,
     done: impl FnOnce(Result<(String, String), DomError>) + 'static,
 ) -> Result<(), DomError> {
+    // As `File.text()` reads it: UTF-8, anything else replaced.
+    pick_file(accept, move |picked| {
+        done(picked.map(|(name, bytes)| (name, String::from_utf8_lossy(&bytes).into_owned())))
+    })
+}
+
+/// Shows the browser's file picker for `accept`; `done` gets the picked file's name and bytes (or why not).
+///
+/// # Errors
+/// The page could not make the picker.
+pub fn pick_file(
+    accept: &str,
+    done: impl FnOnce(Result<(String, Vec<u8>), DomError>) + 'static,
+) -> Result<(), DomError> {
     let fail = |what: &str| DomError(what.to_string());
     let document = document().ok_or_else(|| fail("no document for the file picker"))?;
     let input: web_sys::HtmlInputElement = document
@@ -131,12 +145,12 @@ pub fn pick_text_file(
             return;
         };
         let name = file.name();
-        let text = file.text();
+        let bytes = file.array_buffer();
         wasm_bindgen_futures::spawn_local(async move {
-            let read = wasm_bindgen_futures::JsFuture::from(text).await;
-            done(match read.ok().and_then(|v| v.as_string()) {
-                Some(text) => Ok((name, text)),
-                None => Err(DomError(format!("cannot read {name} as text"))),
+            let read = wasm_bindgen_futures::JsFuture::from(bytes).await;
+            done(match read {
+                Ok(buffer) => Ok((name, js_sys::Uint8Array::new(&buffer).to_vec())),
+                Err(_) => Err(DomError(format!("cannot read {name}"))),
             });
         });
     });
@@ -145,6 +159,43 @@ pub fn pick_text_file(
     on_change.forget();
     input.click();
     Ok(())
+}
+
+/// The bytes at `url` (relative to the page, or any URL the browser may fetch), at most `limit_bytes`.
+///
+/// # Errors
+/// The fetch failed (the network, or a refused cross-origin request), the server did not answer 200, or the
+/// answer is larger than `limit_bytes`; each says which URL.
+pub async fn fetch_bytes(url: &str, limit_bytes: u32) -> Result<Vec<u8>, DomError> {
+    let fail = |why: String| DomError(format!("cannot fetch {url}: {why}"));
+    let window = web_sys::window().ok_or_else(|| fail("no window".into()))?;
+    let answer = wasm_bindgen_futures::JsFuture::from(window.fetch_with_str(url))
+        .await
+        .map_err(|_| {
+            fail("the request failed (offline, or a server that does not allow this page to read it)".into())
+        })?;
+    let response: web_sys::Response = answer.dyn_into().map_err(|_| fail("no response".into()))?;
+    if !response.ok() {
+        return Err(fail(format!(
+            "the server answered {} {}",
+            response.status(),
+            response.status_text()
+        )));
+    }
+    let body = response
+        .array_buffer()
+        .map_err(|_| fail("no body".into()))?;
+    let buffer = wasm_bindgen_futures::JsFuture::from(body)
+        .await
+        .map_err(|_| fail("the download stopped".into()))?;
+    let bytes = js_sys::Uint8Array::new(&buffer);
+    if bytes.length() > limit_bytes {
+        return Err(fail(format!(
+            "{} bytes, more than the {limit_bytes} the page reads",
+            bytes.length()
+        )));
+    }
+    Ok(bytes.to_vec())
 }
 
 /// Puts this page with `query` into the address bar and on the clipboard; the link.

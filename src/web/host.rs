@@ -69,14 +69,113 @@ pub struct WebHost {
     note: Arc<Mutex<Option<String>>>,
     screenshot_in_flight: Arc<AtomicBool>,
     presented: u64,
+    /// The link's `run=`, fetched once the viewer runs.
+    run_url: Option<String>,
+    /// The canvas's window, woken when a callback leaves an action (a paused page draws only on input).
+    window: Option<Arc<Window>>,
+    /// The recording opened from a URL: that URL and the link query of its settings, so that "Copy link"
+    /// gives `run=URL` while those settings are shown.
+    run_link: Rc<RefCell<Option<(String, Option<String>)>>>,
+}
+
+/// Most bytes of a recording the page fetches (about 20 simulated minutes of two robots at 100 Hz).
+const RUN_LIMIT_BYTES: u32 = 512 << 20;
+
+/// The link query of a scenario's settings as they are (`None` where a link cannot name them).
+fn settings_query(
+    scenario: &crate::scenario::Scenario,
+    plant: &crate::sim::PlantParams,
+    controller: &crate::sim::ControllerConfig,
+) -> Option<String> {
+    crate::viewer::link::link_query(&scenario.slug, &scenario.edited_file(plant, controller)).ok()
+}
+
+/// A recording's bytes as the action that shows it, or the message saying why they cannot be shown.
+fn run_action(
+    name: String,
+    bytes: &[u8],
+    compare: bool,
+) -> Result<(Action, Box<crate::recorded::Recording>), String> {
+    match crate::recorded::mcap::parse(bytes) {
+        Ok(run) => {
+            let run = Box::new(run);
+            Ok((
+                Action::ShowRun {
+                    run: run.clone(),
+                    name,
+                    compare,
+                },
+                run,
+            ))
+        }
+        Err(e) => Err(format!("{name}: {}", crate::error_text(&e))),
+    }
 }
 
 impl WebHost {
-    /// A page asking for `backend`.
-    pub fn new(backend: BackendPreference) -> Self {
+    /// A page asking for `backend`, opening the recording at `run_url` (the link's `run=`) once it runs.
+    pub fn new(backend: BackendPreference, run_url: Option<String>) -> Self {
         Self {
             backend,
+            run_url,
             ..Self::default()
+        }
+    }
+
+    /// Fetches the link's recording and shows it; the page says why where it cannot.
+    fn fetch_run(&mut self) {
+        let Some(url) = self.run_url.take() else {
+            return;
+        };
+        let (inbox, note, run_link) =
+            (self.inbox.clone(), self.note.clone(), self.run_link.clone());
+        let window = self.window.clone();
+        *note_slot(&note) = Some(format!("fetching {url}…"));
+        wasm_bindgen_futures::spawn_local(async move {
+            let name = url.rsplit('/').next().unwrap_or(&url).to_string();
+            let opened = dom::fetch_bytes(&url, RUN_LIMIT_BYTES)
+                .await
+                .map_err(|e| e.to_string())
+                .and_then(|bytes| run_action(name, &bytes, false));
+            match opened {
+                Ok((action, run)) => {
+                    let query = settings_query(
+                        &run.scenario,
+                        &run.scenario.config.plant,
+                        &run.scenario.config.controller,
+                    );
+                    *run_link.borrow_mut() = Some((url, query));
+                    inbox.borrow_mut().push(action);
+                }
+                Err(text) => {
+                    super::show_error(&text, false);
+                    *note_slot(&note) = Some(text);
+                }
+            }
+            wake(window.as_ref());
+        });
+    }
+
+    /// Opens the browser's file picker for a recording; it comes back as [`Action::ShowRun`].
+    fn pick_run_file(&mut self, compare: bool) {
+        let (inbox, note, run_link) =
+            (self.inbox.clone(), self.note.clone(), self.run_link.clone());
+        let window = self.window.clone();
+        if let Err(e) = dom::pick_file(".mcap", move |picked| {
+            match picked
+                .map_err(|e| e.to_string())
+                .and_then(|(name, bytes)| run_action(name, &bytes, compare))
+            {
+                Ok((action, _)) => {
+                    // A file from this computer has no URL to link to.
+                    *run_link.borrow_mut() = None;
+                    inbox.borrow_mut().push(action);
+                }
+                Err(text) => *note_slot(&note) = Some(text),
+            }
+            wake(window.as_ref());
+        }) {
+            *note_slot(&self.note) = Some(e.to_string());
         }
     }
 
@@ -120,9 +219,13 @@ impl WebHost {
     fn pick_scenario_file(&mut self) {
         let inbox = self.inbox.clone();
         let note = self.note.clone();
-        if let Err(e) = dom::pick_text_file(".toml,text/plain", move |picked| match picked {
-            Ok((name, text)) => inbox.borrow_mut().push(Action::LoadText { name, text }),
-            Err(e) => *note_slot(&note) = Some(e.to_string()),
+        let window = self.window.clone();
+        if let Err(e) = dom::pick_text_file(".toml,text/plain", move |picked| {
+            match picked {
+                Ok((name, text)) => inbox.borrow_mut().push(Action::LoadText { name, text }),
+                Err(e) => *note_slot(&note) = Some(e.to_string()),
+            }
+            wake(window.as_ref());
         }) {
             *note_slot(&self.note) = Some(e.to_string());
         }
@@ -143,12 +246,23 @@ impl WebHost {
         };
     }
 
-    /// A link to the current settings: put on the clipboard, into the address bar and the status line.
+    /// A link to the current settings (to the recording opened from a URL, while its settings are shown):
+    /// put on the clipboard, into the address bar and the status line.
     fn copy_link(&mut self, session: &mut Session) {
         let edited = session
             .scenario
             .edited_file(session.sim.model().params(), session.sim.controller());
-        session.status = match crate::viewer::link::link_query(&session.scenario.slug, &edited) {
+        let query = crate::viewer::link::link_query(&session.scenario.slug, &edited);
+        let run = self
+            .run_link
+            .borrow()
+            .clone()
+            .filter(|(_, shown)| *shown == query.clone().ok());
+        let query = match run {
+            Some((url, _)) => Ok(crate::viewer::link::run_query(&url)),
+            None => query,
+        };
+        session.status = match query {
             Ok(query) => match dom::share_link(&query) {
                 Ok(url) => format!("link copied: {url}"),
                 Err(e) => e.to_string(),
@@ -228,6 +342,13 @@ impl WebHost {
     }
 }
 
+/// Asks for a frame, so that the viewer takes what a callback left.
+fn wake(window: Option<&Arc<Window>>) {
+    if let Some(window) = window {
+        window.request_redraw();
+    }
+}
+
 fn note_slot(note: &Mutex<Option<String>>) -> std::sync::MutexGuard<'_, Option<String>> {
     note.lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner)
@@ -302,6 +423,7 @@ impl Host for WebHost {
         }
         let slot = self.gpu.clone();
         let backend = self.backend;
+        self.window = Some(window.clone());
         let window = window.clone();
         wasm_bindgen_futures::spawn_local(async move {
             let answer = adapter_for(&window, backend).await;
@@ -326,6 +448,7 @@ impl Host for WebHost {
 
     fn started(&mut self, ctx: &GpuContext) {
         self.show_started(ctx);
+        self.fetch_run();
     }
 
     fn fatal(&mut self, error: &ViewerError) {
@@ -367,10 +490,12 @@ impl Host for WebHost {
                                         ffmpeg); Screenshot works here"
                         .to_string();
             }
-            // The panel offers no "Open run…" in a browser yet (docs/RECORDINGS.md).
+            HostAction::PickRunFile { compare } => self.pick_run_file(compare),
+            // A page opens files through its picker, not by path.
             HostAction::OpenRun { .. } => {
                 state.session.status =
-                    "opening a recorded run needs the desktop viewer for now".to_string();
+                    "a page opens a recording with Open run… or a run= link, not by path"
+                        .to_string();
             }
         }
     }

@@ -66,7 +66,17 @@ pub fn start() {
     for e in &errors {
         show_error(e, false);
     }
-    let mut state = match ViewerState::new(scenario, !request.paused) {
+    if request.run.is_some()
+        && (request.scenario.is_some() || !request.overrides.is_empty() || request.compare)
+    {
+        errors.push(
+            "link: run= opens the recording with its own scenario; scenario=, set= and compare are left out"
+                .to_string(),
+        );
+    }
+    // A recording opens paused at t = 0; until it comes, the page waits paused too.
+    let playing = !request.paused && request.run.is_none();
+    let mut state = match ViewerState::new(scenario, playing) {
         Ok(state) => state,
         Err(e) => {
             show_error(&crate::error_text(&e), true);
@@ -82,7 +92,7 @@ pub fn start() {
     }
     state.platform = Platform::Browser;
     status::update(|s| s.scenario = state.session.scenario.slug.clone());
-    if let Err(e) = spawn(state, host::WebHost::new(backend)) {
+    if let Err(e) = spawn(state, host::WebHost::new(backend, request.run.clone())) {
         show_error(&crate::error_text(&e), true);
     }
 }

@@ -2,7 +2,8 @@
 // viewer for tests/web.rs, and writes what it saw: `node drive.mjs BASE_URL webgl2|webgpu OUT_DIR`.
 // It asserts nothing itself: OUT_DIR/report.json holds the page's status at each step, the widgets it used,
 // the page's messages and console, and the screenshots and downloads beside it; tests/web.rs judges them.
-// A fourth argument names a scenario file to open through the page's file picker.
+// A fourth argument names a scenario file to open through the page's file picker; a fifth a recording, served
+// by the test under BASE_URL/runs/ with the same name, to open by a run= link and through the picker.
 import { chromium } from "playwright-core";
 
 const headlessEnv = { ...process.env };
@@ -11,9 +12,9 @@ delete headlessEnv.WAYLAND_DISPLAY;
 import { writeFileSync, mkdirSync } from "node:fs";
 import { join } from "node:path";
 
-const [base, backend, out, pick] = process.argv.slice(2);
+const [base, backend, out, pick, recording] = process.argv.slice(2);
 if (!base || !["webgl2", "webgpu"].includes(backend) || !out) {
-  console.error("usage: node drive.mjs BASE_URL webgl2|webgpu OUT_DIR [SCENARIO.toml]");
+  console.error("usage: node drive.mjs BASE_URL webgl2|webgpu OUT_DIR [SCENARIO.toml [RUN.mcap]]");
   process.exit(2);
 }
 mkdirSync(out, { recursive: true });
@@ -97,6 +98,22 @@ async function open(query) {
   return { page, started };
 }
 const messages = (page) => page.$$eval("#messages .message .text", (items) => items.map((i) => i.textContent));
+// Clicks `button` until the browser's file picker opens (up to three times: a software-rendered frame may
+// miss the browser's user-activation window, about 5 s in Chromium) and gives it `file`; the clicks taken.
+async function pickWith(page, button, file) {
+  const [x0, y0, x1, y1] = button.rect;
+  let chooser = null;
+  let clicks = 0;
+  while (!chooser && clicks < 3) {
+    const waiting = page.waitForEvent("filechooser", { timeout: 15000 }).catch(() => null);
+    await page.mouse.click((x0 + x1) / 2, (y0 + y1) / 2);
+    clicks += 1;
+    chooser = await waiting;
+  }
+  if (!chooser) throw new Error(`no file picker after ${clicks} clicks on "${button.label}"`);
+  await chooser.setFiles(file);
+  return clicks;
+}
 
 try {
   const query = `?scenario=circle-slope&backend=${backend}`;
@@ -169,20 +186,7 @@ try {
     // "Open TOML…" through the browser's file picker, given the file the test wrote.
     const openButton = pick ? await reveal(page, "Button", "Open TOML…") : null;
     if (openButton) {
-      const [x0, y0, x1, y1] = openButton.rect;
-      // The page opens the picker in the frame that sees the click, which must come within the browser's
-      // user-activation window (about 5 s in Chromium). A software-rendered frame that misses it loses the
-      // click, so the test clicks again, up to three times, and reports how many clicks it took.
-      let chooser = null;
-      let clicks = 0;
-      while (!chooser && clicks < 3) {
-        const waiting = page.waitForEvent("filechooser", { timeout: 15000 }).catch(() => null);
-        await page.mouse.click((x0 + x1) / 2, (y0 + y1) / 2);
-        clicks += 1;
-        chooser = await waiting;
-      }
-      if (!chooser) throw new Error(`no file picker after ${clicks} clicks on "Open TOML…"`);
-      await chooser.setFiles(pick);
+      const clicks = await pickWith(page, { ...openButton, label: "Open TOML…" }, pick);
       const opened = await until(page, (s) => s.status.startsWith("loaded") || s.status.includes("picked"), 10000);
       report.steps.open = { button: openButton, status: opened, clicks };
     }
@@ -190,6 +194,44 @@ try {
     report.steps.timing = { status: timing };
     save();
     await page.close();
+  }
+  // A run= link to a recording beside the site opens it, paused at t = 0; "Copy link" gives that link back;
+  // "Open run…" opens the same file from this computer.
+  if (recording) {
+    const name = recording.split("/").pop();
+    const { page } = await open(`?run=runs/${name}&backend=${backend}`);
+    await widgets(page);
+    const opened = await until(page, (s) => s.status.startsWith("opened") || s.errors.length > 0, 90000);
+    await settled(page, 3);
+    await page.screenshot({ path: join(out, "run.png") });
+    const step = { opened, messages: await messages(page) };
+    // Played, so that frames keep coming for the widget list (a paused page draws only on input); playing
+    // changes no setting, so the link stays the recording's.
+    await page.locator("#mecanum-canvas").focus();
+    await page.keyboard.press("Escape");
+    await page.keyboard.press("Space");
+    step.played = await until(page, (s) => s.playing, 10000);
+    const copy = await reveal(page, "Button", "Copy link");
+    if (copy) {
+      const [x0, y0, x1, y1] = copy.rect;
+      await page.mouse.click((x0 + x1) / 2, (y0 + y1) / 2);
+      step.copied = await until(page, (s) => s.status.startsWith("link copied"), 10000);
+      step.url = page.url();
+    }
+    const openRun = await reveal(page, "Button", "Open run…");
+    if (openRun) {
+      step.clicks = await pickWith(page, { ...openRun, label: "Open run…" }, recording);
+      step.picked = await until(page, (s) => s.status.startsWith("opened"), 60000);
+    }
+    report.steps.run_link = step;
+    save();
+    await page.close();
+    // A run= link to nothing there says so in the page.
+    const missing = await open(`?run=runs/missing.mcap&backend=${backend}`);
+    const s = await until(missing.page, (s) => s.errors.length > 0, 60000);
+    report.steps.run_missing = { status: s, messages: await messages(missing.page) };
+    save();
+    await missing.page.close();
   }
   // A link with set= applies it.
   {

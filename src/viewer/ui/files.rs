@@ -41,6 +41,27 @@ impl Controls<'_> {
                     actions.push(Action::Host(HostAction::PickScenarioFile));
                 }
                 if ui
+                    .button("Open run…")
+                    .on_hover_text(
+                        "a recording (simulate --out run.mcap) from this computer: replayed on the timeline",
+                    )
+                    .clicked()
+                {
+                    actions.push(Action::Host(HostAction::PickRunFile { compare: false }));
+                }
+                if ui
+                    .button("Compare with run…")
+                    .on_hover_text(
+                        "a recording of this scenario as the second robot, beside the settings shown, \
+                         both from t = 0",
+                    )
+                    .clicked()
+                {
+                    actions.push(Action::Host(HostAction::PickRunFile { compare: true }));
+                }
+            });
+            ui.horizontal(|ui| {
+                if ui
                     .button("Copy link")
                     .on_hover_text(
                         "a link to this scenario with the settings as edited (set=… as the command line's --set)",

@@ -22,3 +22,8 @@ pub const COMPARE_SCENARIO_ATTACHMENT: &str = "compare.toml";
 pub const METRICS_ATTACHMENT: &str = "metrics.json";
 /// The metadata record: the scenario's name, the sample rate, the program's version.
 pub const METADATA: &str = "mecanum-mrac";
+
+/// The first robot's topics begin with this (`/robot/sample`).
+pub const ROBOT_PREFIX: &str = "robot";
+/// The comparison robot's.
+pub const COMPARE_PREFIX: &str = "compare";

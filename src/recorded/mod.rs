@@ -1,12 +1,17 @@
-//! A run read back from a recording or a CSV (the reading itself is `recording::reader`'s, on the desktop):
-//! what the viewer replays and compares against.
+//! A run read back from a recording or a CSV: what the viewer replays and compares against. A recording's
+//! bytes are read here ([`mcap`], on every platform); files are opened by `recording::reader` (desktop) and
+//! the page's host (browser).
+
+pub mod mcap;
+pub mod topics;
+pub mod wire;
 
 use crate::output::csv;
 use crate::scenario::Scenario;
 use std::collections::BTreeMap;
 
 /// One robot's samples: the CSV rows, in time order.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct RecordedRobot {
     /// Rows in [`csv::HEADER`]'s order.
     pub rows: Vec<[f64; csv::COLUMNS]>,
@@ -31,4 +36,12 @@ pub struct Recording {
     pub topics: BTreeMap<String, u64>,
     /// Samples per simulated second.
     pub sample_hz: f64,
+}
+
+/// Samples per second from the first two rows' times (1 for a single row).
+pub fn rate_of(rows: &[[f64; csv::COLUMNS]]) -> f64 {
+    match rows {
+        [a, b, ..] if b[0] > a[0] => (1.0 / (b[0] - a[0]) * 1e6).round() / 1e6,
+        _ => 1.0,
+    }
 }
