@@ -90,12 +90,28 @@ fn settings_query(
     crate::viewer::link::link_query(&scenario.slug, &scenario.edited_file(plant, controller)).ok()
 }
 
-/// A recording's bytes as the action that shows it, or the message saying why they cannot be shown.
+/// Why a recording cannot be shown: the page could not get it, or its bytes are not a recording.
+#[derive(Debug, thiserror::Error)]
+enum RunError {
+    /// Fetching or picking failed.
+    #[error(transparent)]
+    Page(#[from] dom::DomError),
+    /// The bytes came, and are not a recording this viewer reads.
+    #[error("{name}: {}", crate::error_text(.reason))]
+    Read {
+        /// The file's name.
+        name: String,
+        /// Why.
+        reason: crate::recorded::mcap::McapError,
+    },
+}
+
+/// A recording's bytes as the action that shows it, or why they cannot be shown.
 fn run_action(
     name: String,
     bytes: &[u8],
     compare: bool,
-) -> Result<(Action, Box<crate::recorded::Recording>), String> {
+) -> Result<(Action, Box<crate::recorded::Recording>), RunError> {
     match crate::recorded::mcap::parse(bytes) {
         Ok(run) => {
             let run = Box::new(run);
@@ -108,7 +124,7 @@ fn run_action(
                 run,
             ))
         }
-        Err(e) => Err(format!("{name}: {}", crate::error_text(&e))),
+        Err(reason) => Err(RunError::Read { name, reason }),
     }
 }
 
@@ -135,7 +151,7 @@ impl WebHost {
             let name = url.rsplit('/').next().unwrap_or(&url).to_string();
             let opened = dom::fetch_bytes(&url, RUN_LIMIT_BYTES)
                 .await
-                .map_err(|e| e.to_string())
+                .map_err(RunError::from)
                 .and_then(|bytes| run_action(name, &bytes, false));
             match opened {
                 Ok((action, run)) => {
@@ -147,7 +163,8 @@ impl WebHost {
                     *run_link.borrow_mut() = Some((url, query));
                     inbox.borrow_mut().push(action);
                 }
-                Err(text) => {
+                Err(e) => {
+                    let text = e.to_string();
                     super::show_error(&text, false);
                     *note_slot(&note) = Some(text);
                 }
@@ -163,7 +180,7 @@ impl WebHost {
         let window = self.window.clone();
         if let Err(e) = dom::pick_file(".mcap", move |picked| {
             match picked
-                .map_err(|e| e.to_string())
+                .map_err(RunError::from)
                 .and_then(|(name, bytes)| run_action(name, &bytes, compare))
             {
                 Ok((action, _)) => {
@@ -171,7 +188,7 @@ impl WebHost {
                     *run_link.borrow_mut() = None;
                     inbox.borrow_mut().push(action);
                 }
-                Err(text) => *note_slot(&note) = Some(text),
+                Err(e) => *note_slot(&note) = Some(e.to_string()),
             }
             wake(window.as_ref());
         }) {
