@@ -101,11 +101,18 @@ pub fn corner(
             if let Some(status) = messages.status {
                 plate(true).show(ui, |ui| {
                     ui.set_max_width(width);
-                    ui.horizontal(|ui| {
+                    // Top-aligned, the text wrapped within the plate: a long message (a run opened, a path)
+                    // stays on screen at a phone's width instead of running off the left edge.
+                    ui.horizontal_top(|ui| {
                         if ui.small_button("×").on_hover_text("close").clicked() {
                             answers.push(Answer::CloseStatus);
                         }
-                        ui.colored_label(egui::Color32::WHITE, status);
+                        ui.add(
+                            egui::Label::new(
+                                egui::RichText::new(status).color(egui::Color32::WHITE),
+                            )
+                            .wrap(),
+                        );
                     });
                 });
             }
