@@ -17,6 +17,32 @@ pub struct FileFields {
     pub run_path: String,
 }
 
+/// "Open run…" (`what`, replayed on the timeline) and "Compare with run…"; `request(compare)` is what the
+/// host is asked for: a path's file on the desktop, the file picker in a browser.
+fn run_buttons(
+    ui: &mut egui::Ui,
+    what: &str,
+    request: impl Fn(bool) -> HostAction,
+    actions: &mut Vec<Action>,
+) {
+    if ui
+        .button("Open run…")
+        .on_hover_text(format!("{what}: replayed on the timeline"))
+        .clicked()
+    {
+        actions.push(Action::Host(request(false)));
+    }
+    if ui
+        .button("Compare with run…")
+        .on_hover_text(
+            "a recording of this scenario as the second robot, beside the settings shown, both from t = 0",
+        )
+        .clicked()
+    {
+        actions.push(Action::Host(request(true)));
+    }
+}
+
 impl Controls<'_> {
     pub(super) fn scenario(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         let scenario = &self.session.scenario;
@@ -40,25 +66,12 @@ impl Controls<'_> {
                 {
                     actions.push(Action::Host(HostAction::PickScenarioFile));
                 }
-                if ui
-                    .button("Open run…")
-                    .on_hover_text(
-                        "a recording (simulate --out run.mcap) from this computer: replayed on the timeline",
-                    )
-                    .clicked()
-                {
-                    actions.push(Action::Host(HostAction::PickRunFile { compare: false }));
-                }
-                if ui
-                    .button("Compare with run…")
-                    .on_hover_text(
-                        "a recording of this scenario as the second robot, beside the settings shown, \
-                         both from t = 0",
-                    )
-                    .clicked()
-                {
-                    actions.push(Action::Host(HostAction::PickRunFile { compare: true }));
-                }
+                run_buttons(
+                    ui,
+                    "a recording (simulate --out run.mcap) from this computer",
+                    |compare| HostAction::PickRunFile { compare },
+                    actions,
+                );
             });
             ui.horizontal(|ui| {
                 if ui
@@ -99,32 +112,15 @@ impl Controls<'_> {
             });
             ui.horizontal(|ui| {
                 let path = std::path::PathBuf::from(files.run_path.trim());
-                if ui
-                    .button("Open run…")
-                    .on_hover_text(
-                        "a recording (simulate --out run.mcap), or a CSV with its metrics JSON beside it: \
-                         replayed on the timeline",
-                    )
-                    .clicked()
-                {
-                    actions.push(Action::Host(HostAction::OpenRun {
+                run_buttons(
+                    ui,
+                    "a recording (simulate --out run.mcap), or a CSV with its metrics JSON beside it",
+                    |compare| HostAction::OpenRun {
                         path: path.clone(),
-                        compare: false,
-                    }));
-                }
-                if ui
-                    .button("Compare with run…")
-                    .on_hover_text(
-                        "a recording of this scenario as the second robot, beside the settings shown, \
-                         both from t = 0",
-                    )
-                    .clicked()
-                {
-                    actions.push(Action::Host(HostAction::OpenRun {
-                        path,
-                        compare: true,
-                    }));
-                }
+                        compare,
+                    },
+                    actions,
+                );
             });
         }
         ui.horizontal(|ui| {
