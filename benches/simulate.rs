@@ -2,7 +2,7 @@
 //! Target: at least 5,000× real time on one core, i.e. a 40 s run in under 8 ms.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use mecanum_mrac::run::{self, Sampling};
+use mecanum_mrac::run::{self, NoMetrics, Sampling};
 use mecanum_mrac::scenario::Scenario;
 use mecanum_mrac::sim::allocation;
 use mecanum_mrac::sim::information::InformationWindow;
@@ -39,6 +39,22 @@ fn bench(c: &mut Criterion) {
             black_box((summary, count))
         })
     });
+    group.bench_function(
+        "run_with::<NoMetrics>(), 100 Hz samples (simulate without --metrics)",
+        |b| {
+            let sampling = Sampling::from_hz(100.0, scenario.config.dt_s).expect("sampling");
+            b.iter(|| {
+                let mut count = 0_usize;
+                let outcome = run::run_with::<NoMetrics, ParamError>(&scenario, sampling, |s| {
+                    count += 1;
+                    black_box(s);
+                    Ok(())
+                })
+                .expect("run");
+                black_box((outcome, count))
+            })
+        },
+    );
     group.finish();
     // Writing a CSV row must cost less than simulating the step between two rows at 1 kHz (dt = 1 ms).
     let mut group = c.benchmark_group("one 1 kHz sample");

@@ -42,15 +42,75 @@ impl Sampling {
 
 /// What a run produced besides the samples it handed out.
 #[derive(Debug, Clone)]
-pub struct RunSummary {
-    /// Metrics over every step that was computed.
-    pub metrics: Metrics,
+pub struct RunOutcome<M> {
+    /// What the run accumulated from its steps: [`Metrics`] over every step computed, or `()`.
+    pub metrics: M,
+    /// The time of the last finite state, s (the duration, unless the run diverged).
+    pub end_time_s: f64,
     /// Why the run stopped early, if it did.
     pub divergence: Option<Divergence>,
 }
 
+/// A run's outcome with its metrics over every step.
+pub type RunSummary = RunOutcome<Metrics>;
+
+impl<M> RunOutcome<M> {
+    /// The outcome without what was accumulated.
+    pub fn without_metrics(self) -> RunOutcome<()> {
+        RunOutcome {
+            metrics: (),
+            end_time_s: self.end_time_s,
+            divergence: self.divergence,
+        }
+    }
+}
+
+/// What a run accumulates from its steps besides the samples it hands out.
+pub trait StepMetrics {
+    /// What it gives at the end.
+    type Output;
+    /// Whether it reads every step (else a run takes snapshots for its samples only: what no output reads
+    /// is not computed).
+    const EVERY_STEP: bool;
+    /// An empty one for `sim`, at t = 0.
+    fn start(sim: &Simulation) -> Self;
+    /// Adds the state after the next step.
+    fn add(&mut self, snapshot: &Snapshot);
+    /// What was accumulated.
+    fn finish(&self) -> Self::Output;
+}
+
+impl StepMetrics for MetricsAccumulator {
+    type Output = Metrics;
+    const EVERY_STEP: bool = true;
+    fn start(sim: &Simulation) -> Self {
+        MetricsAccumulator::new(sim.dt_s(), sim.events())
+    }
+    fn add(&mut self, snapshot: &Snapshot) {
+        MetricsAccumulator::add(self, snapshot);
+    }
+    fn finish(&self) -> Metrics {
+        MetricsAccumulator::finish(self)
+    }
+}
+
+/// No metrics: for a run whose outputs read only its samples (`simulate` without `--metrics`).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct NoMetrics;
+
+impl StepMetrics for NoMetrics {
+    type Output = ();
+    const EVERY_STEP: bool = false;
+    fn start(_: &Simulation) -> Self {
+        NoMetrics
+    }
+    fn add(&mut self, _: &Snapshot) {}
+    fn finish(&self) {}
+}
+
 /// Runs `scenario` from t = 0 to its duration, calling `on_sample` at t = 0 and every `sampling` steps
-/// (including the last step when the duration is a multiple of the sample period).
+/// (including the last step when the duration is a multiple of the sample period), with metrics at every
+/// step.
 ///
 /// # Errors
 /// Whatever `on_sample` returns (an output error), or an invalid configuration; divergence is not an error here but part of the summary,
@@ -58,9 +118,21 @@ pub struct RunSummary {
 pub fn run<E: From<ParamError>>(
     scenario: &Scenario,
     sampling: Sampling,
-    mut on_sample: impl FnMut(&Snapshot) -> Result<(), E>,
+    on_sample: impl FnMut(&Snapshot) -> Result<(), E>,
 ) -> Result<RunSummary, E> {
-    let mut runner = Runner::new(scenario, sampling)?;
+    run_with::<MetricsAccumulator, E>(scenario, sampling, on_sample)
+}
+
+/// [`run`], accumulating `M` from the steps ([`NoMetrics`]: nothing).
+///
+/// # Errors
+/// As [`run`].
+pub fn run_with<M: StepMetrics, E: From<ParamError>>(
+    scenario: &Scenario,
+    sampling: Sampling,
+    mut on_sample: impl FnMut(&Snapshot) -> Result<(), E>,
+) -> Result<RunOutcome<M::Output>, E> {
+    let mut runner = Runner::<M>::new(scenario, sampling)?;
     while let Some(snapshot) = runner.next_sample() {
         on_sample(&snapshot)?;
     }
@@ -69,9 +141,10 @@ pub fn run<E: From<ParamError>>(
 
 /// A run handed out one sample at a time, so that two runs can go in step (a recording of two robots
 /// writes their samples in time order).
-pub struct Runner {
+pub struct Runner<M: StepMetrics = MetricsAccumulator> {
     sim: Simulation,
-    metrics: MetricsAccumulator,
+    metrics: M,
+    end_time_s: f64,
     divergence: Option<Divergence>,
     steps: u64,
     steps_per_sample: u64,
@@ -79,19 +152,20 @@ pub struct Runner {
     first: Option<Snapshot>,
 }
 
-impl Runner {
+impl<M: StepMetrics> Runner<M> {
     /// A run of `scenario` at t = 0.
     ///
     /// # Errors
     /// An invalid configuration.
     pub fn new(scenario: &Scenario, sampling: Sampling) -> Result<Self, ParamError> {
         let sim = Simulation::new(scenario.config.clone())?;
-        let mut metrics = MetricsAccumulator::new(sim.dt_s(), sim.events());
+        let mut metrics = M::start(&sim);
         let divergence = sim.divergence().cloned();
         let first = sim.snapshot();
         metrics.add(&first);
         Ok(Self {
             first: divergence.is_none().then_some(first),
+            end_time_s: sim.time_s(),
             sim,
             metrics,
             divergence,
@@ -111,10 +185,14 @@ impl Runner {
                 self.divergence = Some(d);
                 return None;
             }
-            let snapshot = self.sim.snapshot();
-            self.metrics.add(&snapshot);
-            if self.sim.step_count().is_multiple_of(self.steps_per_sample) {
-                return Some(snapshot);
+            self.end_time_s = self.sim.time_s();
+            let due = self.sim.step_count().is_multiple_of(self.steps_per_sample);
+            if M::EVERY_STEP || due {
+                let snapshot = self.sim.snapshot();
+                self.metrics.add(&snapshot);
+                if due {
+                    return Some(snapshot);
+                }
             }
         }
         None
@@ -125,10 +203,11 @@ impl Runner {
         &self.sim
     }
 
-    /// The metrics over every step computed, and the divergence if there was one.
-    pub fn finish(self) -> RunSummary {
-        RunSummary {
+    /// What was accumulated over every step computed, and the divergence if there was one.
+    pub fn finish(self) -> RunOutcome<M::Output> {
+        RunOutcome {
             metrics: self.metrics.finish(),
+            end_time_s: self.end_time_s,
             divergence: self.divergence,
         }
     }

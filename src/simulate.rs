@@ -4,13 +4,14 @@
 
 use crate::failures::UsageError;
 use crate::interrupt::{self, Interrupted};
+use crate::metrics::MetricsAccumulator;
 use crate::output::atomic::{self, AtomicFile};
 use crate::output::target::{self, Target};
 use crate::output::{OutputError, csv};
 use crate::recording::scene::{self as recorded, RobotFrames};
 use crate::recording::{Recorder, RecordingError, topics};
 use crate::render::scene::{DEFAULT_FORCE_SCALE_N_PER_M, SceneOptions};
-use crate::run::{self, RunSummary, Sampling};
+use crate::run::{self, NoMetrics, RunOutcome, RunSummary, Sampling, StepMetrics};
 use crate::scenario::Scenario;
 use crate::scenario::compare::Comparison;
 use crate::sim::ParamError;
@@ -30,13 +31,13 @@ pub struct SimulateOptions {
     pub sample_hz: f64,
 }
 
-/// What a finished `simulate` ran.
+/// What a finished `simulate` ran (its metrics went into `--metrics` or the recording).
 #[derive(Debug, Clone)]
 pub struct SimulateSummary {
     /// The first robot's run.
-    pub robot: RunSummary,
+    pub robot: RunOutcome<()>,
     /// The second robot's, with its label.
-    pub compare: Option<(String, RunSummary)>,
+    pub compare: Option<(String, RunOutcome<()>)>,
 }
 
 /// Why `simulate` stopped.
@@ -150,11 +151,12 @@ impl From<ParamError> for Stop {
 
 /// Runs `scenario` writing its CSV into `file`. The rows are formatted and written on a second thread while
 /// the simulation goes on, in batches through a bounded channel, so that neither waits for the other.
-fn simulate_into(
+/// `M`: the metrics at every step, or none when no output reads them.
+fn simulate_into<M: StepMetrics>(
     scenario: &Scenario,
     sampling: Sampling,
     file: &mut AtomicFile,
-) -> Result<RunSummary, SimulateError> {
+) -> Result<RunOutcome<M::Output>, SimulateError> {
     csv::write_header(file.writer()).map_err(|e| file.io_error(e))?;
     std::thread::scope(|scope| {
         let (batches, received) = std::sync::mpsc::sync_channel::<Vec<[f64; csv::COLUMNS]>>(4);
@@ -169,7 +171,7 @@ fn simulate_into(
             Ok(())
         });
         let mut batch = Vec::with_capacity(ROW_BATCH);
-        let mut summary = run::run(scenario, sampling, |s| -> Result<(), Stop> {
+        let mut summary = run::run_with::<M, Stop>(scenario, sampling, |s| {
             interrupt::check().map_err(|e| Stop::Failed(e.into()))?;
             batch.push(csv::row_values(s));
             if batch.len() == ROW_BATCH {
@@ -243,19 +245,29 @@ pub fn simulate(
         .as_ref()
         .map(|(_, path)| AtomicFile::create("--compare-out", path))
         .transpose()?;
-    let robot = simulate_into(scenario, sampling, &mut csv_file)?;
-    let compared = match (&options.compare, compare_file.as_mut(), compare_sampling) {
-        (Some((c, _)), Some(file), Some(sampling)) => {
-            Some((c, simulate_into(&c.scenario, sampling, file)?))
+    let (robot, compared) = match metrics_file.as_mut() {
+        // Metrics at every step only when `--metrics` reads them.
+        Some(file) => {
+            let robot = simulate_into::<MetricsAccumulator>(scenario, sampling, &mut csv_file)?;
+            let compared = simulate_compare::<MetricsAccumulator>(
+                options,
+                compare_file.as_mut(),
+                compare_sampling,
+            )?;
+            let compare = compared.as_ref().map(|(c, s)| (*c, s));
+            file.write_all(&metrics_json(scenario, &robot, compare).map_err(SimulateError::Json)?)?;
+            (
+                robot.without_metrics(),
+                compared.map(|(c, s)| (c, s.without_metrics())),
+            )
         }
-        _ => None,
+        None => (
+            simulate_into::<NoMetrics>(scenario, sampling, &mut csv_file)?,
+            simulate_compare::<NoMetrics>(options, compare_file.as_mut(), compare_sampling)?,
+        ),
     };
     let mut files = vec![csv_file];
-    if let Some(mut file) = metrics_file.take() {
-        let compare = compared.as_ref().map(|(c, s)| (*c, s));
-        file.write_all(&metrics_json(scenario, &robot, compare).map_err(SimulateError::Json)?)?;
-        files.push(file);
-    }
+    files.extend(metrics_file);
     files.extend(compare_file);
     interrupt::check()?;
     atomic::commit_all(files)?;
@@ -263,6 +275,23 @@ pub fn simulate(
         robot,
         compare: compared.map(|(c, s)| (c.label.clone(), s)),
     })
+}
+
+/// The second robot and its run.
+type Compared<'a, O> = Option<(&'a Comparison, RunOutcome<O>)>;
+
+/// The second robot into its CSV, if there is one.
+fn simulate_compare<'a, M: StepMetrics>(
+    options: &'a SimulateOptions,
+    file: Option<&mut AtomicFile>,
+    sampling: Option<Sampling>,
+) -> Result<Compared<'a, M::Output>, SimulateError> {
+    match (&options.compare, file, sampling) {
+        (Some((c, _)), Some(file), Some(sampling)) => {
+            Ok(Some((c, simulate_into::<M>(&c.scenario, sampling, file)?)))
+        }
+        _ => Ok(None),
+    }
 }
 
 /// One robot being recorded: its run and its channels.
@@ -306,7 +335,7 @@ impl Recorded {
         let summary = self.runner.finish();
         if let Some(d) = &summary.divergence {
             recorder.log(
-                summary.metrics.end_time_s,
+                summary.end_time_s,
                 foxglove::schemas::log::Level::Error,
                 self.frames.prefix,
                 d.to_string(),
@@ -392,7 +421,7 @@ fn simulate_recording(
     interrupt::check()?;
     atomic::commit_all(files)?;
     Ok(SimulateSummary {
-        robot,
-        compare: compared.map(|(c, s)| (c.label.clone(), s)),
+        robot: robot.without_metrics(),
+        compare: compared.map(|(c, s)| (c.label.clone(), s.without_metrics())),
     })
 }

@@ -321,3 +321,70 @@ fn bare_command_opens_the_viewer_or_says_why_not() {
         "{stderr}"
     );
 }
+
+#[test]
+fn the_csv_and_a_divergence_do_not_depend_on_whether_metrics_are_asked_for() {
+    // Without --metrics the run takes snapshots at its samples only; its rows, and a divergence's message
+    // and rows, must be those of the run that also accumulates metrics at every step.
+    let d = tempfile::tempdir().expect("dir");
+    let cases: [&[&str]; 3] = [
+        &[
+            "-s",
+            "payload-shift",
+            "--set",
+            "sim.duration=18",
+            "--sample-hz",
+            "50",
+        ],
+        &[
+            "-s",
+            "paper-slope",
+            "--set",
+            "sim.duration=3",
+            "--compare",
+            "--compare-set",
+            "terrain.friction=0.3",
+        ],
+        &[
+            "--set",
+            "controller.k=[6000, 6000, 6000]",
+            "--set",
+            "sim.dt=0.01",
+            "--set",
+            "terrain.friction=1e9",
+        ],
+    ];
+    for (k, args) in cases.iter().enumerate() {
+        let run = |with_metrics: bool| {
+            let tag = if with_metrics { "with" } else { "without" };
+            let csv = d.path().join(format!("{k}-{tag}.csv"));
+            let second = d.path().join(format!("{k}-{tag}-second.csv"));
+            let mut cmd = bin();
+            cmd.arg("simulate").args(*args).arg("--out").arg(&csv);
+            if args.contains(&"--compare") {
+                cmd.arg("--compare-out").arg(&second);
+            }
+            if with_metrics {
+                cmd.arg("--metrics").arg(d.path().join(format!("{k}.json")));
+            }
+            let o = cmd.output().expect("runs");
+            let read = |p: &std::path::Path| std::fs::read(p).unwrap_or_default();
+            (
+                o.status.code(),
+                String::from_utf8_lossy(&o.stderr).into_owned(),
+                read(&csv),
+                read(&second),
+            )
+        };
+        let (with, without) = (run(true), run(false));
+        assert!(with.2.len() > HEADER.len(), "case {k}: {}", with.1);
+        assert_eq!(
+            with.0, without.0,
+            "case {k}'s exit status: {} / {}",
+            with.1, without.1
+        );
+        assert_eq!(with.1, without.1, "case {k}'s messages");
+        assert!(with.2 == without.2, "case {k}'s CSV differs");
+        assert!(with.3 == without.3, "case {k}'s second CSV differs");
+    }
+}

@@ -3,7 +3,7 @@
 use super::{CompareArgs, Outcome, ScenarioArgs};
 use clap::Args;
 use mecanum_mrac::exit::{Diverged, UsageError};
-use mecanum_mrac::run::RunSummary;
+use mecanum_mrac::run::RunOutcome;
 use mecanum_mrac::simulate::{SimulateOptions, is_recording, simulate};
 use mecanum_mrac::text::seconds;
 use std::path::PathBuf;
@@ -32,15 +32,15 @@ pub struct SimulateArgs {
 
 /// Exit 3 when either robot diverged (the first robot's divergence is named when both did): what was
 /// computed up to then is written.
-pub fn diverged(
-    robot: &RunSummary,
-    compare: Option<(&str, &RunSummary)>,
+pub fn diverged<M>(
+    robot: &RunOutcome<M>,
+    compare: Option<(&str, &RunOutcome<M>)>,
     what: &str,
 ) -> Result<(), Diverged> {
     if let Some(d) = &robot.divergence {
         return Err(Diverged(format!(
             "{d}; {what} up to t = {} s were written",
-            seconds(robot.metrics.end_time_s)
+            seconds(robot.end_time_s)
         )));
     }
     if let Some((label, s)) = compare
@@ -48,7 +48,7 @@ pub fn diverged(
     {
         return Err(Diverged(format!(
             "the second robot ({label}): {d}; its {what} up to t = {} s were written",
-            seconds(s.metrics.end_time_s)
+            seconds(s.end_time_s)
         )));
     }
     Ok(())

@@ -107,23 +107,13 @@ enum RunError {
 }
 
 /// A recording's bytes as the action that shows it, or why they cannot be shown.
-fn run_action(
-    name: String,
-    bytes: &[u8],
-    compare: bool,
-) -> Result<(Action, Box<crate::recorded::Recording>), RunError> {
+fn run_action(name: String, bytes: &[u8], compare: bool) -> Result<Action, RunError> {
     match crate::recorded::mcap::parse(bytes) {
-        Ok(run) => {
-            let run = Box::new(run);
-            Ok((
-                Action::ShowRun {
-                    run: run.clone(),
-                    name,
-                    compare,
-                },
-                run,
-            ))
-        }
+        Ok(run) => Ok(Action::ShowRun {
+            run: Box::new(run),
+            name,
+            compare,
+        }),
         Err(reason) => Err(RunError::Read { name, reason }),
     }
 }
@@ -154,13 +144,15 @@ impl WebHost {
                 .map_err(RunError::from)
                 .and_then(|bytes| run_action(name, &bytes, false));
             match opened {
-                Ok((action, run)) => {
-                    let query = settings_query(
-                        &run.scenario,
-                        &run.scenario.config.plant,
-                        &run.scenario.config.controller,
-                    );
-                    *run_link.borrow_mut() = Some((url, query));
+                Ok(action) => {
+                    if let Action::ShowRun { run, .. } = &action {
+                        let query = settings_query(
+                            &run.scenario,
+                            &run.scenario.config.plant,
+                            &run.scenario.config.controller,
+                        );
+                        *run_link.borrow_mut() = Some((url, query));
+                    }
                     inbox.borrow_mut().push(action);
                 }
                 Err(e) => {
@@ -183,7 +175,7 @@ impl WebHost {
                 .map_err(RunError::from)
                 .and_then(|(name, bytes)| run_action(name, &bytes, compare))
             {
-                Ok((action, _)) => {
+                Ok(action) => {
                     // A file from this computer has no URL to link to.
                     *run_link.borrow_mut() = None;
                     inbox.borrow_mut().push(action);
