@@ -3,8 +3,9 @@
 
     python3 benches/scipy_ratio.py [BINARY] [ROUNDS]      # BINARY defaults to target/release/mecanum-mrac
 
-Per round: two runs of the scipy user path and twenty of `BINARY simulate -s paper-slope --out /dev/null`
-(40 s at 1 ms, CSV at 100 Hz, metrics accumulated at every step), each a new process timed from spawn to
+Per round: two runs of the scipy user path, twenty of `BINARY simulate -s paper-slope --out /dev/null`
+(40 s at 1 ms, CSV at 100 Hz with rho and info_min; no metrics, which nothing reads there) and twenty of the
+same with `--metrics` into a temporary file (metrics accumulated at every step), each a new process timed from spawn to
 exit. The scipy user path is what a user's script costs, also as a whole process: Python starts, imports
 NumPy and SciPy, solves the paper's model written in NumPy (tests/data/generate_reference.py, which shares
 no code with the crate) with `solve_ivp(method="RK45", rtol=1e-6)` on the same 100 Hz output grid, computes
@@ -17,6 +18,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -46,8 +48,12 @@ def scipy_process():
     return time.perf_counter() - start, float(out)
 
 
-def simulate_process(binary):
-    subprocess.run([binary, "simulate", "-s", "paper-slope", "--out", "/dev/null"], check=True,
+METRICS_DIR = tempfile.mkdtemp(prefix="scipy-ratio-")
+
+
+def simulate_process(binary, metrics=False):
+    extra = ["--metrics", os.path.join(METRICS_DIR, "m.json")] if metrics else []
+    subprocess.run([binary, "simulate", "-s", "paper-slope", "--out", "/dev/null", *extra], check=True,
                    stdout=subprocess.DEVNULL)
 
 
@@ -65,22 +71,26 @@ def main():
     rounds = int(sys.argv[2]) if len(sys.argv) > 2 else 5
     scipy_process()  # warm the page cache
     simulate_process(binary)
-    scipy_s, solve_s, ours_s = [], [], []
+    scipy_s, solve_s, ours_s, metrics_s = [], [], [], []
     for k in range(rounds):
         for _ in range(2):
             whole, solve = scipy_process()
             scipy_s.append(whole)
             solve_s.append(solve)
         ours_s.extend(timed(lambda: simulate_process(binary)) for _ in range(20))
+        metrics_s.extend(timed(lambda: simulate_process(binary, metrics=True)) for _ in range(20))
         print(f"round {k + 1}: scipy process {statistics.median(scipy_s[-2:]) * 1e3:.0f} ms "
               f"(solve {statistics.median(solve_s[-2:]) * 1e3:.0f} ms), "
-              f"simulate process {statistics.median(ours_s[-20:]) * 1e3:.1f} ms", flush=True)
-    scipy_med, solve_med, ours_med = (statistics.median(v) for v in (scipy_s, solve_s, ours_s))
+              f"simulate process {statistics.median(ours_s[-20:]) * 1e3:.1f} ms, "
+              f"with --metrics {statistics.median(metrics_s[-20:]) * 1e3:.1f} ms", flush=True)
+    scipy_med, solve_med, ours_med, metrics_med = (statistics.median(v)
+                                                   for v in (scipy_s, solve_s, ours_s, metrics_s))
     print(f"scipy user path, whole process: median {scipy_med * 1e3:.0f} ms of {len(scipy_s)} "
           f"(solve and rows alone {solve_med * 1e3:.0f} ms)")
     print(f"simulate, whole process:        median {ours_med * 1e3:.1f} ms of {len(ours_s)}")
+    print(f"simulate --metrics, whole:      median {metrics_med * 1e3:.1f} ms of {len(metrics_s)}")
     print(f"ratio: {scipy_med / ours_med:.1f}x (solve and rows alone against the whole simulate process: "
-          f"{solve_med / ours_med:.1f}x)")
+          f"{solve_med / ours_med:.1f}x); with --metrics {scipy_med / metrics_med:.1f}x")
 
 
 if __name__ == "__main__":

@@ -43,24 +43,17 @@ fi
 
 # wasm-bindgen-cli at the lock's version: the JS glue must match the crate exactly.
 bindgen=""
-bindgen_job=""
 if command -v wasm-bindgen >/dev/null 2>&1 && [ "$(wasm-bindgen --version)" = "wasm-bindgen $bindgen_version" ]; then
     bindgen=$(command -v wasm-bindgen)
 else
     tools="$root/target/web-tools"
     bindgen="$tools/bin/wasm-bindgen"
     if ! [ -x "$bindgen" ] || [ "$("$bindgen" --version)" != "wasm-bindgen $bindgen_version" ]; then
-        echo "installing wasm-bindgen-cli $bindgen_version into $tools (once, beside the build below)" >&2
-        # opt-level 1, no LTO: a third less to build, and the same output (it runs for about a second). Built
-        # while the page compiles, which spends minutes on one core (its link-time optimisation).
-        bindgen_log="$root/target/web-tools.log"
-        mkdir -p "$root/target"
+        echo "installing wasm-bindgen-cli $bindgen_version into $tools (once, about 3 minutes on 2 cores)" >&2
+        # opt-level 1, no LTO: a third less to build, and the same output (it runs for about a second).
         CARGO_PROFILE_RELEASE_OPT_LEVEL=1 CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 \
             CARGO_PROFILE_RELEASE_DEBUG=false \
-            cargo install --quiet wasm-bindgen-cli --version "$bindgen_version" --root "$tools" --bin wasm-bindgen \
-            > "$bindgen_log" 2>&1 &
-        bindgen_job=$!
-        trap 'kill "$bindgen_job" 2>/dev/null || true' EXIT
+            cargo install --quiet wasm-bindgen-cli --version "$bindgen_version" --root "$tools" --bin wasm-bindgen
     fi
 fi
 
@@ -70,12 +63,6 @@ fi
 export RUSTFLAGS="${RUSTFLAGS:-} -C target-feature=+simd128"
 CARGO_TARGET_DIR="$root/target/web" "${build[@]}" --lib --crate-type cdylib --target "$target" \
     --profile "$profile" --locked "${build_std[@]}"
-if [ -n "$bindgen_job" ] && ! wait "$bindgen_job"; then
-    cat "$bindgen_log" >&2
-    echo "error: installing wasm-bindgen-cli $bindgen_version failed (its output is above)" >&2
-    exit 1
-fi
-trap - EXIT
 
 # Everything is written beside OUT_DIR first and moved into place whole: a failed build leaves OUT_DIR as it was.
 mkdir -p "$(dirname "$out")"

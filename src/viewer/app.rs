@@ -430,7 +430,11 @@ impl<H: Host> ApplicationHandler for App<H> {
         match self.pacing.wait(continuous) {
             Wait::Now => {
                 running.window.request_redraw();
-                event_loop.set_control_flow(ControlFlow::Poll);
+                event_loop.set_control_flow(if self.host.paces_frames() {
+                    ControlFlow::Wait
+                } else {
+                    ControlFlow::Poll
+                });
             }
             Wait::Until(at) => event_loop.set_control_flow(ControlFlow::WaitUntil(at)),
         }

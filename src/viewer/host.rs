@@ -89,6 +89,12 @@ pub trait Host {
         None
     }
 
+    /// Whether the platform paces the frames it is asked for (a browser's animation frames): the viewer then
+    /// waits between them instead of polling its event loop, which in a page schedules a task per turn.
+    fn paces_frames(&self) -> bool {
+        false
+    }
+
     /// The viewer is closing: finish what is open (a recording).
     fn closing(&mut self, _state: &mut ViewerState) {}
 }

@@ -446,6 +446,12 @@ impl Host for WebHost {
         self.gpu.borrow_mut().take()
     }
 
+    /// The browser's animation frames pace the page: polling winit's loop here schedules and aborts a task
+    /// per turn, which took half of the page's main thread (docs/PERFORMANCE.md).
+    fn paces_frames(&self) -> bool {
+        true
+    }
+
     /// WebGL2 copies only between textures of the same encoding: the scene is drawn in the surface's format.
     fn scene_format(&self, ctx: &GpuContext) -> SceneFormat {
         if ctx.adapter.get_info().backend == wgpu::Backend::Gl {
