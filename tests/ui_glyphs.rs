@@ -6,6 +6,25 @@
 //! pixel for pixel as that composed glyph, which has ink above θ's top and no wider than θ.
 
 use egui_kittest::Harness;
+use egui_kittest::wgpu::{WgpuTestRenderer, create_render_state, default_wgpu_setup};
+use egui_wgpu::{RendererOptions, WgpuSetup, WgpuSetupExisting};
+
+/// One device for every harness: creating an instance, adapter and device per harness (270 of them) was
+/// most of this test's time. Each harness still gets its own egui renderer and font atlas.
+fn shared_device() -> WgpuSetupExisting {
+    static DEVICE: std::sync::OnceLock<WgpuSetupExisting> = std::sync::OnceLock::new();
+    DEVICE
+        .get_or_init(|| {
+            let state = create_render_state(default_wgpu_setup(), RendererOptions::PREDICTABLE);
+            WgpuSetupExisting {
+                instance: state.instance,
+                adapter: state.adapter,
+                device: state.device,
+                queue: state.queue,
+            }
+        })
+        .clone()
+}
 
 /// `text` as one label at `size` points and `ppp`, a fresh context each time (the font atlas holds only
 /// these glyphs: where they land in it was part of what failed); the image and the label's rect.
@@ -13,6 +32,9 @@ fn drawn(text: &'static str, size: f32, ppp: f32) -> (image::RgbaImage, egui::Re
     let rect = std::rc::Rc::new(std::cell::Cell::new(egui::Rect::NOTHING));
     let shared = rect.clone();
     let mut h = Harness::builder()
+        .renderer(WgpuTestRenderer::from_setup(WgpuSetup::Existing(
+            shared_device(),
+        )))
         .with_size(egui::vec2(60.0, 2.0 * size + 20.0))
         .with_pixels_per_point(ppp)
         .build_ui(move |ui| {
