@@ -14,7 +14,9 @@ that process and printed too. Prints the medians and their ratios. Needs
 numpy and scipy (pip install numpy scipy) in the Python that runs this script.
 """
 
+import atexit
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -48,7 +50,7 @@ def scipy_process():
     return time.perf_counter() - start, float(out)
 
 
-METRICS_DIR = tempfile.mkdtemp(prefix="scipy-ratio-")
+METRICS_DIR = None  # made by main(), removed at exit
 
 
 def simulate_process(binary, metrics=False):
@@ -67,6 +69,9 @@ def main():
     if sys.argv[1:] == ["--user-path"]:
         scipy_user_path()
         return
+    global METRICS_DIR
+    METRICS_DIR = tempfile.mkdtemp(prefix="scipy-ratio-")
+    atexit.register(shutil.rmtree, METRICS_DIR, True)
     binary = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "target/release/mecanum-mrac")
     rounds = int(sys.argv[2]) if len(sys.argv) > 2 else 5
     scipy_process()  # warm the page cache
