@@ -113,18 +113,21 @@ fn bench(c: &mut Criterion) {
             sim.step().expect("finite")
         })
     });
-    group.bench_function("rho: allocation::min_max_offset", |b| {
-        // What `Simulation::feasibility` does: the commanded body force split by B⁺, then the min-max.
+    group.bench_function("rho: allocation::min_max_peak", |b| {
+        // What `Simulation::feasibility` does: the min-max over c of the step's B⁺·F (the controller keeps
+        // that split, so ρ multiplies nothing by B⁺ again).
         let forces: Vec<_> = snapshots
             .iter()
-            .map(|s| (sim.model().body_from_wheel() * s.command_n, s.limits_n))
+            .map(|s| {
+                let body_force = sim.model().body_from_wheel() * s.command_n;
+                (sim.model().wheel_from_body() * body_force, s.limits_n)
+            })
             .collect();
         let mut k = 0;
         b.iter(|| {
-            k = (k + 1) % forces.len();
-            let (force, limits) = &forces[k];
-            let u = sim.model().wheel_from_body() * black_box(force);
-            black_box(allocation::min_max_offset(&u, limits))
+            k = next_index(k, forces.len());
+            let (u, limits) = &forces[k];
+            black_box(allocation::min_max_peak(black_box(u), limits))
         })
     });
     group.bench_function("lambda_min: InformationWindow::push (per step)", |b| {
@@ -149,12 +152,18 @@ fn bench(c: &mut Criterion) {
         let mut window = InformationWindow::new(0.001);
         let mut k = 0;
         b.iter(|| {
-            k = (k + 1) % regressors.len();
+            k = next_index(k, regressors.len());
             window.push(black_box(&regressors[k]));
             black_box(window.lambda_min())
         })
     });
     group.finish();
+}
+
+/// The index after `k` in a ring of `len`, without the integer division of `%`, which would cost about as
+/// much as the diagnostics it cycles through.
+fn next_index(k: usize, len: usize) -> usize {
+    if k + 1 == len { 0 } else { k + 1 }
 }
 
 /// Recordings: `simulate --out run.mcap` of paper-slope (40 s, 100 Hz) beside the same run into a CSV, and

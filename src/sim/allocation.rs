@@ -34,11 +34,39 @@ pub fn weighted_peak(u: &Vector4<f64>, c: f64, weights: &Vector4<f64>) -> f64 {
 /// lines ±(c − p_i)/w_i. For any c and two wheels i, j, |p_i − p_j| ≤ |c − p_i| + |c − p_j| bounds the peak
 /// from below by |p_i − p_j|/(w_i + w_j). No line is flat, so at the envelope's minimum one rising and one
 /// falling line meet, and there the bound of their two wheels is reached: the minimum is the largest of the
-/// six pairwise bounds, at c = p_i + w_i·ρ for the lower point p_i of that pair. Six subtractions and
-/// divisions, no candidate evaluated, no iteration and no tolerance; ties keep the first pair, so the result
-/// is deterministic. A non-finite `u` gives NaN.
+/// six pairwise bounds, at c = p_i + w_i·ρ for the lower point p_i of that pair. The bounds are compared by
+/// cross-multiplying (both sides are non-negative), so only the winning pair is divided: six subtractions,
+/// six comparisons of two products and one division, no candidate evaluated, no iteration and no tolerance;
+/// ties keep the earlier pair, so the result is deterministic. A non-finite `u` gives NaN.
 #[inline]
 pub fn min_max_offset(u: &Vector4<f64>, weights: &Vector4<f64>) -> (f64, f64) {
+    match widest_pair(u, weights) {
+        Some(pair) => {
+            let rho = pair.gap / pair.weight;
+            (pair.p_low + weights[pair.low] * rho, rho)
+        }
+        None => (f64::NAN, f64::NAN),
+    }
+}
+
+/// The minimum of [`weighted_peak`] alone (ρ), as [`min_max_offset`] finds it, without the offset.
+#[inline]
+pub fn min_max_peak(u: &Vector4<f64>, weights: &Vector4<f64>) -> f64 {
+    widest_pair(u, weights).map_or(f64::NAN, |pair| pair.gap / pair.weight)
+}
+
+/// The pair of wheels whose bound |p_j − p_i|/(w_i + w_j) is the largest.
+struct WidestPair {
+    gap: f64,
+    weight: f64,
+    /// The wheel with the lower point, and that point.
+    low: usize,
+    p_low: f64,
+}
+
+/// [`WidestPair`] for `u`, or `None` when `u` is not finite.
+#[inline(always)]
+fn widest_pair(u: &Vector4<f64>, weights: &Vector4<f64>) -> Option<WidestPair> {
     let p = [
         -NULL_DIRECTION[0] * u[0],
         -NULL_DIRECTION[1] * u[1],
@@ -46,21 +74,26 @@ pub fn min_max_offset(u: &Vector4<f64>, weights: &Vector4<f64>) -> (f64, f64) {
         -NULL_DIRECTION[3] * u[3],
     ];
     if !(p[0] + p[1] + p[2] + p[3]).is_finite() {
-        return (f64::NAN, f64::NAN);
+        return None;
     }
-    // (bound, the wheel with the lower point).
-    let mut best = (-1.0_f64, 0_usize);
+    // The best pair so far; the first pair always beats the start (−1 over 1).
+    let (mut gap_best, mut weight_best, mut low) = (-1.0_f64, 1.0_f64, 0_usize);
     for i in 0..4 {
         for j in (i + 1)..4 {
             let gap = p[j] - p[i];
-            let bound = gap.abs() / (weights[i] + weights[j]);
-            if bound > best.0 {
-                best = (bound, if gap >= 0.0 { i } else { j });
+            let weight = weights[i] + weights[j];
+            if gap.abs() * weight_best > gap_best * weight {
+                (gap_best, weight_best) = (gap.abs(), weight);
+                low = if gap >= 0.0 { i } else { j };
             }
         }
     }
-    let (rho, low) = best;
-    (p[low] + weights[low] * rho, rho)
+    Some(WidestPair {
+        gap: gap_best,
+        weight: weight_best,
+        low,
+        p_low: p[low],
+    })
 }
 
 /// The min-max allocation of `u` (any allocation of the wrench, usually B⁺·F): u + c*·n.
@@ -116,6 +149,7 @@ mod tests {
             let u = Vector4::from_fn(|_, _| (next() - 0.5) * 200.0);
             let w = Vector4::from_fn(|_, _| 0.5 + next() * 80.0);
             let (c, rho) = min_max_offset(&u, &w);
+            assert_eq!(min_max_peak(&u, &w).to_bits(), rho.to_bits(), "ρ alone");
             let (c_ref, rho_ref) = min_max_by_crossings(&u, &w);
             assert!(
                 (rho - rho_ref).abs() <= 1e-12 * rho_ref.max(1.0),
@@ -136,6 +170,11 @@ mod tests {
             &Vector4::repeat(1.0),
         );
         assert!(c.is_nan() && rho.is_nan(), "{c} {rho}");
+        let peak = min_max_peak(
+            &Vector4::new(1.0, f64::INFINITY, 2.0, 3.0),
+            &Vector4::repeat(1.0),
+        );
+        assert!(peak.is_nan(), "{peak}");
     }
 
     #[test]

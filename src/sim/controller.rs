@@ -9,7 +9,7 @@ use super::allocation::{self, AllocationMethod};
 use super::model::Heading;
 use super::params::{ControllerConfig, CoriolisModel};
 use super::reference::ReferenceSample;
-use super::regressor::{Regressor, RegressorInput, regressor};
+use super::regressor::{Regressor, RegressorInput, regressor, times_theta, transpose_times};
 use nalgebra::{Matrix4x3, SVector, Vector3, Vector4};
 
 /// What the controller knows of the plant: its geometry, gravity and the form of its Coriolis matrix.
@@ -56,6 +56,8 @@ pub struct ControlOutput {
     pub y: Regressor,
     /// The commanded body force and torque F = Y·θ̂ − K·s (N, N, N·m).
     pub body_force: Vector3<f64>,
+    /// The minimum-norm split B⁺·F of the body force, N (what ρ is computed from).
+    pub pseudo_inverse_n: Vector4<f64>,
     /// Commanded wheel forces u, N.
     pub command_n: Vector4<f64>,
     /// θ̂̇ (zero when adaptation is off).
@@ -128,7 +130,7 @@ pub fn control(
             gravity_m_s2: known.gravity_m_s2,
         },
     );
-    let body_force = y * measured.theta_hat - gains.k.component_mul(&s);
+    let body_force = times_theta(&y, &measured.theta_hat) - gains.k.component_mul(&s);
     let pseudo_inverse_n = known.wheel_from_body * body_force;
     let command_n = match config.allocation {
         AllocationMethod::PseudoInverse => pseudo_inverse_n,
@@ -141,7 +143,7 @@ pub fn control(
     {
         SVector::zeros()
     } else {
-        let tau = -(gains.gamma.component_mul(&(y.transpose() * s)));
+        let tau = -(gains.gamma.component_mul(&transpose_times(&y, &s)));
         adaptation::rate(&config.law(), tau, &measured.theta_hat, &s)
     };
     ControlOutput {
@@ -153,6 +155,7 @@ pub fn control(
         s,
         y,
         body_force,
+        pseudo_inverse_n,
         command_n,
         theta_hat_rate,
     }

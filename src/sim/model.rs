@@ -230,6 +230,19 @@ impl Model {
         )
     }
 
+    /// C(ω)·v_b for ω = v_b's yaw rate, without the products of C's zero diagonal: the others are added in
+    /// nalgebra's order, so the result is that of `coriolis(ω) * v_b` to the bit.
+    #[inline]
+    pub fn coriolis_times(&self, velocity_b: &Vector3<f64>) -> Vector3<f64> {
+        let c = self.coriolis(velocity_b.z);
+        let v = velocity_b;
+        Vector3::new(
+            c[(0, 1)] * v.y + c[(0, 2)] * v.z,
+            c[(1, 0)] * v.x + c[(1, 2)] * v.z,
+            c[(2, 0)] * v.x + c[(2, 1)] * v.y,
+        )
+    }
+
     /// G_b(φ): minus the gravity force and torque in the body frame (it sits on the left of the dynamics).
     pub fn gravity_body(&self, phi: f64) -> Vector3<f64> {
         self.gravity_body_at(Heading::new(phi))
@@ -258,7 +271,7 @@ impl Model {
         applied_n: &Vector4<f64>,
     ) -> Vector3<f64> {
         let rhs = self.body_from_wheel * applied_n
-            - self.coriolis(velocity_b.z) * velocity_b
+            - self.coriolis_times(velocity_b)
             - self.gravity_body_at(heading);
         self.inertia_inv * rhs
     }
@@ -347,5 +360,31 @@ mod tests {
         let fd = (plane_from_body(0.7 + e).transpose() - plane_from_body(0.7 - e).transpose())
             / (2.0 * e);
         assert!((fd - h.body_from_plane_dphi()).norm() < 1e-9);
+    }
+
+    #[test]
+    fn the_coriolis_force_is_the_matrix_product_to_the_bit() {
+        let mut uniform = crate::sim::uniform_sequence(0x6a09_e667_f3bc_c908);
+        let mut next = move || 4.0 * uniform() - 2.0;
+        for coriolis in [CoriolisModel::Exact, CoriolisModel::Paper] {
+            let params = PlantParams {
+                coriolis,
+                cog_m: [0.1, -0.07],
+                ..PlantParams::paper_flat()
+            };
+            let model = Model::new(params).expect("valid");
+            for _ in 0..500 {
+                let v = Vector3::new(next(), next(), next());
+                let dense = model.coriolis(v.z) * v;
+                let sparse = model.coriolis_times(&v);
+                for i in 0..3 {
+                    assert_eq!(
+                        sparse[i].to_bits(),
+                        dense[i].to_bits(),
+                        "{coriolis:?} row {i}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -5,7 +5,7 @@
 
 use super::model::Heading;
 use super::params::{CoriolisModel, RegressorVariant};
-use nalgebra::{SMatrix, Vector3};
+use nalgebra::{SMatrix, SVector, Vector3};
 
 /// The 3×7 regressor: rows are the body x, y and yaw equations, columns θ1..θ7.
 pub type Regressor = SMatrix<f64, 3, 7>;
@@ -23,6 +23,40 @@ pub fn in_support(row: usize, column: usize) -> bool {
     } else {
         YAW_ROW_COLUMNS.contains(&column)
     }
+}
+
+/// Y·θ̂ (the body force the estimate predicts) with the products of Y's exact zeros left out: the other
+/// products are added in nalgebra's order (column by column), so the sums are the same to the bit.
+#[inline(always)]
+pub fn times_theta(y: &Regressor, theta: &SVector<f64, 7>) -> Vector3<f64> {
+    let row = |r: usize, columns: &[usize]| {
+        let mut sum = y[(r, columns[0])] * theta[columns[0]];
+        for &c in &columns[1..] {
+            sum += y[(r, c)] * theta[c];
+        }
+        sum
+    };
+    Vector3::new(
+        row(0, &XY_ROW_COLUMNS),
+        row(1, &XY_ROW_COLUMNS),
+        row(2, &YAW_ROW_COLUMNS),
+    )
+}
+
+/// Yᵀ·s with the products of Y's exact zeros left out, each column's sum in row order as nalgebra adds it.
+#[inline(always)]
+pub fn transpose_times(y: &Regressor, s: &Vector3<f64>) -> SVector<f64, 7> {
+    let xy = |c: usize| y[(0, c)] * s.x + y[(1, c)] * s.y;
+    let yaw = |c: usize| y[(2, c)] * s.z;
+    SVector::<f64, 7>::from([
+        xy(0),
+        yaw(1),
+        xy(2) + yaw(2),
+        xy(3) + yaw(3),
+        xy(4),
+        yaw(5),
+        yaw(6),
+    ])
 }
 
 /// The signals the regressor is built from.
@@ -165,6 +199,25 @@ mod tests {
                         );
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn the_sparse_products_are_nalgebras_to_the_bit() {
+        let mut uniform = crate::sim::uniform_sequence(0x2545_f491_4f6c_dd1d);
+        let mut next = move || 6.0 * uniform() - 3.0;
+        for _ in 0..2000 {
+            let y = Regressor::from_fn(|r, c| if in_support(r, c) { next() } else { 0.0 });
+            let theta = SVector::<f64, 7>::from_fn(|_, _| next());
+            let s = Vector3::new(next(), next(), next());
+            let (dense_force, dense_tau) = (y * theta, y.transpose() * s);
+            let (force, tau) = (times_theta(&y, &theta), transpose_times(&y, &s));
+            for r in 0..3 {
+                assert_eq!(force[r].to_bits(), dense_force[r].to_bits(), "Y·θ̂ row {r}");
+            }
+            for c in 0..7 {
+                assert_eq!(tau[c].to_bits(), dense_tau[c].to_bits(), "Yᵀ·s column {c}");
             }
         }
     }

@@ -592,8 +592,8 @@ impl Simulation {
 
     /// ρ for the wrench commanded now (see [`Snapshot::rho`]).
     pub fn feasibility(&self) -> f64 {
-        let u = self.model.wheel_from_body() * self.current.control.body_force;
-        allocation::min_max_offset(&u, self.model.friction_limits_n()).1
+        let u = &self.current.control.pseudo_inverse_n;
+        allocation::min_max_peak(u, self.model.friction_limits_n())
     }
 
     /// Whether the information window spans its whole 10 s.
