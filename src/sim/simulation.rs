@@ -507,7 +507,9 @@ impl Simulation {
         self.divergence = self.check_state();
     }
 
-    /// The closed loop at the current state with the reference sampled at `desired`.
+    /// The closed loop at the current state with the reference sampled at `desired`. Inlined, so that the
+    /// step writes the evaluation into place rather than copying it there.
+    #[inline(always)]
     fn evaluate_now(&self, desired: &ReferenceSample) -> Evaluation {
         closed_loop(
             &self.model,
