@@ -325,7 +325,8 @@ fn bare_command_opens_the_viewer_or_says_why_not() {
 #[test]
 fn the_csv_and_a_divergence_do_not_depend_on_whether_metrics_are_asked_for() {
     // Without --metrics the run takes snapshots at its samples only; its rows, and a divergence's message
-    // and rows, must be those of the run that also accumulates metrics at every step.
+    // (but for the metrics it did not write) and rows, must be those of the run that also accumulates
+    // metrics at every step.
     let d = tempfile::tempdir().expect("dir");
     let cases: [&[&str]; 3] = [
         &[
@@ -383,7 +384,13 @@ fn the_csv_and_a_divergence_do_not_depend_on_whether_metrics_are_asked_for() {
             "case {k}'s exit status: {} / {}",
             with.1, without.1
         );
-        assert_eq!(with.1, without.1, "case {k}'s messages");
+        // The same message, except that only the run with --metrics says it wrote metrics.
+        assert!(!without.1.contains("metrics"), "case {k}: {}", without.1);
+        assert_eq!(
+            with.1.replace("samples and metrics", "samples"),
+            without.1,
+            "case {k}'s messages"
+        );
         assert!(with.2 == without.2, "case {k}'s CSV differs");
         assert!(with.3 == without.3, "case {k}'s second CSV differs");
     }

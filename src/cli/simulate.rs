@@ -99,6 +99,11 @@ pub fn exec(args: &SimulateArgs) -> Outcome {
         },
     )?;
     let compare = summary.compare.as_ref().map(|(l, s)| (l.as_str(), s));
-    diverged(&summary.robot, compare, "samples and metrics")?;
+    let written = if args.metrics.is_some() {
+        "samples and metrics"
+    } else {
+        "samples"
+    };
+    diverged(&summary.robot, compare, written)?;
     Ok(())
 }
