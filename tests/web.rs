@@ -51,16 +51,17 @@ fn answer(root: &Path, runs: &Path, mut stream: TcpStream) -> std::io::Result<()
     let mut reader = BufReader::new(stream.try_clone()?);
     let mut request = String::new();
     reader.read_line(&mut request)?;
-    // The headers, up to the empty line; only whether gzip is accepted matters here.
+    // The headers, up to the empty line; only the encodings accepted matter here.
     let mut line = String::new();
-    let mut accepts_gzip = false;
+    let mut accepted = String::new();
     while reader.read_line(&mut line)? > 2 {
         let lower = line.to_ascii_lowercase();
-        if lower.starts_with("accept-encoding:") && lower.contains("gzip") {
-            accepts_gzip = true;
+        if let Some(encodings) = lower.strip_prefix("accept-encoding:") {
+            accepted = encodings.to_string();
         }
         line.clear();
     }
+    let accepts = |encoding: &str| accepted.split(',').any(|e| e.trim() == encoding);
     let target = request.split_whitespace().nth(1).unwrap_or("/");
     let path = target.split(['?', '#']).next().unwrap_or("/");
     let name = if path == "/" {
@@ -73,17 +74,21 @@ fn answer(root: &Path, runs: &Path, mut stream: TcpStream) -> std::io::Result<()
         None => (root, name),
     };
     let file = root.join(name);
-    // What a static server with pre-compression on does (nginx `gzip_static`, Caddy `precompressed`): the
-    // `.gz` that web/build.sh wrote beside a file, to a browser that accepts gzip.
-    let compressed = root.join(format!("{name}.gz"));
-    let gzip = accepts_gzip && !name.contains("..") && compressed.is_file();
+    // What a static server with pre-compression on does (Caddy `precompressed br gzip`, nginx
+    // `brotli_static` and `gzip_static`): the `.br` or `.gz` that web/build.sh wrote beside a file, Brotli
+    // first, to a browser that accepts it (Chromium does, on 127.0.0.1 too).
+    let precompressed = [("br", "br"), ("gzip", "gz")]
+        .into_iter()
+        .map(|(encoding, suffix)| (encoding, root.join(format!("{name}.{suffix}"))))
+        .find(|(encoding, path)| accepts(encoding) && !name.contains("..") && path.is_file());
     let body = (!name.contains(".."))
-        .then(|| std::fs::read(if gzip { &compressed } else { &file }).ok())
+        .then(|| std::fs::read(precompressed.as_ref().map_or(&file, |(_, path)| path)).ok())
         .flatten();
-    let encoding = if gzip && body.is_some() {
-        "Content-Encoding: gzip\r\nVary: Accept-Encoding\r\n"
-    } else {
-        ""
+    let encoding = match &precompressed {
+        Some((encoding, _)) if body.is_some() => {
+            format!("Content-Encoding: {encoding}\r\nVary: Accept-Encoding\r\n")
+        }
+        _ => String::new(),
     };
     let (status, mime, body) = match body {
         Some(body) => {
@@ -413,31 +418,33 @@ fn screenshot_downloads_a_png(backend: &str) {
 }
 
 /// A browser without WebGPU, on a link that asks for it: the page says so, never a blank canvas.
-/// The page's download: web/build.sh writes the `.wasm` gzipped beside it (what the server above and a
-/// static server with pre-compression send), within its budget, and equal to the `.wasm` once
-/// decompressed. The budget is today's size (2,060,819 bytes on 2026-12-17) with 2 % to spare, so that it
-/// cannot grow unnoticed; the goal of 1.5 MB is not reached (docs/PERFORMANCE.md says where the bytes are).
+/// The page's download: web/build.sh writes the `.wasm` gzipped and Brotli-compressed beside it (what the
+/// server above and a static server with pre-compression send), each within its budget and equal to the
+/// `.wasm` once decompressed. The budgets are today's sizes (gzip 2,060,819 bytes on 2026-12-17, Brotli
+/// 1,572,540 on 2026-12-18) with 2 % to spare, so that they cannot grow unnoticed; the goal of 1.5 MB gzipped is
+/// not reached (docs/PERFORMANCE.md says where the bytes are).
 #[test]
 fn the_wasm_is_precompressed_within_its_budget() {
-    const BUDGET_BYTES: usize = 2_100_000;
     let site = site();
     let wasm = std::fs::read(site.join("mecanum_mrac_bg.wasm")).expect("the .wasm");
-    let gz_path = site.join("mecanum_mrac_bg.wasm.gz");
-    let gz = std::fs::read(&gz_path)
-        .unwrap_or_else(|e| panic!("{}: {e} (web/build.sh writes it)", gz_path.display()));
-    assert!(
-        gz.len() <= BUDGET_BYTES,
-        "the .wasm is {} bytes gzipped ({} raw), over the budget of {BUDGET_BYTES}",
-        gz.len(),
-        wasm.len()
-    );
-    let unpacked = Command::new("gzip")
-        .arg("-dc")
-        .arg(&gz_path)
-        .output()
-        .expect("gzip");
-    assert!(unpacked.status.success(), "gzip -dc failed");
-    assert!(unpacked.stdout == wasm, "the .gz is not the .wasm");
+    for (suffix, tool, budget_bytes) in [("gz", "gzip", 2_100_000), ("br", "brotli", 1_605_000)] {
+        let path = site.join(format!("mecanum_mrac_bg.wasm.{suffix}"));
+        let packed = std::fs::read(&path)
+            .unwrap_or_else(|e| panic!("{}: {e} (web/build.sh writes it)", path.display()));
+        assert!(
+            packed.len() <= budget_bytes,
+            "the .wasm is {} bytes as .{suffix} ({} raw), over the budget of {budget_bytes}",
+            packed.len(),
+            wasm.len()
+        );
+        let unpacked = Command::new(tool)
+            .arg("-dc")
+            .arg(&path)
+            .output()
+            .unwrap_or_else(|e| panic!("{tool}: {e} (.ci/run installs it)"));
+        assert!(unpacked.status.success(), "{tool} -dc failed");
+        assert!(unpacked.stdout == wasm, "the .{suffix} is not the .wasm");
+    }
 }
 
 #[test]

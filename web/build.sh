@@ -16,6 +16,8 @@ target=wasm32-unknown-unknown
 profile=web
 wasm_dir="$root/target/web/$target/$profile"
 
+command -v brotli >/dev/null 2>&1 || { echo "error: brotli not found: the page is written with a Brotli copy beside each file (apt-get install brotli)" >&2; exit 1; }
+
 bindgen_version=$(awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock)
 [ -n "$bindgen_version" ] || { echo "error: no wasm-bindgen in Cargo.lock" >&2; exit 1; }
 
@@ -72,10 +74,12 @@ trap 'rm -rf "$staging"' EXIT
 "$bindgen" --target web --no-typescript --remove-name-section --remove-producers-section \
     --out-dir "$staging" "$wasm_dir/mecanum_mrac.wasm"
 cp web/index.html web/style.css "$staging/"
-# Pre-compressed copies beside the files, for servers that send them (nginx `gzip_static on`, Caddy
-# `precompressed gzip`); -n keeps the bytes the same from build to build.
+# Pre-compressed copies beside the files, for servers that send them (Caddy `precompressed br gzip`, nginx
+# `gzip_static on` and ngx_brotli's `brotli_static on`): Brotli at quality 11 makes the .wasm a fifth smaller
+# than gzip -9. gzip's -n keeps the bytes the same from build to build (brotli stores no name or time).
 for file in "$staging"/mecanum_mrac_bg.wasm "$staging"/mecanum_mrac.js "$staging"/index.html "$staging"/style.css; do
     gzip -9 -n -k "$file"
+    brotli -q 11 -k "$file"
 done
 rm -rf "$out"
 mv "$staging" "$out"
@@ -83,4 +87,5 @@ trap - EXIT
 chmod 755 "$out"
 raw=$(stat -c %s "$out/mecanum_mrac_bg.wasm")
 gz=$(stat -c %s "$out/mecanum_mrac_bg.wasm.gz")
-echo "wrote $out (mecanum_mrac_bg.wasm: $raw bytes, $gz gzipped)"
+br=$(stat -c %s "$out/mecanum_mrac_bg.wasm.br")
+echo "wrote $out (mecanum_mrac_bg.wasm: $raw bytes, $gz gzipped, $br with Brotli)"
