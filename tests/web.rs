@@ -22,8 +22,10 @@ fn site() -> PathBuf {
     let dir = std::env::var_os("MECANUM_WEB_SITE")
         .map_or_else(|| repo().join("target/web-site"), PathBuf::from);
     assert!(
-        dir.join("index.html").is_file() && dir.join("mecanum_mrac_bg.wasm").is_file(),
-        "no web site at {} (index.html and mecanum_mrac_bg.wasm): build it with `bash web/build.sh {}`",
+        dir.join("index.html").is_file()
+            && dir.join("mecanum_mrac_bg.wasm").is_file()
+            && dir.join("webgpu/mecanum_mrac_bg.wasm").is_file(),
+        "no web site at {} (index.html, mecanum_mrac_bg.wasm and webgpu/): build it with `bash web/build.sh {}`",
         dir.display(),
         dir.display()
     );
@@ -418,32 +420,100 @@ fn screenshot_downloads_a_png(backend: &str) {
 }
 
 /// A browser without WebGPU, on a link that asks for it: the page says so, never a blank canvas.
-/// The page's download: web/build.sh writes the `.wasm` gzipped and Brotli-compressed beside it (what the
-/// server above and a static server with pre-compression send), each within its budget and equal to the
-/// `.wasm` once decompressed. The budgets are today's sizes (gzip 2,060,819 bytes on 2026-12-17, Brotli
-/// 1,572,540 on 2026-12-18) with 2 % to spare, so that they cannot grow unnoticed; the goal of 1.5 MB gzipped is
-/// not reached (docs/PERFORMANCE.md says where the bytes are).
+/// The page's download: web/build.sh writes each build's `.wasm` gzipped and Brotli-compressed beside it (what
+/// the server above and a static server with pre-compression send), each within its budget and equal to the
+/// `.wasm` once decompressed. The build without WebGL2 (`webgpu/`, what a browser with WebGPU downloads) is
+/// held to the goal of 1.5 MB gzipped; the whole build's budgets are today's sizes (1,944,404 bytes gzipped
+/// and 1,531,718 with Brotli on 2026-12-18) with 2 % to spare, so that they cannot grow unnoticed
+/// (docs/PERFORMANCE.md says where the bytes are).
 #[test]
 fn the_wasm_is_precompressed_within_its_budget() {
     let site = site();
-    let wasm = std::fs::read(site.join("mecanum_mrac_bg.wasm")).expect("the .wasm");
-    for (suffix, tool, budget_bytes) in [("gz", "gzip", 2_100_000), ("br", "brotli", 1_605_000)] {
-        let path = site.join(format!("mecanum_mrac_bg.wasm.{suffix}"));
-        let packed = std::fs::read(&path)
+    for (build, gz_budget, br_budget) in [
+        ("", 1_984_000, 1_563_000),
+        ("webgpu/", 1_500_000, 1_200_000),
+    ] {
+        let path = site.join(format!("{build}mecanum_mrac_bg.wasm"));
+        let wasm = std::fs::read(&path)
             .unwrap_or_else(|e| panic!("{}: {e} (web/build.sh writes it)", path.display()));
-        assert!(
-            packed.len() <= budget_bytes,
-            "the .wasm is {} bytes as .{suffix} ({} raw), over the budget of {budget_bytes}",
-            packed.len(),
-            wasm.len()
+        for (suffix, tool, budget_bytes) in [("gz", "gzip", gz_budget), ("br", "brotli", br_budget)]
+        {
+            let path = site.join(format!("{build}mecanum_mrac_bg.wasm.{suffix}"));
+            let packed = std::fs::read(&path)
+                .unwrap_or_else(|e| panic!("{}: {e} (web/build.sh writes it)", path.display()));
+            assert!(
+                packed.len() <= budget_bytes,
+                "{build}mecanum_mrac_bg.wasm is {} bytes as .{suffix} ({} raw), over the budget of {budget_bytes}",
+                packed.len(),
+                wasm.len()
+            );
+            let unpacked = Command::new(tool)
+                .arg("-dc")
+                .arg(&path)
+                .output()
+                .unwrap_or_else(|e| panic!("{tool}: {e} (.ci/run installs it)"));
+            assert!(unpacked.status.success(), "{tool} -dc failed");
+            assert!(unpacked.stdout == wasm, "the .{suffix} is not the .wasm");
+        }
+    }
+}
+
+/// Which build each page downloads: a link with `backend=webgpu` the build without WebGL2 (`webgpu/`), one
+/// with `backend=webgl2` the whole build; a link without `backend=` `webgpu/` where WebGPU gives an adapter,
+/// else the whole build (after the page has dropped the `webgpu/` it fetched while it asked), and it draws
+/// with that API.
+#[test]
+fn each_page_downloads_its_build() {
+    for backend in ["webgpu", "webgl2"] {
+        let report = &run(backend).report;
+        let fetched = report["wasm"]
+            .as_array()
+            .expect("the report lists the .wasm downloads");
+        let finished = |link: Option<&str>| -> Vec<&str> {
+            fetched
+                .iter()
+                .filter(|r| r["link"].as_str() == link && r["finished"] == true)
+                .filter_map(|r| r["path"].as_str())
+                .collect()
+        };
+        for (link, wanted) in [
+            (Some("webgpu"), "/webgpu/mecanum_mrac_bg.wasm"),
+            (Some("webgl2"), "/mecanum_mrac_bg.wasm"),
+        ] {
+            let paths = finished(link);
+            if backend == "webgpu" && link == Some("webgl2") {
+                // The WebGPU browser opens no page that asks for WebGL2.
+                continue;
+            }
+            assert!(
+                !paths.is_empty() && paths.iter().all(|p| *p == wanted),
+                "{backend} browser, backend={link:?} pages: downloaded {paths:?}, expected only {wanted}"
+            );
+        }
+        let auto = &run(backend).step("auto")["status"];
+        assert!(errors(auto).is_empty(), "{:?}", errors(auto));
+        assert_eq!(
+            auto["backend"], backend,
+            "a link without backend= draws with {}",
+            auto["backend"]
         );
-        let unpacked = Command::new(tool)
-            .arg("-dc")
-            .arg(&path)
-            .output()
-            .unwrap_or_else(|e| panic!("{tool}: {e} (.ci/run installs it)"));
-        assert!(unpacked.status.success(), "{tool} -dc failed");
-        assert!(unpacked.stdout == wasm, "the .{suffix} is not the .wasm");
+        let wanted = if backend == "webgpu" {
+            "/webgpu/mecanum_mrac_bg.wasm"
+        } else {
+            "/mecanum_mrac_bg.wasm"
+        };
+        assert!(
+            finished(None).contains(&wanted),
+            "{backend} browser, a link without backend=: downloaded {:?}, not {wanted}",
+            finished(None)
+        );
+        if backend == "webgpu" {
+            assert!(
+                finished(None).iter().all(|p| *p == wanted),
+                "the WebGPU browser downloaded {:?} for a link without backend=",
+                finished(None)
+            );
+        }
     }
 }
 

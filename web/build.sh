@@ -32,7 +32,9 @@ elif [ -x /usr/bin/cargo ] && [ -x /usr/bin/rustc ] && [ -d /usr/lib/rustlib/src
     export RUSTC=/usr/bin/rustc RUSTC_BOOTSTRAP=1
     export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_LINKER=wasm-ld-16
     build=(/usr/bin/cargo rustc)
-    build_std=(-Zbuild-std=std,panic_abort)
+    # std built from source with its `optimize_for_size` choices (smaller sorting and formatting code): the
+    # .wasm 2 % smaller gzipped (docs/PERFORMANCE.md). rustup's prebuilt std has no such switch.
+    build_std=(-Zbuild-std=std,panic_abort -Zbuild-std-features=optimize_for_size)
 else
     cat >&2 <<MSG
 error: no Rust toolchain for $target. Either
@@ -63,21 +65,31 @@ fi
 # (vello_cpu, through fearless_simd) then compiles its 128-bit path only, instead of a scalar fallback that is
 # several times larger.
 export RUSTFLAGS="${RUSTFLAGS:-} -C target-feature=+simd128"
-CARGO_TARGET_DIR="$root/target/web" "${build[@]}" --lib --crate-type cdylib --target "$target" \
-    --profile "$profile" --locked "${build_std[@]}"
 
 # Everything is written beside OUT_DIR first and moved into place whole: a failed build leaves OUT_DIR as it was.
 mkdir -p "$(dirname "$out")"
 staging=$(mktemp -d "$(dirname "$out")/.web-build.XXXXXX")
 trap 'rm -rf "$staging"' EXIT
-# Without the name section (function names for a debugger's stack traces): a fifth of the file.
-"$bindgen" --target web --no-typescript --remove-name-section --remove-producers-section \
-    --out-dir "$staging" "$wasm_dir/mecanum_mrac.wasm"
+# The viewer, built with FEATURES (none or `--features webgl`) and given its JS glue in DIR. Without the name
+# section (function names for a debugger's stack traces): a fifth of the file.
+build_viewer() {
+    local dir=$1
+    shift
+    CARGO_TARGET_DIR="$root/target/web" "${build[@]}" --lib --crate-type cdylib --target "$target" \
+        --profile "$profile" --locked "${build_std[@]}" "$@"
+    "$bindgen" --target web --no-typescript --remove-name-section --remove-producers-section \
+        --out-dir "$dir" "$wasm_dir/mecanum_mrac.wasm"
+}
+# Two builds: the whole viewer (WebGPU and WebGL2) at the site's root, and in webgpu/ the same viewer without
+# WebGL2 (no GL backend, no naga), a third smaller, which index.html loads where the browser offers WebGPU.
+build_viewer "$staging" --features webgl
+build_viewer "$staging/webgpu"
 cp web/index.html web/style.css "$staging/"
 # Pre-compressed copies beside the files, for servers that send them (Caddy `precompressed br gzip`, nginx
 # `gzip_static on` and ngx_brotli's `brotli_static on`): Brotli at quality 11 makes the .wasm a fifth smaller
 # than gzip -9. gzip's -n keeps the bytes the same from build to build (brotli stores no name or time).
-for file in "$staging"/mecanum_mrac_bg.wasm "$staging"/mecanum_mrac.js "$staging"/index.html "$staging"/style.css; do
+for file in "$staging"/mecanum_mrac_bg.wasm "$staging"/mecanum_mrac.js "$staging"/webgpu/mecanum_mrac_bg.wasm \
+    "$staging"/webgpu/mecanum_mrac.js "$staging"/index.html "$staging"/style.css; do
     gzip -9 -n -k "$file"
     brotli -q 11 -k "$file"
 done
@@ -85,7 +97,5 @@ rm -rf "$out"
 mv "$staging" "$out"
 trap - EXIT
 chmod 755 "$out"
-raw=$(stat -c %s "$out/mecanum_mrac_bg.wasm")
-gz=$(stat -c %s "$out/mecanum_mrac_bg.wasm.gz")
-br=$(stat -c %s "$out/mecanum_mrac_bg.wasm.br")
-echo "wrote $out (mecanum_mrac_bg.wasm: $raw bytes, $gz gzipped, $br with Brotli)"
+sizes() { echo "$(stat -c %s "$1") bytes, $(stat -c %s "$1.gz") gzipped, $(stat -c %s "$1.br") with Brotli"; }
+echo "wrote $out (mecanum_mrac_bg.wasm: $(sizes "$out/mecanum_mrac_bg.wasm"); webgpu/: $(sizes "$out/webgpu/mecanum_mrac_bg.wasm"))"

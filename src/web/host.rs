@@ -47,11 +47,16 @@ impl BackendPreference {
         }
     }
 
+    /// The APIs to try, in order. The build without the `webgl` feature (the one `index.html` loads where
+    /// the browser offers WebGPU) has no WebGL2 to try.
     fn candidates(self) -> &'static [wgpu::Backends] {
         match self {
-            Self::Auto => &[wgpu::Backends::BROWSER_WEBGPU, wgpu::Backends::GL],
-            Self::WebGpu => &[wgpu::Backends::BROWSER_WEBGPU],
-            Self::WebGl2 => &[wgpu::Backends::GL],
+            Self::Auto if cfg!(feature = "webgl") => {
+                &[wgpu::Backends::BROWSER_WEBGPU, wgpu::Backends::GL]
+            }
+            Self::Auto | Self::WebGpu => &[wgpu::Backends::BROWSER_WEBGPU],
+            Self::WebGl2 if cfg!(feature = "webgl") => &[wgpu::Backends::GL],
+            Self::WebGl2 => &[],
         }
     }
 }
@@ -378,6 +383,12 @@ async fn adapter_for(
     backend: BackendPreference,
 ) -> Result<(GpuContext, wgpu::Surface<'static>), ViewerError> {
     let mut tried = Vec::new();
+    if backend.candidates().is_empty() {
+        tried.push(
+            "WebGL2: not in this build (index.html loads the one with WebGL2 for backend=webgl2)"
+                .to_string(),
+        );
+    }
     for &backends in backend.candidates() {
         let name = if backends == wgpu::Backends::BROWSER_WEBGPU {
             "WebGPU"

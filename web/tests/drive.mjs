@@ -42,7 +42,21 @@ const context = await browser.newContext({
   deviceScaleFactor: Number(process.env.MECANUM_WEB_DPR || 1),
   acceptDownloads: true,
 });
-const report = { backend, steps: {}, console: [] };
+const report = { backend, steps: {}, console: [], wasm: [] };
+// Which build each page of this context downloads (index.html picks webgpu/ where WebGPU has an adapter):
+// the page's backend= (null for none), the .wasm's path, and whether the download finished.
+const wasmRequest = (finished) => (r) => {
+  if (!r.url().endsWith(".wasm")) return;
+  let link = null;
+  try {
+    link = new URL(r.frame().url()).searchParams.getAll("backend").pop() ?? null;
+  } catch {
+    link = "?";
+  }
+  report.wasm.push({ link, path: new URL(r.url()).pathname, finished });
+};
+context.on("requestfinished", wasmRequest(true));
+context.on("requestfailed", wasmRequest(false));
 const save = () => writeFileSync(join(out, "report.json"), JSON.stringify(report, null, 1));
 const status = async (page) => JSON.parse(await page.evaluate(() => window.mecanumStatus()));
 const widgets = async (page) => JSON.parse(await page.evaluate(() => window.mecanumWidgets()));
@@ -247,6 +261,14 @@ try {
     const s = await until(page, (s) => s.frames >= 1);
     await page.screenshot({ path: join(out, "invalid.png") });
     report.steps.invalid = { status: s, messages: await messages(page) };
+    save();
+    await page.close();
+  }
+  // A link without backend=: WebGPU where this browser gives it an adapter, else WebGL2.
+  {
+    const { page } = await open("?scenario=circle-slope");
+    const s = await until(page, (s) => s.errors.length > 0 || s.frames > 0, 60000);
+    report.steps.auto = { status: s };
     save();
     await page.close();
   }
