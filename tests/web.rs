@@ -423,8 +423,8 @@ fn screenshot_downloads_a_png(backend: &str) {
 /// The page's download: web/build.sh writes each build's `.wasm` gzipped and Brotli-compressed beside it (what
 /// the server above and a static server with pre-compression send), each within its budget and equal to the
 /// `.wasm` once decompressed. The build without WebGL2 (`webgpu/`, what a browser with WebGPU downloads) is
-/// held to the goal of 1.5 MB gzipped; the whole build's budgets are today's sizes (1,944,404 bytes gzipped
-/// and 1,531,718 with Brotli on 2026-12-18) with 2 % to spare, so that they cannot grow unnoticed
+/// held to the goal of 1.5 MB gzipped; the whole build's budgets are today's sizes (1,943,517 bytes gzipped
+/// and 1,530,856 with Brotli on 2026-12-18) with 2 % to spare, so that they cannot grow unnoticed
 /// (docs/PERFORMANCE.md says where the bytes are).
 #[test]
 fn the_wasm_is_precompressed_within_its_budget() {
