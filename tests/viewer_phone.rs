@@ -15,20 +15,23 @@ thread_local! {
 }
 
 fn phone() -> Harness<'static, ViewerState> {
+    phone_of(egui::vec2(390.0, 844.0))
+}
+
+/// The viewer in a harness of `size` points.
+fn phone_of(size: egui::Vec2) -> Harness<'static, ViewerState> {
     let state = ViewerState::new(common::scenario("paper-slope", &[]), false).expect("state");
-    Harness::builder()
-        .with_size(egui::vec2(390.0, 844.0))
-        .build_ui_state(
-            |ui, state: &mut ViewerState| {
-                mecanum_mrac::viewer::style::apply_style(ui.ctx());
-                UI_WIDTH.with(|w| w.set(ui.available_width()));
-                let _ = state.frame_scene();
-                for action in state.ui(ui) {
-                    state.apply(action);
-                }
-            },
-            state,
-        )
+    Harness::builder().with_size(size).build_ui_state(
+        |ui, state: &mut ViewerState| {
+            mecanum_mrac::viewer::style::apply_style(ui.ctx());
+            UI_WIDTH.with(|w| w.set(ui.available_width()));
+            let _ = state.frame_scene();
+            for action in state.ui(ui) {
+                state.apply(action);
+            }
+        },
+        state,
+    )
 }
 
 #[test]
@@ -56,6 +59,59 @@ fn the_scene_takes_the_full_width_and_the_panel_is_a_drawer() {
     h.get_by_label("× close").click();
     h.run();
     assert!(h.query_by_label("slope α (°)").is_none());
+}
+
+#[test]
+fn the_open_drawer_covers_the_timeline_down_to_the_bottom_edge() {
+    // A small phone (360 CSS px wide): the drawer is narrower than the panel's widest rows.
+    let mut h = phone_of(egui::vec2(360.0, 740.0));
+    h.run();
+    let live = h.get_by_label("live (End)").rect();
+    h.get_by_label("≡ controls").click();
+    h.run();
+    let screen = h.ctx.content_rect();
+    let drawer = h
+        .ctx
+        .memory(|m| m.area_rect(egui::Id::unique(mecanum_mrac::viewer::state::DRAWER_ID)))
+        .expect("the drawer's area");
+    assert!(
+        drawer.bottom() >= screen.bottom() - 0.5,
+        "the drawer ends at y = {} of the window's {}: the timeline peeks out below it",
+        drawer.bottom(),
+        screen.bottom()
+    );
+    // It fits the window: a row wider than the drawer used to widen it past the window's right edge (and, on
+    // a 420 px window, the wrapped rows below it then ran under its scroll bar).
+    assert!(
+        drawer.right() <= screen.right(),
+        "the drawer reaches x = {} of the window's {}",
+        drawer.right(),
+        screen.right()
+    );
+    let drawer_inner_right = drawer.right() - 8.0;
+    for label in [
+        "Reset (R)",
+        "re-frame (F)",
+        "wheel forces",
+        "feasibility ρ",
+        "information λ_min",
+    ] {
+        let right = h.get_by_label(label).rect().right();
+        assert!(
+            right <= drawer_inner_right,
+            "\"{label}\" ends at x = {right}, past the drawer's inner edge (its right edge is at {})",
+            drawer.right()
+        );
+    }
+    // Where the timeline's "live (End)" button is, a tap reaches the drawer, not the button.
+    for point in [live.center(), live.left_bottom() + egui::vec2(2.0, -1.0)] {
+        let top = h.ctx.layer_id_at(point).expect("a layer");
+        assert_eq!(
+            top.id,
+            egui::Id::unique(mecanum_mrac::viewer::state::DRAWER_ID),
+            "at {point:?} the top layer is {top:?}, not the drawer"
+        );
+    }
 }
 
 #[test]

@@ -17,7 +17,7 @@ use std::time::Duration;
 fn harness(scenario: &str) -> Harness<'static, ViewerState> {
     common::viewer_harness(
         scenario,
-        egui::vec2(340.0, 1200.0),
+        egui::vec2(340.0, 1400.0),
         common::ViewerPart::Controls,
     )
 }

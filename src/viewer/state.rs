@@ -105,6 +105,9 @@ pub struct ViewerState {
     applied_zoom: Option<bool>,
 }
 
+/// The egui id of the phone layout's control drawer (an area over the scene).
+pub const DRAWER_ID: &str = "controls drawer";
+
 /// Below this window width (points, CSS px on the page) the layout is a phone's: the panel is a drawer,
 /// the scene takes the full width, the plots show one at a time.
 pub const NARROW_WIDTH_PT: f32 = 800.0;
@@ -764,7 +767,9 @@ impl ViewerState {
             egui::Panel::left("controls")
                 .frame(panel_frame)
                 .resizable(true)
-                .default_size(300.0)
+                // Wide enough for the panel's widest row (play, step, reset, help) on one line; narrower
+                // (dragged, or a phone's drawer) the rows wrap.
+                .default_size(372.0)
                 .show(root, |ui| {
                     ui.horizontal(|ui| {
                         if ui.button("◀ hide panel").clicked() {
@@ -828,20 +833,23 @@ impl ViewerState {
             .rect
             .map_or(screen.top() + 40.0, |r| r.top());
         let width = (screen.width() * 0.92).min(340.0);
-        egui::Area::new(egui::Id::unique("controls drawer"))
+        let frame = egui::Frame::side_top_panel(&ctx.global_style())
+            .stroke(egui::Stroke::new(1.0, egui::Color32::from_gray(150)));
+        // Down to the window's bottom edge, frame included, so that nothing under it (the timeline's buttons)
+        // peeks out below.
+        let height = (screen.bottom() - top - frame.total_margin().sum().y).max(0.0);
+        egui::Area::new(egui::Id::unique(DRAWER_ID))
             .fixed_pos(egui::pos2(screen.left(), top))
             .order(egui::Order::Foreground)
             .show(ctx, |ui| {
-                egui::Frame::side_top_panel(&ctx.global_style())
-                    .stroke(egui::Stroke::new(1.0, egui::Color32::from_gray(150)))
-                    .show(ui, |ui| {
-                        ui.set_width(width);
-                        let height = screen.bottom() - top - 16.0;
-                        egui::ScrollArea::vertical()
-                            .max_height(height)
-                            .min_scrolled_height(height)
-                            .show(ui, |ui| actions.extend(self.controls_ui(ui)));
-                    });
+                frame.show(ui, |ui| {
+                    ui.set_width(width);
+                    ui.set_height(height);
+                    egui::ScrollArea::vertical()
+                        .auto_shrink([false, false])
+                        .max_height(height)
+                        .show(ui, |ui| actions.extend(self.controls_ui(ui)));
+                });
             });
         actions
     }

@@ -49,7 +49,7 @@ impl Controls<'_> {
     pub fn show(&mut self, ui: &mut egui::Ui) -> Vec<Action> {
         let mut actions = Vec::new();
         ui.heading("mecanum-mrac");
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             let label = if self.playback.playing {
                 "Pause (Space)"
             } else {
@@ -118,7 +118,7 @@ impl Controls<'_> {
         }
         ui.separator();
         self.camera_and_plots(ui, &mut actions);
-        ui.horizontal(|ui| {
+        ui.horizontal_wrapped(|ui| {
             if ui
                 .button(format!("Screenshot ({})", self.platform.screenshot_key().1))
                 .clicked()
@@ -139,8 +139,15 @@ impl Controls<'_> {
                     (!self.recording).then(|| self.record_path.trim().into()),
                 )));
             }
+            // "to" and its field stay together: on the next line when both do not fit on this one.
+            const FIELD_WIDTH: f32 = 110.0;
+            if ui.available_size_before_wrap().x
+                < FIELD_WIDTH + 3.0 * ui.spacing().item_spacing.x + 20.0
+            {
+                ui.end_row();
+            }
             let field = ui.label("to");
-            ui.add(egui::TextEdit::singleline(self.record_path).desired_width(110.0))
+            ui.add(egui::TextEdit::singleline(self.record_path).desired_width(FIELD_WIDTH))
                 .labelled_by(field.id);
         });
         actions

@@ -7,7 +7,9 @@ use crate::render::camera::CameraPreset;
 impl Controls<'_> {
     pub(super) fn camera_and_plots(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         ui.label("Camera");
-        ui.horizontal(|ui| {
+        // Wrapped, so that a narrow panel or a phone's drawer gets a second line instead of cutting the
+        // row (and, widening the panel's content, the rows below) at its edge.
+        ui.horizontal_wrapped(|ui| {
             let mut follow = self.camera.following();
             if ui.checkbox(&mut follow, "follow robot").changed() {
                 self.camera.set_following(follow);
