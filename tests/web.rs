@@ -419,7 +419,6 @@ fn screenshot_downloads_a_png(backend: &str) {
     );
 }
 
-/// A browser without WebGPU, on a link that asks for it: the page says so, never a blank canvas.
 /// The page's download: web/build.sh writes each build's `.wasm` gzipped and Brotli-compressed beside it (what
 /// the server above and a static server with pre-compression send), each within its budget and equal to the
 /// `.wasm` once decompressed. The build without WebGL2 (`webgpu/`, what a browser with WebGPU downloads) is
@@ -476,15 +475,17 @@ fn each_page_downloads_its_build() {
                 .filter_map(|r| r["path"].as_str())
                 .collect()
         };
-        for (link, wanted) in [
-            (Some("webgpu"), "/webgpu/mecanum_mrac_bg.wasm"),
-            (Some("webgl2"), "/mecanum_mrac_bg.wasm"),
-        ] {
+        // The links with backend= that this browser opens (the WebGPU one opens none asking for WebGL2).
+        let links: &[(&str, &str)] = match backend {
+            "webgpu" => &[("webgpu", "/webgpu/mecanum_mrac_bg.wasm")],
+            _ => &[
+                ("webgpu", "/webgpu/mecanum_mrac_bg.wasm"),
+                ("webgl2", "/mecanum_mrac_bg.wasm"),
+            ],
+        };
+        for &(link, wanted) in links {
+            let link = Some(link);
             let paths = finished(link);
-            if backend == "webgpu" && link == Some("webgl2") {
-                // The WebGPU browser opens no page that asks for WebGL2.
-                continue;
-            }
             assert!(
                 !paths.is_empty() && paths.iter().all(|p| *p == wanted),
                 "{backend} browser, backend={link:?} pages: downloaded {paths:?}, expected only {wanted}"
@@ -517,6 +518,7 @@ fn each_page_downloads_its_build() {
     }
 }
 
+/// A browser without WebGPU, on a link that asks for it: the page says so, never a blank canvas.
 #[test]
 fn no_adapter_is_explained_in_the_page() {
     let step = run("webgl2").step("no_adapter");

@@ -118,6 +118,7 @@ impl Controls<'_> {
         }
         ui.separator();
         self.camera_and_plots(ui, &mut actions);
+        let can_record = self.platform.can_record();
         ui.horizontal_wrapped(|ui| {
             if ui
                 .button(format!("Screenshot ({})", self.platform.screenshot_key().1))
@@ -125,31 +126,29 @@ impl Controls<'_> {
             {
                 actions.push(Action::Host(HostAction::Screenshot));
             }
-            if !self.platform.can_record() {
-                // Recording pipes frames to ffmpeg, which a page does not have.
-                return;
+            // Recording pipes frames to ffmpeg, which a page does not have.
+            if can_record {
+                let label = if self.recording {
+                    "Stop recording"
+                } else {
+                    "Record video"
+                };
+                if ui.button(label).clicked() {
+                    actions.push(Action::Host(HostAction::Record(
+                        (!self.recording).then(|| self.record_path.trim().into()),
+                    )));
+                }
             }
-            let label = if self.recording {
-                "Stop recording"
-            } else {
-                "Record video"
-            };
-            if ui.button(label).clicked() {
-                actions.push(Action::Host(HostAction::Record(
-                    (!self.recording).then(|| self.record_path.trim().into()),
-                )));
-            }
-            // "to" and its field stay together: on the next line when both do not fit on this one.
-            const FIELD_WIDTH: f32 = 110.0;
-            if ui.available_size_before_wrap().x
-                < FIELD_WIDTH + 3.0 * ui.spacing().item_spacing.x + 20.0
-            {
-                ui.end_row();
-            }
-            let field = ui.label("to");
-            ui.add(egui::TextEdit::singleline(self.record_path).desired_width(FIELD_WIDTH))
-                .labelled_by(field.id);
         });
+        // The video's path on a line of its own, as wide as the panel: "to" never ends a line without its
+        // field, and more of a long path shows.
+        if can_record {
+            ui.horizontal(|ui| {
+                let field = ui.label("to");
+                ui.add(egui::TextEdit::singleline(self.record_path).desired_width(f32::INFINITY))
+                    .labelled_by(field.id);
+            });
+        }
         actions
     }
 
