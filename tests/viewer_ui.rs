@@ -120,6 +120,48 @@ fn control_panel_snapshot() {
     h.snapshot("control_panel");
 }
 
+/// The video's path: "to" and its field on one line under "Record video", the field as wide as the panel
+/// (it was 110 pt, and "to" could wrap apart from it), at the panel's starting width and at a narrow one.
+#[test]
+fn the_video_path_field_sits_beside_its_label_across_the_panel() {
+    for width in [372.0, 340.0] {
+        let mut h = common::viewer_harness(
+            "paper-slope",
+            egui::vec2(width, 1800.0),
+            common::ViewerPart::Controls,
+        );
+        h.run();
+        let record = h.get_by_label("Record video").rect();
+        let label = h
+            .get(
+                egui_kittest::kittest::by()
+                    .label("to")
+                    .role(egui::accesskit::Role::Label)
+                    .include_labels(),
+            )
+            .rect();
+        let field = h
+            .get_by_role_and_label(egui::accesskit::Role::TextInput, "to")
+            .rect();
+        assert!(
+            field.top() >= record.bottom(),
+            "at {width} pt the field (top {}) is not under \"Record video\" (bottom {})",
+            field.top(),
+            record.bottom()
+        );
+        assert!(
+            (label.center().y - field.center().y).abs() < 2.0 && label.right() <= field.left(),
+            "at {width} pt \"to\" ({label:?}) is not just left of its field ({field:?})"
+        );
+        assert!(
+            field.right() <= width && field.width() >= 0.75 * width,
+            "at {width} pt the field spans x = {} to {}, not most of the panel",
+            field.left(),
+            field.right()
+        );
+    }
+}
+
 /// The plane rectangle drawn (plane coordinates, from the grid's uv) as (min, max).
 fn drawn_plane(scene: &mecanum_mrac::render::scene::FrameScene) -> ([f32; 2], [f32; 2]) {
     let mut lo = [f32::INFINITY; 2];
