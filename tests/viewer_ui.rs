@@ -162,6 +162,59 @@ fn the_video_path_field_sits_beside_its_label_across_the_panel() {
     }
 }
 
+/// Nothing in the desktop control panel lies under its scroll bar, at a projector's 1024×700 and at 1920×1080:
+/// the rows wrap left of the bar ("wheel forces" and "feasibility ρ" ended beneath egui's floating bar).
+#[test]
+fn the_control_panel_content_ends_left_of_its_scroll_bar() {
+    use egui::accesskit::Role;
+    for size in [egui::vec2(1024.0, 700.0), egui::vec2(1920.0, 1080.0)] {
+        let mut h = common::viewer_harness("paper-slope", size, common::ViewerPart::Whole);
+        h.run();
+        let panel_right = h.get_by_label("◀ hide panel").rect().left() + 372.0;
+        let bars: Vec<egui::Rect> = h
+            .query_all(egui_kittest::kittest::by().predicate(|node| node.role() == Role::ScrollBar))
+            .map(|node| node.rect())
+            .filter(|rect| rect.left() < panel_right)
+            .collect();
+        let [bar] = bars[..] else {
+            panic!("at {size:?} the panel has not one scroll bar but {bars:?}");
+        };
+        let mut checked = 0;
+        for node in h.query_all(
+            egui_kittest::kittest::by()
+                .include_labels()
+                .predicate(|node| {
+                    matches!(
+                        node.role(),
+                        Role::CheckBox
+                            | Role::Button
+                            | Role::Label
+                            | Role::TextInput
+                            | Role::Slider
+                            | Role::SpinButton
+                            | Role::ComboBox
+                    )
+                }),
+        ) {
+            let rect = node.rect();
+            if rect.left() >= bar.left() || rect.top() < bar.top() {
+                continue;
+            }
+            checked += 1;
+            assert!(
+                rect.right() <= bar.left(),
+                "at {size:?} {node:?} ends at x = {}, under the panel's scroll bar from x = {}",
+                rect.right(),
+                bar.left()
+            );
+        }
+        assert!(
+            checked > 30,
+            "at {size:?} only {checked} widgets were beside the bar"
+        );
+    }
+}
+
 /// The plane rectangle drawn (plane coordinates, from the grid's uv) as (min, max).
 fn drawn_plane(scene: &mecanum_mrac::render::scene::FrameScene) -> ([f32; 2], [f32; 2]) {
     let mut lo = [f32::INFINITY; 2];

@@ -787,6 +787,9 @@ impl ViewerState {
                             actions.push(Action::ToggleLecture);
                         }
                     });
+                    // A bar that takes its own width: egui's floating one lay over the rows' right ends, and a
+                    // bar that stays in sight tells a projector's audience that the panel scrolls.
+                    ui.spacing_mut().scroll = egui::style::ScrollStyle::solid();
                     egui::ScrollArea::vertical()
                         .show(ui, |ui| actions.extend(self.controls_ui(ui)));
                 });
