@@ -2,7 +2,7 @@
 //! (munged, slurmctld and slurmd on this machine, in a private directory with a generated `slurm.conf`, a
 //! fresh munge key and free ports), the script submitted unchanged with `sbatch --wait` as a job array of 8
 //! tasks on 2 CPUs (`--cpus-per-task=1`, so that two shards write into one directory at once), merged with
-//! `sweep-merge` and compared byte for byte with a one-machine sweep (points of 4 s, not 40: see
+//! `sweep-merge` and compared byte for byte with a one-machine sweep (points of 2 s, not 40: see
 //! [`POINT_DURATION_S`]); then again with one array task
 //! cancelled mid-run (`scancel`) and submitted again (`--array=I`), which resumes and merges to the same
 //! bytes. Needs root (slurmd runs jobs as their user) and the packages; without them it fails, naming what
@@ -130,6 +130,8 @@ fn start_cluster() -> Cluster {
     let conf = d.join("slurm.conf");
     let (controller_port, node_port) = (free_port(), free_port());
     let at = |name: &str| d.join(name).display().to_string();
+    // MinJobAge=4 (300 s by default): `sbatch --wait` polls after 2 s and lengthens its interval fourfold, up
+    // to 32 s, while the interval is below a fraction of MinJobAge, which left each wait up to 30 s late.
     std::fs::write(
         &conf,
         format!(
@@ -156,6 +158,7 @@ fn start_cluster() -> Cluster {
              SelectTypeParameters=CR_CPU\n\
              ReturnToService=2\n\
              KillWait=5\n\
+             MinJobAge=4\n\
              NodeName={host} CPUs=2 State=UNKNOWN\n\
              PartitionName=test Nodes={host} Default=YES MaxTime=INFINITE State=UP\n",
             socket = socket.display(),
@@ -254,9 +257,9 @@ fn wait_for(mut done: impl FnMut() -> bool, limit: Duration, what: &str, cluster
 }
 
 /// Simulated seconds per point here, not the script's 40: the test runs a debug build, in which 400 points
-/// of 40 s take minutes per task. A wrapper named `mecanum-mrac` on PATH adds `--set sim.duration=4` to
+/// of 40 s take minutes per task. A wrapper named `mecanum-mrac` on PATH adds `--set sim.duration=2` to
 /// `sweep`; the script itself is submitted unchanged.
-const POINT_DURATION_S: u32 = 4;
+const POINT_DURATION_S: u32 = 2;
 
 /// A working directory whose PATH finds this build's `mecanum-mrac`, through the wrapper (sbatch passes
 /// the environment on).

@@ -53,11 +53,11 @@ else
     tools="$root/target/web-tools"
     bindgen="$tools/bin/wasm-bindgen"
     if ! [ -x "$bindgen" ] || [ "$("$bindgen" --version)" != "wasm-bindgen $bindgen_version" ]; then
-        echo "installing wasm-bindgen-cli $bindgen_version into $tools (once, about 3 minutes on 2 cores)" >&2
-        # opt-level 1, no LTO: a third less to build, and the same output (it runs for about a second).
-        CARGO_PROFILE_RELEASE_OPT_LEVEL=1 CARGO_PROFILE_RELEASE_LTO=false CARGO_PROFILE_RELEASE_CODEGEN_UNITS=16 \
-            CARGO_PROFILE_RELEASE_DEBUG=false \
-            cargo install --quiet wasm-bindgen-cli --version "$bindgen_version" --root "$tools" --bin wasm-bindgen
+        echo "installing wasm-bindgen-cli $bindgen_version into $tools (once, 2 to 4 minutes on 2 cores)" >&2
+        # A debug build without debug info: half the build of an optimised one and the same output; it then
+        # runs for seconds instead of one (docs/TESTING.md).
+        CARGO_PROFILE_DEV_DEBUG=false \
+            cargo install --quiet --debug wasm-bindgen-cli --version "$bindgen_version" --root "$tools" --bin wasm-bindgen
     fi
 fi
 
