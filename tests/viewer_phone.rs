@@ -180,3 +180,41 @@ fn two_fingers_pinch_to_zoom() {
         "spreading two fingers brings the camera closer: {before} → {after} m"
     );
 }
+
+/// In the drawer of a 390 and a 360 point wide phone, play, step and reset share one line and help sits beside
+/// the title: "?" used to wrap onto a line of its own under them.
+#[test]
+fn the_drawer_keeps_play_step_and_reset_on_one_line_and_help_beside_the_title() {
+    for size in [egui::vec2(390.0, 844.0), egui::vec2(360.0, 740.0)] {
+        let mut h = phone_of(size);
+        h.run();
+        h.get_by_label("≡ controls").click();
+        h.run();
+        let title = h
+            .get(
+                egui_kittest::kittest::by()
+                    .label("mecanum-mrac")
+                    .include_labels(),
+            )
+            .rect();
+        let help = h.get_by_label_contains("? (").rect();
+        let row: Vec<egui::Rect> = ["Play (Space)", "Step (Right)", "Reset (R)"]
+            .iter()
+            .map(|label| h.get_by_label(label).rect())
+            .collect();
+        assert!(
+            (help.center().y - title.center().y).abs() < 4.0 && help.left() > title.right(),
+            "at {size:?} help ({help:?}) is not beside the title ({title:?})"
+        );
+        for rect in &row[1..] {
+            assert!(
+                (rect.center().y - row[0].center().y).abs() < 1.0,
+                "at {size:?} play, step and reset are not on one line: {row:?}"
+            );
+        }
+        assert!(
+            help.bottom() <= row[0].top(),
+            "at {size:?} help ({help:?}) is not above the play row ({row:?})"
+        );
+    }
+}

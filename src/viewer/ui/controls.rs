@@ -48,7 +48,17 @@ impl Controls<'_> {
     /// The whole panel; returns what the user asked for.
     pub fn show(&mut self, ui: &mut egui::Ui) -> Vec<Action> {
         let mut actions = Vec::new();
-        ui.heading("mecanum-mrac");
+        // Help beside the title, so that play, step and reset keep one line in a phone's drawer.
+        ui.horizontal(|ui| {
+            ui.heading("mecanum-mrac");
+            if ui
+                .button(format!("? ({})", self.platform.help_key().1))
+                .on_hover_text("keyboard and mouse shortcuts")
+                .clicked()
+            {
+                actions.push(Action::ToggleHelp);
+            }
+        });
         ui.horizontal_wrapped(|ui| {
             let label = if self.playback.playing {
                 "Pause (Space)"
@@ -63,13 +73,6 @@ impl Controls<'_> {
             }
             if ui.button("Reset (R)").clicked() {
                 actions.push(Action::Reset);
-            }
-            if ui
-                .button(format!("? ({})", self.platform.help_key().1))
-                .on_hover_text("keyboard and mouse shortcuts")
-                .clicked()
-            {
-                actions.push(Action::ToggleHelp);
             }
         });
         ui.label(clock_text(self.session.sim.time_s(), self.live_time_s));
