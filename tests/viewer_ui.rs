@@ -215,6 +215,62 @@ fn the_control_panel_content_ends_left_of_its_scroll_bar() {
     }
 }
 
+/// At a projector's 1024×700 the plots that do not fit side by side are chosen by tabs, and every tab is in
+/// sight: they wrap (in one row that only scrolled, "estimates θ̂…" was cut at the window's edge and
+/// "Lyapunov function V" lay past it); a click on the last one shows its plot.
+#[test]
+fn every_plot_tab_is_in_sight_at_1024_by_700() {
+    use egui::accesskit::Role;
+    let size = egui::vec2(1024.0, 700.0);
+    let mut h = common::viewer_harness("paper-slope", size, common::ViewerPart::Whole);
+    h.run();
+    let titles = [
+        "position x, y",
+        "heading φ",
+        "position error (±5 cm dashed)",
+        "applied wheel forces u_s",
+        "estimates θ̂ (solid) and true θ (dotted)",
+        "Lyapunov function V",
+    ];
+    let plot_title = |h: &Harness<'static, ViewerState>, title: &str| {
+        h.query_all(
+            egui_kittest::kittest::by()
+                .label(title)
+                .role(Role::Label)
+                .include_labels(),
+        )
+        .count()
+    };
+    let tabs: Vec<egui::Rect> = titles
+        .iter()
+        .map(|t| h.get_by_role_and_label(Role::Button, t).rect())
+        .collect();
+    for (title, tab) in titles.iter().zip(&tabs) {
+        assert!(
+            tab.left() >= 0.0 && tab.right() <= size.x && tab.bottom() <= size.y,
+            "the tab \"{title}\" at {tab:?} is not inside the {size:?} window"
+        );
+    }
+    for (i, a) in tabs.iter().enumerate() {
+        for b in &tabs[i + 1..] {
+            assert!(!a.intersects(*b), "tabs overlap: {a:?} and {b:?}");
+        }
+    }
+    let last = titles[titles.len() - 1];
+    assert_eq!(
+        plot_title(&h, last),
+        0,
+        "\"{last}\" is not drawn before its tab is clicked"
+    );
+    h.get_by_role_and_label(Role::Button, last).click();
+    h.run();
+    assert_eq!(
+        plot_title(&h, last),
+        1,
+        "a click on its tab draws \"{last}\""
+    );
+}
+
 /// The plane rectangle drawn (plane coordinates, from the grid's uv) as (min, max).
 fn drawn_plane(scene: &mecanum_mrac::render::scene::FrameScene) -> ([f32; 2], [f32; 2]) {
     let mut lo = [f32::INFINITY; 2];

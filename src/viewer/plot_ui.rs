@@ -343,35 +343,50 @@ pub fn shown_specs(panels: &PlotPanels) -> Vec<PlotSpec> {
 /// The narrowest a plot is drawn, points: narrower, and the shown plots become tabs.
 const MIN_PLOT_WIDTH: f32 = 170.0;
 
+/// How the plots' tabs are laid out when not every plot fits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TabRow {
+    /// Wrapped onto as many lines as they need: every tab in sight (a window).
+    Wrapped,
+    /// One line, swiped (or wheel-scrolled) sideways when it is wider than the window (a phone).
+    Swiped,
+}
+
 /// Draws the visible plots side by side; when they do not all fit at [`MIN_PLOT_WIDTH`] (or are more than
-/// `most`), as many as fit, chosen by a row of tabs (`first` is the first one shown).
+/// `most`), as many as fit, chosen by tabs laid out as `tabs` says (`first` is the first plot shown).
 pub fn plots_ui(
     ui: &mut egui::Ui,
     data: &PlotData<'_>,
     panels: &PlotPanels,
     first: &mut usize,
     most: usize,
+    tabs: TabRow,
 ) {
     let specs = shown_specs(panels);
     let fit = ((ui.available_width() / MIN_PLOT_WIDTH).floor() as usize).clamp(1, most.max(1));
     let shown = specs.len().min(fit).max(1);
     if specs.len() > shown {
         *first = (*first).min(specs.len() - shown);
-        // One row of tabs, swiped (or wheel-scrolled) sideways when it is wider than the window (a phone);
-        // no scroll bar over the tabs, where it would take their taps.
-        egui::ScrollArea::horizontal()
-            .id_salt("plot tabs")
-            .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysHidden)
-            .show(ui, |ui| {
-                ui.horizontal(|ui| {
-                    for (i, spec) in specs.iter().enumerate() {
-                        let visible = (*first..*first + shown).contains(&i);
-                        if ui.selectable_label(visible, spec.title).clicked() && !visible {
-                            *first = i.min(specs.len() - shown);
-                        }
-                    }
-                });
-            });
+        let tab_row = |ui: &mut egui::Ui| {
+            for (i, spec) in specs.iter().enumerate() {
+                let visible = (*first..*first + shown).contains(&i);
+                if ui.selectable_label(visible, spec.title).clicked() && !visible {
+                    *first = i.min(specs.len() - shown);
+                }
+            }
+        };
+        match tabs {
+            TabRow::Wrapped => {
+                ui.horizontal_wrapped(tab_row);
+            }
+            // No scroll bar over the tabs, where it would take their taps.
+            TabRow::Swiped => {
+                egui::ScrollArea::horizontal()
+                    .id_salt("plot tabs")
+                    .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysHidden)
+                    .show(ui, |ui| ui.horizontal(tab_row));
+            }
+        }
     } else {
         *first = 0;
     }

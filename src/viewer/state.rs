@@ -669,9 +669,14 @@ impl ViewerState {
             .resizable(true)
             .default_size(if self.lecture || narrow { 160.0 } else { 280.0 })
             .show(root, |ui| {
-                // On a phone one plot at a time, chosen by its tab.
-                let most = if narrow { 1 } else { usize::MAX };
-                super::plot_ui::plots_ui(ui, &data, &panels, &mut first_plot, most);
+                // On a phone one plot at a time, chosen by its tab in a row that swipes; in a window every
+                // tab in sight.
+                let (most, tabs) = if narrow {
+                    (1, super::plot_ui::TabRow::Swiped)
+                } else {
+                    (usize::MAX, super::plot_ui::TabRow::Wrapped)
+                };
+                super::plot_ui::plots_ui(ui, &data, &panels, &mut first_plot, most, tabs);
             });
             self.first_plot = first_plot;
         }
