@@ -170,11 +170,11 @@ fn the_control_panel_content_ends_left_of_its_scroll_bar() {
     for size in [egui::vec2(1024.0, 700.0), egui::vec2(1920.0, 1080.0)] {
         let mut h = common::viewer_harness("paper-slope", size, common::ViewerPart::Whole);
         h.run();
-        let panel_right = h.get_by_label("◀ hide panel").rect().left() + 372.0;
+        // The panel is on the window's left; the plots and scene have no vertical bar.
         let bars: Vec<egui::Rect> = h
             .query_all(egui_kittest::kittest::by().predicate(|node| node.role() == Role::ScrollBar))
             .map(|node| node.rect())
-            .filter(|rect| rect.left() < panel_right)
+            .filter(|rect| rect.left() < size.x / 2.0)
             .collect();
         let [bar] = bars[..] else {
             panic!("at {size:?} the panel has not one scroll bar but {bars:?}");

@@ -343,27 +343,31 @@ pub fn shown_specs(panels: &PlotPanels) -> Vec<PlotSpec> {
 /// The narrowest a plot is drawn, points: narrower, and the shown plots become tabs.
 const MIN_PLOT_WIDTH: f32 = 170.0;
 
-/// How the plots' tabs are laid out when not every plot fits.
+/// Where the plots are drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum TabRow {
-    /// Wrapped onto as many lines as they need: every tab in sight (a window).
-    Wrapped,
-    /// One line, swiped (or wheel-scrolled) sideways when it is wider than the window (a phone).
-    Swiped,
+pub enum PlotLayout {
+    /// A window: as many side by side as fit, the tabs of the rest wrapped onto as many lines as they need,
+    /// every tab in sight.
+    Window,
+    /// A phone: one plot at a time, its tab in one row that swipes (or wheel-scrolls) sideways.
+    Phone,
 }
 
-/// Draws the visible plots side by side; when they do not all fit at [`MIN_PLOT_WIDTH`] (or are more than
-/// `most`), as many as fit, chosen by tabs laid out as `tabs` says (`first` is the first plot shown).
+/// Draws the visible plots side by side; when they do not all fit at [`MIN_PLOT_WIDTH`] (on a phone, when
+/// there is more than one), as many as fit, chosen by tabs (`first` is the first plot shown).
 pub fn plots_ui(
     ui: &mut egui::Ui,
     data: &PlotData<'_>,
     panels: &PlotPanels,
     first: &mut usize,
-    most: usize,
-    tabs: TabRow,
+    layout: PlotLayout,
 ) {
     let specs = shown_specs(panels);
-    let fit = ((ui.available_width() / MIN_PLOT_WIDTH).floor() as usize).clamp(1, most.max(1));
+    let most = match layout {
+        PlotLayout::Window => usize::MAX,
+        PlotLayout::Phone => 1,
+    };
+    let fit = ((ui.available_width() / MIN_PLOT_WIDTH).floor() as usize).clamp(1, most);
     let shown = specs.len().min(fit).max(1);
     if specs.len() > shown {
         *first = (*first).min(specs.len() - shown);
@@ -375,12 +379,12 @@ pub fn plots_ui(
                 }
             }
         };
-        match tabs {
-            TabRow::Wrapped => {
+        match layout {
+            PlotLayout::Window => {
                 ui.horizontal_wrapped(tab_row);
             }
             // No scroll bar over the tabs, where it would take their taps.
-            TabRow::Swiped => {
+            PlotLayout::Phone => {
                 egui::ScrollArea::horizontal()
                     .id_salt("plot tabs")
                     .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysHidden)

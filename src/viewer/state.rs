@@ -669,14 +669,12 @@ impl ViewerState {
             .resizable(true)
             .default_size(if self.lecture || narrow { 160.0 } else { 280.0 })
             .show(root, |ui| {
-                // On a phone one plot at a time, chosen by its tab in a row that swipes; in a window every
-                // tab in sight.
-                let (most, tabs) = if narrow {
-                    (1, super::plot_ui::TabRow::Swiped)
+                let layout = if narrow {
+                    super::plot_ui::PlotLayout::Phone
                 } else {
-                    (usize::MAX, super::plot_ui::TabRow::Wrapped)
+                    super::plot_ui::PlotLayout::Window
                 };
-                super::plot_ui::plots_ui(ui, &data, &panels, &mut first_plot, most, tabs);
+                super::plot_ui::plots_ui(ui, &data, &panels, &mut first_plot, layout);
             });
             self.first_plot = first_plot;
         }
