@@ -218,3 +218,38 @@ fn the_drawer_keeps_play_step_and_reset_on_one_line_and_help_beside_the_title() 
         );
     }
 }
+
+/// Every part of the timeline bar is on the screen of a 390-pt and a 360-pt phone, and the rail keeps a
+/// finger's length: with the one-row layout of a window the slider's label and the step-forward button ran
+/// past the right edge, where a finger cannot reach them.
+#[test]
+fn every_part_of_the_timeline_is_on_a_phone_screen() {
+    for size in [egui::vec2(390.0, 844.0), egui::vec2(360.0, 740.0)] {
+        let mut h = phone_of(size);
+        h.state_mut().run_to(2.0).expect("runs");
+        h.run();
+        let width = UI_WIDTH.with(|w| w.get());
+        let slider = common::slider(&h, "timeline (s)").rect();
+        let mut parts = vec![("the slider", slider)];
+        for label in [
+            "|< (Home)",
+            "< ([)",
+            "(]) >",
+            "live (End)",
+            "continue from here",
+        ] {
+            parts.push((label, h.get_by_label(label).rect()));
+        }
+        for (name, rect) in &parts {
+            assert!(
+                rect.left() >= 0.0 && rect.right() <= width + 0.5,
+                "at {size:?} {name} ({rect:?}) is not within the {width} pt the UI has"
+            );
+        }
+        assert!(
+            slider.width() >= 0.5 * width,
+            "at {size:?} the slider is {} pt wide of {width} pt",
+            slider.width()
+        );
+    }
+}

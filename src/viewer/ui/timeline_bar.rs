@@ -3,6 +3,12 @@
 use super::super::action::Action;
 use super::super::timeline::Timeline;
 
+/// The narrowest bar that keeps the step buttons and a usable rail on one row, points.
+const ONE_ROW_MIN_WIDTH_PT: f32 = 560.0;
+
+/// What the slider's value and its label "timeline (s)" take beside the rail, points.
+const LABEL_AND_VALUE_WIDTH_PT: f32 = 130.0;
+
 /// The timeline bar: the recorded span as a slider (drag to scrub), the moment's time, the way back to the
 /// present, "continue from here", and dismissing the branch it leaves. Events are listed under it.
 pub fn timeline(
@@ -16,42 +22,27 @@ pub fn timeline(
     let Some((first, last)) = timeline.span_s() else {
         return actions;
     };
-    ui.horizontal(|ui| {
-        if ui
-            .button("|< (Home)")
-            .on_hover_text("the first recorded moment")
-            .clicked()
-        {
-            actions.push(Action::ScrubTo(Some(first)));
-        }
-        if ui
-            .button("< ([)")
-            .on_hover_text("one recorded moment back")
-            .clicked()
-        {
-            actions.push(Action::ScrubStep(-1));
-        }
-        let mut t = scrubbed.and_then(|i| timeline.time_s(i)).unwrap_or(last);
-        // What follows the rail on this row: the value, the label and one button.
-        let width = (ui.available_width() - 210.0).max(120.0);
-        ui.spacing_mut().slider_width = width;
-        // At least two decimals shown, none rounded away: a rounded value would read as a drag.
-        let response = ui.add(
-            egui::Slider::new(&mut t, first..=last.max(first + 1e-3))
-                .text("timeline (s)")
-                .min_decimals(2),
-        );
-        if response.changed() {
-            actions.push(Action::ScrubTo(Some(t)));
-        }
-        if ui
-            .button("(]) >")
-            .on_hover_text("one recorded moment forward")
-            .clicked()
-        {
-            actions.push(Action::ScrubStep(1));
-        }
-    });
+    let mut t = scrubbed.and_then(|i| timeline.time_s(i)).unwrap_or(last);
+    let range = first..=last.max(first + 1e-3);
+    if ui.available_width() >= ONE_ROW_MIN_WIDTH_PT {
+        ui.horizontal(|ui| {
+            step_back_buttons(ui, first, &mut actions);
+            // What follows the rail on this row: the value, the label and one button.
+            ui.spacing_mut().slider_width = ui.available_width() - 210.0;
+            actions.extend(rail(ui, &mut t, range));
+            step_forward_button(ui, &mut actions);
+        });
+    } else {
+        // A phone: the rail has a row to itself and the step buttons take the row under it.
+        ui.horizontal(|ui| {
+            ui.spacing_mut().slider_width = ui.available_width() - LABEL_AND_VALUE_WIDTH_PT;
+            actions.extend(rail(ui, &mut t, range));
+        });
+        ui.horizontal(|ui| {
+            step_back_buttons(ui, first, &mut actions);
+            step_forward_button(ui, &mut actions);
+        });
+    }
     // A second row that is always there, so that the panel keeps its height when scrubbing starts.
     ui.horizontal_wrapped(|ui| {
         let scrubbing = scrubbed.is_some();
@@ -93,4 +84,42 @@ pub fn timeline(
         }
     });
     actions
+}
+
+fn step_back_buttons(ui: &mut egui::Ui, first_s: f64, actions: &mut Vec<Action>) {
+    if ui
+        .button("|< (Home)")
+        .on_hover_text("the first recorded moment")
+        .clicked()
+    {
+        actions.push(Action::ScrubTo(Some(first_s)));
+    }
+    if ui
+        .button("< ([)")
+        .on_hover_text("one recorded moment back")
+        .clicked()
+    {
+        actions.push(Action::ScrubStep(-1));
+    }
+}
+
+fn step_forward_button(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+    if ui
+        .button("(]) >")
+        .on_hover_text("one recorded moment forward")
+        .clicked()
+    {
+        actions.push(Action::ScrubStep(1));
+    }
+}
+
+/// The recorded span as a slider at the width the row set; a drag asks to scrub to the moment under it.
+fn rail(ui: &mut egui::Ui, t_s: &mut f64, range: std::ops::RangeInclusive<f64>) -> Option<Action> {
+    // At least two decimals shown, none rounded away: a rounded value would read as a drag.
+    let response = ui.add(
+        egui::Slider::new(t_s, range)
+            .text("timeline (s)")
+            .min_decimals(2),
+    );
+    response.changed().then_some(Action::ScrubTo(Some(*t_s)))
 }
