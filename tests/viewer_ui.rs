@@ -393,3 +393,87 @@ fn an_out_of_range_typed_value_is_refused_with_the_range_shown() {
     let slope = h.state().session.sim.model().params().slope_rad;
     assert!((slope - 5_f64.to_radians()).abs() < 1e-12, "slope {slope}");
 }
+
+/// Every plot's title and key are whole at 1024×700 and 1280×800: the title wraps instead of being cut to
+/// "position error (±5 cm d…", and the key takes the rows it needs above the timeline (a fixed three rows
+/// hid θ̂₅ to θ̂₇ and "θ true" under the estimates).
+#[test]
+fn every_plot_title_and_key_entry_is_whole() {
+    use egui::accesskit::Role;
+    use mecanum_mrac::plot_spec;
+    let specs = [
+        plot_spec::position(),
+        plot_spec::heading(),
+        plot_spec::errors(),
+        plot_spec::forces(),
+        plot_spec::estimates(),
+        plot_spec::lyapunov(),
+    ];
+    for size in [egui::vec2(1024.0, 700.0), egui::vec2(1280.0, 800.0)] {
+        let mut h = common::viewer_harness("paper-slope", size, common::ViewerPart::Whole);
+        h.state_mut().run_to(3.0).expect("runs");
+        h.run();
+        let timeline_top = h.get_by_label("|< (Home)").rect().top();
+        let title_font = egui::TextStyle::Body.resolve(&h.ctx.global_style());
+        let mut shown = 0;
+        for spec in &specs {
+            let titles: Vec<egui::Rect> = h
+                .query_all(
+                    egui_kittest::kittest::by()
+                        .label(spec.title)
+                        .role(Role::Label)
+                        .include_labels(),
+                )
+                .map(|n| n.rect())
+                .collect();
+            let Some(title) = titles.first() else {
+                continue;
+            };
+            shown += 1;
+            let row_height = title_font.size * 1.1;
+            let full_width = h.ctx.fonts_mut(|f| {
+                f.layout_no_wrap(
+                    spec.title.to_string(),
+                    title_font.clone(),
+                    egui::Color32::BLACK,
+                )
+                .size()
+                .x
+            });
+            let rows = (title.height() / row_height).round().max(1.0);
+            assert!(
+                title.width() * rows >= full_width - 6.0,
+                "at {size:?} the title \"{}\" is cut: {rows} row(s) of {} pt for {full_width} pt of text",
+                spec.title,
+                title.width()
+            );
+            for entry in &spec.key {
+                let entries: Vec<egui::Rect> = h
+                    .query_all(
+                        egui_kittest::kittest::by()
+                            .label(entry.text.as_str())
+                            .role(Role::Label)
+                            .include_labels(),
+                    )
+                    .map(|n| n.rect())
+                    .collect();
+                assert!(
+                    !entries.is_empty(),
+                    "at {size:?} \"{}\" is not in the key of \"{}\"",
+                    entry.text,
+                    spec.title
+                );
+                for rect in entries {
+                    assert!(
+                        rect.bottom() <= timeline_top && rect.right() <= size.x,
+                        "at {size:?} the key entry \"{}\" of \"{}\" ({rect:?}) is cut (the timeline \
+                         starts at {timeline_top})",
+                        entry.text,
+                        spec.title
+                    );
+                }
+            }
+        }
+        assert!(shown >= 3, "at {size:?} only {shown} plots are shown");
+    }
+}

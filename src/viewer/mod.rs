@@ -4,7 +4,7 @@
 //! - [`state`]: what the viewer shows and edits, no window: [`session`] (scenario, simulation, world, plots),
 //!   [`playback`] (the clock), [`timeline`] (every state recorded, for scrubbing), [`ui`] and [`scene_view`]
 //!   (the UI, returning [`action`]s), [`style`], [`platform`] (what the UI must know of the host).
-//! - [`plots`] (rolling buffers) and [`plot_ui`] (egui_plot).
+//! - [`plots`] (rolling buffers), [`plot_ui`] (egui_plot) and [`plot_key`] (the key under each plot).
 //! - [`compositor`]: the persistent window image (egui where damaged, the scene through an egui-wgpu
 //!   callback; no winit).
 //! - [`app`]: the event loop on any [`host`]; [`gpu`] (surface, present), [`pacing`] (when frames are due),
@@ -22,6 +22,7 @@ pub mod notice;
 pub mod pacing;
 pub mod platform;
 pub mod playback;
+pub mod plot_key;
 pub mod plot_ui;
 pub mod plots;
 pub mod replay;

@@ -3,6 +3,7 @@
 //! compact key below it (never over the curves). The second robot of a comparison is dashed in the same
 //! colours; references and true values are dotted; events are vertical marks. Hovering shows values.
 
+use super::plot_key::KeyEntry;
 use super::plots::{PlotBuffers, PlotSample, decimate, simplify_on_screen};
 use crate::plot_spec::{self, PlotSpec, Role, Sample};
 use egui_plot::{HLine, Line, LineStyle, Plot, PlotPoints, VLine};
@@ -72,8 +73,6 @@ impl PlotPanels {
 const BUCKET_PX: f64 = 3.0;
 /// How far (physical pixels) a drawn line may stray from the samples after [`simplify_on_screen`].
 const TOLERANCE_PX: f64 = 0.25;
-/// Height of the key under each plot, points.
-const KEY_HEIGHT: f32 = 46.0;
 
 /// How the plot maps data to pixels: the time one decimation bucket spans and the data units per pixel.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -148,61 +147,22 @@ fn points(buffers: &PlotBuffers, f: impl Fn(&PlotSample) -> f64) -> Vec<[f64; 2]
     buffers.samples().iter().map(|s| [s.t_s, f(s)]).collect()
 }
 
-/// One key entry: a short stroke in the line's colour and style, and the name.
-fn key(ui: &mut egui::Ui, color: egui::Color32, style: LineStyle, name: &str) {
-    // One widget per entry (swatch and name), so that a wrapping row never splits them.
-    let text_color = ui.visuals().text_color();
-    let galley = ui.painter().layout_no_wrap(
-        name.to_string(),
-        egui::FontId::proportional(11.0),
-        text_color,
-    );
-    let swatch_w = 16.0;
-    let size = egui::vec2(swatch_w + 3.0 + galley.size().x, galley.size().y.max(10.0));
-    let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
-    let y = rect.center().y;
-    let stroke = egui::Stroke::new(2.0, color);
-    let (a, b) = (
-        egui::pos2(rect.left(), y),
-        egui::pos2(rect.left() + swatch_w, y),
-    );
-    match style {
-        LineStyle::Solid => {
-            ui.painter().line_segment([a, b], stroke);
-        }
-        LineStyle::Dotted { .. } => {
-            for k in 0..4 {
-                let x = a.x + 1.0 + 4.5 * k as f32;
-                ui.painter().circle_filled(egui::pos2(x, y), 1.2, color);
-            }
-        }
-        LineStyle::Dashed { .. } => {
-            ui.painter()
-                .line_segment([a, egui::pos2(a.x + 6.0, y)], stroke);
-            ui.painter()
-                .line_segment([egui::pos2(b.x - 6.0, y), b], stroke);
-        }
-    }
-    let text_pos = egui::pos2(
-        a.x + swatch_w + 3.0,
-        rect.center().y - galley.size().y / 2.0,
-    );
-    ui.painter().galley(text_pos, galley, text_color);
-}
-
 /// The line styles: the robot solid, references and true values dotted, the second robot dashed, guides
 /// long-dashed.
 const REFERENCE: LineStyle = LineStyle::Dotted { spacing: 4.0 };
 const SECOND: LineStyle = LineStyle::Dashed { length: 6.0 };
 const GUIDE: LineStyle = LineStyle::Dashed { length: 6.0 };
 
-/// One plot and its key, `width`×`height` points.
+/// One plot with its title and key: `width`×`height` points for the plot, and the heights the title and key
+/// take under `plots_ui`'s measure (the same for every plot in the row).
 struct Panel<'a> {
     id: &'a str,
     y_label: &'a str,
     width: f32,
     height: f32,
     size_px: [f64; 2],
+    title_height: f32,
+    key_height: f32,
 }
 
 /// Grid marks at round values across `bounds`, about `target` of them, for an axis `extent` points long.
@@ -230,7 +190,7 @@ impl Panel<'_> {
         data: &PlotData<'_>,
         spec: &PlotSpec,
         lines: impl FnOnce(&mut egui_plot::PlotUi<'_>, Resolution),
-        key_ui: impl FnOnce(&mut egui::Ui),
+        key: &[KeyEntry],
     ) {
         let link = egui::Id::unique("mecanum-mrac time axis");
         // The values' range, at least the plot's narrowest span (round-off is shown as the zero it is).
@@ -273,14 +233,18 @@ impl Panel<'_> {
         };
         ui.vertical(|ui| {
             ui.set_width(self.width);
-            // The title takes exactly one text row (a longer one is cut), as `plots_ui` reserved: content a
-            // fraction taller than the panel makes the resizable panel creep, and every plot move, each frame.
-            let title_height = ui.text_style_height(&egui::TextStyle::Body);
-            let (rect, _) =
-                ui.allocate_exact_size(egui::vec2(self.width, title_height), egui::Sense::hover());
-            ui.put(
-                rect,
-                egui::Label::new(egui::RichText::new(spec.title).strong()).truncate(),
+            // The title and key take exactly the heights measured for them: content a fraction taller than the
+            // panel makes the resizable panel creep, and every plot move, each frame.
+            let (rect, _) = ui.allocate_exact_size(
+                egui::vec2(self.width, self.title_height),
+                egui::Sense::hover(),
+            );
+            // Centred lines, the label as large as its text (not stretched to the rect).
+            ui.scope_builder(
+                egui::UiBuilder::new()
+                    .max_rect(rect)
+                    .layout(egui::Layout::top_down(egui::Align::Center)),
+                |ui| ui.add(egui::Label::new(egui::RichText::new(spec.title).strong()).wrap()),
             );
             Plot::new(self.id)
                 .show_background(super::style::PLOT_BACKGROUND)
@@ -315,17 +279,11 @@ impl Panel<'_> {
                     }
                     lines(p, resolution);
                 });
-            // The key takes exactly its fixed height (a longer key is cut), so that the panel never grows.
-            let (rect, _) =
-                ui.allocate_exact_size(egui::vec2(self.width, KEY_HEIGHT), egui::Sense::hover());
-            let mut key = ui.new_child(
-                egui::UiBuilder::new()
-                    .max_rect(rect)
-                    .layout(egui::Layout::left_to_right(egui::Align::Min).with_main_wrap(true)),
+            let (rect, _) = ui.allocate_exact_size(
+                egui::vec2(self.width, self.key_height),
+                egui::Sense::hover(),
             );
-            key.set_clip_rect(rect.intersect(ui.clip_rect()));
-            key.spacing_mut().item_spacing = egui::vec2(6.0, 2.0);
-            key_ui(&mut key);
+            super::plot_key::show(ui, key, rect);
         });
     }
 }
@@ -395,23 +353,81 @@ pub fn plots_ui(
         *first = 0;
     }
     let width = (ui.available_width() - 8.0 * shown as f32) / shown as f32;
+    let row: Vec<(&PlotSpec, Vec<KeyEntry>)> = specs
+        .iter()
+        .skip(*first)
+        .take(shown)
+        .map(|spec| (spec, key_entries(spec, data)))
+        .collect();
+    // Every title and key whole, wrapped to the plots' width; the plots take what is left.
+    let title_font = egui::TextStyle::Body.resolve(ui.style());
+    let title_height = row
+        .iter()
+        .map(|(spec, _)| {
+            let galley = ui.painter().layout(
+                spec.title.to_string(),
+                title_font.clone(),
+                ui.visuals().strong_text_color(),
+                width,
+            );
+            galley.size().y
+        })
+        .fold(0.0, f32::max);
+    let key_height = row
+        .iter()
+        .map(|(_, key)| super::plot_key::height(ui, key, width))
+        .fold(0.0, f32::max);
     let spacing = ui.spacing().item_spacing.y;
-    let title_height = ui.text_style_height(&egui::TextStyle::Body) + spacing;
-    let height = (ui.available_height() - KEY_HEIGHT - title_height - spacing).max(80.0);
+    let height = (ui.available_height() - title_height - key_height - 2.0 * spacing).max(80.0);
     let ppp = f64::from(ui.ctx().pixels_per_point());
     let size_px = [f64::from(width) * ppp, f64::from(height) * ppp];
     ui.horizontal_top(|ui| {
-        for spec in specs.iter().skip(*first).take(shown) {
+        for (spec, key) in &row {
             let panel = Panel {
                 id: spec.id,
                 y_label: spec.y_label,
                 width,
                 height,
                 size_px,
+                title_height,
+                key_height,
             };
-            spec_panel(ui, data, &panel, spec);
+            spec_panel(ui, data, &panel, spec, key);
         }
     });
+}
+
+/// The key under `spec`'s plot: its own entries, then the second robot's style and the old branch's when
+/// they are drawn.
+fn key_entries(spec: &PlotSpec, data: &PlotData<'_>) -> Vec<KeyEntry> {
+    let grey = egui::Color32::from_gray(90);
+    let mut entries: Vec<KeyEntry> = spec
+        .key
+        .iter()
+        .map(|entry| {
+            let (colour, style) = drawn(entry.colour.map_or(grey, color), entry.role);
+            KeyEntry {
+                colour,
+                style,
+                name: entry.text.clone(),
+            }
+        })
+        .collect();
+    if let Some((_, label)) = data.second {
+        entries.push(KeyEntry {
+            colour: grey,
+            style: SECOND,
+            name: label.to_string(),
+        });
+    }
+    if data.branch.is_some() {
+        entries.push(KeyEntry {
+            colour: grey.gamma_multiply(0.35),
+            style: LineStyle::Solid,
+            name: "faint: old branch".to_string(),
+        });
+    }
+    entries
 }
 
 /// How a role is drawn live: the colour (paler for a limit) and the line style.
@@ -426,7 +442,13 @@ fn drawn(colour: egui::Color32, role: Role) -> (egui::Color32, LineStyle) {
 
 /// One plot as `spec` defines it: its guides, its series (and the second robot's copy of each of the
 /// robot's own values, dashed), and its key.
-fn spec_panel(ui: &mut egui::Ui, data: &PlotData<'_>, panel: &Panel<'_>, spec: &PlotSpec) {
+fn spec_panel(
+    ui: &mut egui::Ui,
+    data: &PlotData<'_>,
+    panel: &Panel<'_>,
+    spec: &PlotSpec,
+    key: &[KeyEntry],
+) {
     let second = data.second;
     panel.show(
         ui,
@@ -468,23 +490,6 @@ fn spec_panel(ui: &mut egui::Ui, data: &PlotData<'_>, panel: &Panel<'_>, spec: &
                 }
             }
         },
-        |ui| {
-            for entry in &spec.key {
-                let colour = entry.colour.map_or(egui::Color32::from_gray(90), color);
-                let (colour, style) = drawn(colour, entry.role);
-                key(ui, colour, style, &entry.text);
-            }
-            if let Some((_, label)) = second {
-                key(ui, egui::Color32::from_gray(90), SECOND, label);
-            }
-            if data.branch.is_some() {
-                key(
-                    ui,
-                    egui::Color32::from_gray(90).gamma_multiply(0.35),
-                    LineStyle::Solid,
-                    "faint: old branch",
-                );
-            }
-        },
+        key,
     );
 }
