@@ -12,7 +12,15 @@ pub fn ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, f64) {
     if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
         return (Vec::new(), 0.0);
     }
-    let step = nice_step((hi - lo) / target.max(2) as f64);
+    let mut step = nice_step((hi - lo) / target.max(2) as f64);
+    // A range that holds one round value at that step gets the next smaller one: one number alone on an
+    // axis gives no scale (±80 N at about two ticks was "0" alone). Once is enough, the loop bound a guard.
+    for _ in 0..3 {
+        if (hi / step).floor() - (lo / step).ceil() >= 1.0 {
+            break;
+        }
+        step = nice_step(0.5 * step);
+    }
     let first = (lo / step).ceil();
     let last = (hi / step).floor();
     let count = (last - first + 1.0).clamp(0.0, 1000.0) as usize;
@@ -164,6 +172,33 @@ mod tests {
         assert_eq!(labels(-2.0, 0.05, 5), ["-2", "-1.5", "-1", "-0.5", "0"]);
         assert_eq!(labels(0.0, 1.0, 4), ["0", "0.25", "0.5", "0.75", "1"]);
         assert_eq!(labels(-70.0, 70.0, 4), ["-50", "0", "50"]);
+        assert_eq!(labels(-80.0, 80.0, 2), ["-50", "0", "50"]);
+        assert_eq!(labels(0.1, 3.13, 2), ["1", "2", "3"]);
+    }
+
+    #[test]
+    fn every_range_gets_two_ticks_at_least() {
+        let mut spans = Vec::new();
+        for exponent in -6..=6 {
+            for mantissa in [
+                1.0, 1.01, 1.5, 2.01, 2.49, 2.51, 3.03, 4.99, 5.01, 7.0, 9.99,
+            ] {
+                spans.push(mantissa * 10_f64.powi(exponent));
+            }
+        }
+        for span in spans {
+            for offset in [0.0, 0.013, 0.1, 0.37, 0.5, 0.77, 0.99, -0.5, -1.3] {
+                let lo = offset * span;
+                for target in 2..=8 {
+                    let (values, step) = ticks(lo, lo + span, target);
+                    assert!(
+                        values.len() >= 2,
+                        "{lo}..{} at {target} gives {values:?} (step {step})",
+                        lo + span
+                    );
+                }
+            }
+        }
     }
 
     #[test]
