@@ -416,6 +416,7 @@ fn every_plot_title_and_key_entry_is_whole() {
         let timeline_top = h.get_by_label("|< (Home)").rect().top();
         let title_font = egui::TextStyle::Body.resolve(&h.ctx.global_style());
         let mut shown = 0;
+        let mut key_tops = Vec::new();
         for spec in &specs {
             let titles: Vec<egui::Rect> = h
                 .query_all(
@@ -463,6 +464,10 @@ fn every_plot_title_and_key_entry_is_whole() {
                     entry.text,
                     spec.title
                 );
+                // Where the key starts, from its first entry when no other label has that name.
+                if std::ptr::eq(entry, &spec.key[0]) && entries.len() == 1 {
+                    key_tops.push((spec.title, entries[0].top()));
+                }
                 for rect in entries {
                     assert!(
                         rect.bottom() <= timeline_top && rect.right() <= size.x,
@@ -475,5 +480,15 @@ fn every_plot_title_and_key_entry_is_whole() {
             }
         }
         assert!(shown >= 3, "at {size:?} only {shown} plots are shown");
+        assert!(key_tops.len() >= 3, "at {size:?} keys found: {key_tops:?}");
+        for (title, top) in &key_tops {
+            assert!(
+                (top - key_tops[0].1).abs() < 1.0,
+                "at {size:?} the plots do not line up: the key of \"{title}\" starts at {top}, \
+                 that of \"{}\" at {}",
+                key_tops[0].0,
+                key_tops[0].1
+            );
+        }
     }
 }

@@ -233,18 +233,16 @@ impl Panel<'_> {
         };
         ui.vertical(|ui| {
             ui.set_width(self.width);
-            // The title and key take exactly the heights measured for them: content a fraction taller than the
-            // panel makes the resizable panel creep, and every plot move, each frame.
-            let (rect, _) = ui.allocate_exact_size(
+            // The title and key take exactly the heights measured for them, whatever their text takes of it:
+            // the plots in a row line up, and content a fraction taller than the panel would make the
+            // resizable panel creep, and every plot move, each frame. The title's lines are centred.
+            ui.allocate_ui_with_layout(
                 egui::vec2(self.width, self.title_height),
-                egui::Sense::hover(),
-            );
-            // Centred lines, the label as large as its text (not stretched to the rect).
-            ui.scope_builder(
-                egui::UiBuilder::new()
-                    .max_rect(rect)
-                    .layout(egui::Layout::top_down(egui::Align::Center)),
-                |ui| ui.add(egui::Label::new(egui::RichText::new(spec.title).strong()).wrap()),
+                egui::Layout::top_down(egui::Align::Center),
+                |ui| {
+                    ui.set_min_size(egui::vec2(self.width, self.title_height));
+                    ui.add(egui::Label::new(egui::RichText::new(spec.title).strong()).wrap());
+                },
             );
             Plot::new(self.id)
                 .show_background(super::style::PLOT_BACKGROUND)

@@ -667,7 +667,14 @@ impl ViewerState {
             })
             .frame(panel_frame)
             .resizable(true)
-            .default_size(if self.lecture || narrow { 160.0 } else { 280.0 })
+            // A phone shows one plot; a lecture's larger text wraps titles and keys onto more rows.
+            .default_size(if narrow {
+                160.0
+            } else if self.lecture {
+                175.0
+            } else {
+                280.0
+            })
             .show(root, |ui| {
                 let layout = if narrow {
                     super::plot_ui::PlotLayout::Phone
