@@ -9,17 +9,18 @@ const PREFIXES: [&str; 10] = ["f", "p", "n", "µ", "m", "", "k", "M", "G", "T"];
 /// Round tick positions across `lo..=hi`, about `target` of them (at least two where the range allows),
 /// and their spacing.
 pub fn ticks(lo: f64, hi: f64, target: usize) -> (Vec<f64>, f64) {
-    if !(lo.is_finite() && hi.is_finite()) || hi <= lo {
+    if !(hi - lo).is_finite() || hi <= lo {
         return (Vec::new(), 0.0);
     }
     let mut step = nice_step((hi - lo) / target.max(2) as f64);
     // A range that holds one round value at that step gets the next smaller one: one number alone on an
     // axis gives no scale (±80 N at about two ticks was "0" alone). Once is enough, the loop bound a guard.
     for _ in 0..3 {
-        if (hi / step).floor() - (lo / step).ceil() >= 1.0 {
+        let smaller = nice_step(0.5 * step);
+        if (hi / step).floor() - (lo / step).ceil() >= 1.0 || smaller >= step {
             break;
         }
-        step = nice_step(0.5 * step);
+        step = smaller;
     }
     let first = (lo / step).ceil();
     let last = (hi / step).floor();

@@ -39,8 +39,11 @@ fn entry_size(galley: &egui::Galley) -> egui::Vec2 {
 }
 
 /// The height the key of `entries` takes at `width` points: its rows as a left-to-right wrapping layout
-/// places them (an entry that does not fit after another starts the next row).
+/// places them (an entry that does not fit after another starts the next row). Counted a point narrower
+/// than drawn, so that egui's rounding of rects to fractions of a point can never wrap a row the count
+/// did not (at worst a row is left empty).
 pub fn height(ui: &egui::Ui, entries: &[KeyEntry], width: f32) -> f32 {
+    let width = width - 1.0;
     let (mut x, mut top, mut row_height) = (0.0_f32, 0.0_f32, 0.0_f32);
     for entry in entries {
         let size = entry_size(&galley(ui, &entry.name));

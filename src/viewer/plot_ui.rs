@@ -357,7 +357,8 @@ pub fn plots_ui(
         .take(shown)
         .map(|spec| (spec, key_entries(spec, data)))
         .collect();
-    // Every title and key whole, wrapped to the plots' width; the plots take what is left.
+    // Every title and key whole, wrapped to the plots' width (measured a point narrower than drawn: egui's
+    // rounding of rects must not wrap a line that the measure did not); the plots take what is left.
     let title_font = egui::TextStyle::Body.resolve(ui.style());
     let title_height = row
         .iter()
@@ -366,7 +367,7 @@ pub fn plots_ui(
                 spec.title.to_string(),
                 title_font.clone(),
                 ui.visuals().strong_text_color(),
-                width,
+                width - 1.0,
             );
             galley.size().y
         })

@@ -9,6 +9,9 @@ const ONE_ROW_MIN_WIDTH_PT: f32 = 560.0;
 /// What the slider's value and its label "timeline (s)" take beside the rail, points.
 const LABEL_AND_VALUE_WIDTH_PT: f32 = 130.0;
 
+/// What the step-forward button "(]) >" takes after them, points.
+const STEP_BUTTON_WIDTH_PT: f32 = 80.0;
+
 /// The timeline bar: the recorded span as a slider (drag to scrub), the moment's time, the way back to the
 /// present, "continue from here", and dismissing the branch it leaves. Events are listed under it.
 pub fn timeline(
@@ -27,8 +30,10 @@ pub fn timeline(
     if ui.available_width() >= ONE_ROW_MIN_WIDTH_PT {
         ui.horizontal(|ui| {
             step_back_buttons(ui, first, &mut actions);
-            // What follows the rail on this row: the value, the label and one button.
-            ui.spacing_mut().slider_width = ui.available_width() - 210.0;
+            // What follows the rail on this row: the value, the label and one button (at least 225 pt of
+            // rail are left at the narrowest width this row is used for).
+            ui.spacing_mut().slider_width =
+                ui.available_width() - LABEL_AND_VALUE_WIDTH_PT - STEP_BUTTON_WIDTH_PT;
             actions.extend(rail(ui, &mut t, range));
             step_forward_button(ui, &mut actions);
         });
