@@ -224,13 +224,29 @@ fn the_drawer_keeps_play_step_and_reset_on_one_line_and_help_beside_the_title() 
 /// past the right edge, where a finger cannot reach them.
 #[test]
 fn every_part_of_the_timeline_is_on_a_phone_screen() {
-    for size in [egui::vec2(390.0, 844.0), egui::vec2(360.0, 740.0)] {
+    // The slider's value takes more digits early in a run ("1.090" on the page at 1.09 s cut the label).
+    let cases = [
+        (390.0, 844.0, 1.09),
+        (390.0, 844.0, 2.0),
+        (360.0, 740.0, 0.37),
+        (360.0, 740.0, 12.0),
+    ];
+    for (width, height, t_s) in cases {
+        let size = egui::vec2(width, height);
         let mut h = phone_of(size);
-        h.state_mut().run_to(2.0).expect("runs");
+        h.state_mut().run_to(t_s).expect("runs");
         h.run();
         let width = UI_WIDTH.with(|w| w.get());
         let slider = common::slider(&h, "timeline (s)").rect();
-        let mut parts = vec![("the slider", slider)];
+        let label = h
+            .get(
+                egui_kittest::kittest::by()
+                    .label("timeline (s)")
+                    .role(egui::accesskit::Role::Label)
+                    .include_labels(),
+            )
+            .rect();
+        let mut parts = vec![("the slider", slider), ("its label", label)];
         for label in [
             "|< (Home)",
             "< ([)",
@@ -243,11 +259,11 @@ fn every_part_of_the_timeline_is_on_a_phone_screen() {
         for (name, rect) in &parts {
             assert!(
                 rect.left() >= 0.0 && rect.right() <= width + 0.5,
-                "at {size:?} {name} ({rect:?}) is not within the {width} pt the UI has"
+                "at {size:?} and {t_s} s {name} ({rect:?}) is not within the {width} pt the UI has"
             );
         }
         assert!(
-            slider.width() >= 0.5 * width,
+            slider.width() >= 0.45 * width,
             "at {size:?} the slider is {} pt wide of {width} pt",
             slider.width()
         );

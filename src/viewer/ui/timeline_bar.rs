@@ -6,8 +6,8 @@ use super::super::timeline::Timeline;
 /// The narrowest bar that keeps the step buttons and a usable rail on one row, points.
 const ONE_ROW_MIN_WIDTH_PT: f32 = 560.0;
 
-/// What the slider's value and its label "timeline (s)" take beside the rail, points.
-const LABEL_AND_VALUE_WIDTH_PT: f32 = 130.0;
+/// The slider's label.
+const LABEL: &str = "timeline (s)";
 
 /// What the step-forward button "(]) >" takes after them, points.
 const STEP_BUTTON_WIDTH_PT: f32 = 80.0;
@@ -33,14 +33,14 @@ pub fn timeline(
             // What follows the rail on this row: the value, the label and one button (at least 225 pt of
             // rail are left at the narrowest width this row is used for).
             ui.spacing_mut().slider_width =
-                ui.available_width() - LABEL_AND_VALUE_WIDTH_PT - STEP_BUTTON_WIDTH_PT;
+                ui.available_width() - label_and_value_width(ui, last) - STEP_BUTTON_WIDTH_PT;
             actions.extend(rail(ui, &mut t, range));
             step_forward_button(ui, &mut actions);
         });
     } else {
         // A phone: the rail has a row to itself and the step buttons take the row under it.
         ui.horizontal(|ui| {
-            ui.spacing_mut().slider_width = ui.available_width() - LABEL_AND_VALUE_WIDTH_PT;
+            ui.spacing_mut().slider_width = ui.available_width() - label_and_value_width(ui, last);
             actions.extend(rail(ui, &mut t, range));
         });
         ui.horizontal(|ui| {
@@ -118,13 +118,30 @@ fn step_forward_button(ui: &mut egui::Ui, actions: &mut Vec<Action>) {
     }
 }
 
+/// What the slider's value box and its label take beside the rail, points. Measured: the value's width grows
+/// with the span's digits, and egui picks its decimals by the rail's resolution (three at 1.09 s on a phone;
+/// four are reserved).
+fn label_and_value_width(ui: &egui::Ui, last_s: f64) -> f32 {
+    let text_width = |text: String, style: egui::TextStyle| {
+        ui.painter()
+            .layout_no_wrap(text, style.resolve(ui.style()), egui::Color32::WHITE)
+            .size()
+            .x
+    };
+    let spacing = ui.spacing();
+    let value = (text_width(format!("{last_s:.4}"), egui::TextStyle::Button)
+        + 2.0 * spacing.button_padding.x)
+        .max(spacing.interact_size.x);
+    // Rail, value and label are spaced apart; two points to spare for rounding.
+    value
+        + text_width(LABEL.to_string(), egui::TextStyle::Body)
+        + 2.0 * spacing.item_spacing.x
+        + 2.0
+}
+
 /// The recorded span as a slider at the width the row set; a drag asks to scrub to the moment under it.
 fn rail(ui: &mut egui::Ui, t_s: &mut f64, range: std::ops::RangeInclusive<f64>) -> Option<Action> {
     // At least two decimals shown, none rounded away: a rounded value would read as a drag.
-    let response = ui.add(
-        egui::Slider::new(t_s, range)
-            .text("timeline (s)")
-            .min_decimals(2),
-    );
+    let response = ui.add(egui::Slider::new(t_s, range).text(LABEL).min_decimals(2));
     response.changed().then_some(Action::ScrubTo(Some(*t_s)))
 }
