@@ -76,8 +76,20 @@ struct Tracked {
 }
 
 /// Runs the script at `pixels_per_point` and returns the damage-tracked compositor's frames; panics
-/// (writing both frames as PNGs) at the first frame whose pixels differ from the whole-frame compositor's.
+/// (writing both frames as PNGs) at the first frame whose pixels differ from the whole-frame compositor's. It runs
+/// on the test process's one GPU thread ([`common::on_gpu_thread`]).
 fn compare(
+    backend: BackendChoice,
+    size_px: [u32; 2],
+    pixels_per_point: f32,
+    legend: bool,
+    play: bool,
+) -> Vec<Tracked> {
+    common::on_gpu_thread(move || compare_here(backend, size_px, pixels_per_point, legend, play))
+}
+
+/// [`compare`] on the calling thread.
+fn compare_here(
     backend: BackendChoice,
     size_px: [u32; 2],
     pixels_per_point: f32,

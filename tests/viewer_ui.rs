@@ -115,9 +115,13 @@ fn saved_settings_reproduce_the_edited_run() {
 
 #[test]
 fn control_panel_snapshot() {
-    let mut h = harness();
-    h.run();
-    h.snapshot("control_panel");
+    // The only test here that draws through the GPU, beside others that do not: on the GPU thread all the
+    // same, so that no test thread that used the drivers exits while others run.
+    common::on_gpu_thread(|| {
+        let mut h = harness();
+        h.run();
+        h.snapshot("control_panel");
+    });
 }
 
 /// The video's path: "to" and its field on one line under "Record video", the field as wide as the panel

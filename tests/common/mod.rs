@@ -35,6 +35,45 @@ pub fn backends() -> Vec<BackendChoice> {
         .collect()
 }
 
+/// Runs `work` on the one thread of this test process that talks to the graphics drivers, and returns what it
+/// returned; a panic there fails the calling test with its message. libtest runs tests on threads of one
+/// process, and Mesa's software drivers crash now and then (SIGSEGV) when several threads create, use and drop
+/// devices at once or exit after using EGL. The viewer drives the GPU from one thread; a test binary whose
+/// tests share the GPU does so through this (docs/TESTING.md).
+pub fn on_gpu_thread<T: Send + 'static>(work: impl FnOnce() -> T + Send + 'static) -> T {
+    use std::sync::OnceLock;
+    use std::sync::mpsc;
+    type Job = Box<dyn FnOnce() + Send>;
+    static GPU_THREAD: OnceLock<mpsc::Sender<Job>> = OnceLock::new();
+    let jobs = GPU_THREAD.get_or_init(|| {
+        let (sender, receiver) = mpsc::channel::<Job>();
+        // Never joined: it lives until the process exits, so no thread that used EGL ever ends.
+        std::thread::Builder::new()
+            .name("gpu".to_string())
+            .spawn(move || receiver.into_iter().for_each(|job| job()))
+            .expect("spawn the GPU thread");
+        sender
+    });
+    let (answer, answered) = mpsc::channel();
+    jobs.send(Box::new(move || {
+        let outcome =
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)).map_err(|payload| {
+                payload
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_else(|| "a panic without a message".to_string())
+            });
+        // The test waits for this answer; it can only be gone if that thread has already failed.
+        let _ = answer.send(outcome);
+    }))
+    .expect("the GPU thread takes work");
+    match answered.recv().expect("the GPU thread answers") {
+        Ok(value) => value,
+        Err(message) => panic!("on the GPU thread: {message}"),
+    }
+}
+
 /// Loads a built-in scenario with overrides.
 pub fn scenario(name: &str, overrides: &[&str]) -> Scenario {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
