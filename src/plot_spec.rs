@@ -113,6 +113,9 @@ pub struct PlotSpec {
     pub title: &'static str,
     /// The value axis's label, with its unit.
     pub y_label: &'static str,
+    /// The label where the plot is too short for `y_label`: its quantity and unit in fewer words, leaving
+    /// out what the key or the title already says.
+    pub short_y_label: &'static str,
     /// The narrowest value range shown, in the plot's units: values that are all nearly equal (round-off
     /// around zero) are shown in a range this wide, not magnified.
     pub min_span: f64,
@@ -200,6 +203,7 @@ pub fn pose_axis(i: usize) -> PlotSpec {
             "heading φ(t) and φ_d(t)",
         ][i],
         y_label: ["x (m)", "y (m)", "φ (rad)"][i],
+        short_y_label: ["x (m)", "y (m)", "φ (rad)"][i],
         min_span: [0.02, 0.02, 0.02][i],
         series: vec![
             series(
@@ -241,6 +245,7 @@ pub fn position() -> PlotSpec {
         id: "position",
         title: "position x, y",
         y_label: "position (m)",
+        short_y_label: "x, y (m)",
         min_span: 0.02,
         series: axes.into_iter().flat_map(|a| a.series).collect(),
         guides: Vec::new(),
@@ -263,6 +268,7 @@ pub fn errors() -> PlotSpec {
         id: "errors",
         title: "position error (±5 cm dashed)",
         y_label: "error (m)",
+        short_y_label: "(m)",
         min_span: 0.02,
         series: (0..2)
             .map(|i| {
@@ -329,6 +335,7 @@ pub fn forces() -> PlotSpec {
         id: "forces",
         title: "applied wheel forces u_s",
         y_label: "force (N)",
+        short_y_label: "u_s (N)",
         min_span: 1.0,
         series: series_list,
         guides: Vec::new(),
@@ -370,6 +377,7 @@ pub fn estimates() -> PlotSpec {
         id: "estimates",
         title: "estimates θ̂ (solid) and true θ (dotted)",
         y_label: "θ̂, θ (kg, kg·m², kg·m)",
+        short_y_label: "θ̂, θ",
         min_span: 0.1,
         series: series_list,
         guides: Vec::new(),
@@ -382,7 +390,7 @@ pub fn estimates() -> PlotSpec {
 fn scalar(
     id: &'static str,
     title: &'static str,
-    y_label: &'static str,
+    (y_label, short_y_label): (&'static str, &'static str),
     min_span: f64,
     quantity: Quantity,
     name: &'static str,
@@ -397,6 +405,7 @@ fn scalar(
         id,
         title,
         y_label,
+        short_y_label,
         min_span,
         series: vec![series(quantity, name, palette::LYAPUNOV, Role::Value, unit)],
         guides: guide.into_iter().collect(),
@@ -410,7 +419,7 @@ pub fn lyapunov() -> PlotSpec {
     scalar(
         "lyapunov",
         "Lyapunov function V",
-        "V (J)",
+        ("V (J)", "V (J)"),
         1e-3,
         Quantity::Lyapunov,
         "V",
@@ -424,7 +433,7 @@ pub fn feasibility() -> PlotSpec {
     scalar(
         "feasibility",
         "feasibility ρ: best wheel utilisation",
-        "ρ (1 = friction's limit)",
+        ("ρ (1 = friction's limit)", "ρ"),
         0.1,
         Quantity::Rho,
         "ρ",
@@ -441,7 +450,7 @@ pub fn information() -> PlotSpec {
     scalar(
         "information",
         "information λ_min of ∫YᵀY dt (10 s)",
-        "λ_min (Y's mixed units)",
+        ("λ_min (Y's mixed units)", "λ_min"),
         1e-6,
         Quantity::InfoMin,
         "λ_min",

@@ -496,3 +496,116 @@ fn every_plot_title_and_key_entry_is_whole() {
         }
     }
 }
+
+/// Every text shape in `shapes`, with the rectangle it is clipped to.
+fn text_shapes(
+    shapes: &[egui::epaint::ClippedShape],
+) -> Vec<(egui::Rect, egui::epaint::TextShape)> {
+    fn walk(
+        clip: egui::Rect,
+        shape: &egui::Shape,
+        out: &mut Vec<(egui::Rect, egui::epaint::TextShape)>,
+    ) {
+        match shape {
+            egui::Shape::Text(text) => out.push((clip, text.clone())),
+            egui::Shape::Vec(shapes) => shapes.iter().for_each(|s| walk(clip, s, out)),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    for clipped in shapes {
+        walk(clipped.clip_rect, &clipped.shape, &mut out);
+    }
+    out
+}
+
+/// The plots' text keeps its ink: every key entry's glyphs lie inside what they are clipped to (θ̂'s hat
+/// over a key's first row was clipped away, and "θ̂₁" read as the true θ₁), and each value axis's label lies
+/// between the titles and the keys ("θ̂, θ (kg, kg·m², kg·m)" ran up past its plot into the title's row and
+/// down into the key), at 1280×800 and 1920×1080, and in lecture mode at 1920×1080.
+#[test]
+fn every_plot_text_keeps_its_ink_and_each_axis_label_its_plot() {
+    use egui::accesskit::Role;
+    use mecanum_mrac::plot_spec;
+    let specs = [
+        plot_spec::position(),
+        plot_spec::heading(),
+        plot_spec::errors(),
+        plot_spec::forces(),
+        plot_spec::estimates(),
+        plot_spec::lyapunov(),
+    ];
+    for (size, lecture) in [
+        (egui::vec2(1280.0, 800.0), false),
+        (egui::vec2(1920.0, 1080.0), false),
+        (egui::vec2(1920.0, 1080.0), true),
+    ] {
+        let what = format!(
+            "at {size:?}{}",
+            if lecture { " in lecture mode" } else { "" }
+        );
+        let mut h = common::viewer_harness("paper-slope", size, common::ViewerPart::Whole);
+        h.state_mut().run_to(3.0).expect("runs");
+        h.run();
+        if lecture {
+            h.get_by_label("lecture mode (L)").click();
+            h.run();
+            h.run();
+        }
+        let by_label = |h: &egui_kittest::Harness<'static, _>, text: &str| -> Vec<egui::Rect> {
+            h.query_all(
+                egui_kittest::kittest::by()
+                    .label(text)
+                    .role(Role::Label)
+                    .include_labels(),
+            )
+            .map(|n| n.rect())
+            .collect()
+        };
+        let titles: Vec<egui::Rect> = specs.iter().flat_map(|s| by_label(&h, s.title)).collect();
+        let key_tops: Vec<f32> = specs
+            .iter()
+            .flat_map(|s| by_label(&h, &s.key[0].text))
+            .map(|r| r.top())
+            .collect();
+        assert!(titles.len() >= 3, "{what}: {} plot titles", titles.len());
+        let titles_bottom = titles.iter().map(|r| r.bottom()).fold(f32::MIN, f32::max);
+        let keys_top = key_tops.iter().copied().fold(f32::MAX, f32::min);
+        let scene = h.state().scene_view.rect.expect("the scene is drawn");
+        let names: Vec<&str> = specs
+            .iter()
+            .flat_map(|s| s.key.iter().map(|e| e.text.as_str()))
+            .collect();
+        let in_plots = |pos: egui::Pos2| pos.x >= scene.left() && pos.y >= scene.bottom();
+        let (mut hats, mut axis_labels) = (0, 0);
+        for (clip, text) in text_shapes(&h.output().shapes) {
+            let ink = text.visual_bounding_rect();
+            if !in_plots(ink.center()) {
+                continue;
+            }
+            let content = text.galley.text();
+            if text.angle == 0.0 && names.contains(&content) {
+                hats += usize::from(content.contains('\u{302}'));
+                assert!(
+                    clip.expand(0.5).contains_rect(ink),
+                    "{what}: the key entry \"{content}\" is drawn at {ink:?}, clipped to {clip:?}"
+                );
+            } else if text.angle != 0.0 {
+                axis_labels += 1;
+                assert!(
+                    ink.top() >= titles_bottom - 0.5 && ink.bottom() <= keys_top + 0.5,
+                    "{what}: the axis label \"{content}\" spans {} to {} pt, beyond its plot (the titles \
+                     end at {titles_bottom}, the keys start at {keys_top})",
+                    ink.top(),
+                    ink.bottom()
+                );
+            }
+        }
+        assert!(hats >= 7, "{what}: {hats} key entries with θ̂ checked");
+        assert!(
+            axis_labels >= titles.len(),
+            "{what}: {axis_labels} axis labels for {} plots",
+            titles.len()
+        );
+    }
+}

@@ -64,7 +64,9 @@ pub fn show(ui: &mut egui::Ui, entries: &[KeyEntry], rect: egui::Rect) {
             .max_rect(rect)
             .layout(egui::Layout::left_to_right(egui::Align::Min).with_main_wrap(true)),
     );
-    key.set_clip_rect(rect.intersect(ui.clip_rect()));
+    // Ink may reach above its row (θ̂'s hat over the first row's θ): the sides and the bottom are clipped.
+    let clip = egui::Rect::from_min_max(egui::pos2(rect.left(), ui.clip_rect().top()), rect.max);
+    key.set_clip_rect(clip.intersect(ui.clip_rect()));
     key.spacing_mut().item_spacing = SPACING;
     for entry in entries {
         entry_ui(&mut key, entry);

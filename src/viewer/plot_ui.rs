@@ -157,7 +157,6 @@ const GUIDE: LineStyle = LineStyle::Dashed { length: 6.0 };
 /// take under `plots_ui`'s measure (the same for every plot in the row).
 struct Panel<'a> {
     id: &'a str,
-    y_label: &'a str,
     width: f32,
     height: f32,
     size_px: [f64; 2],
@@ -181,6 +180,25 @@ fn round_marks(input: egui_plot::GridInput, target: usize) -> Vec<egui_plot::Gri
 fn tick_text(mark: egui_plot::GridMark, range: &std::ops::RangeInclusive<f64>) -> String {
     let magnitude = range.start().abs().max(range.end().abs());
     crate::axis::label(mark.value, mark.step_size, magnitude)
+}
+
+/// The value axis's label for a plot `plot_height` points high: the whole label where the frame is as long
+/// as its text, else the short one.
+fn y_label(ui: &egui::Ui, spec: &PlotSpec, plot_height: f32) -> &'static str {
+    let font = egui::TextStyle::Body.resolve(ui.style());
+    let row_height = ui.fonts_mut(|fonts| fonts.row_height(&font));
+    // egui_plot's x axis under the frame: a row of tick labels, then its label and a quarter row's gap.
+    let frame_height = plot_height - 2.25 * row_height;
+    let text_width = ui
+        .painter()
+        .layout_no_wrap(spec.y_label.to_string(), font, egui::Color32::PLACEHOLDER)
+        .size()
+        .x;
+    if text_width <= frame_height {
+        spec.y_label
+    } else {
+        spec.short_y_label
+    }
 }
 
 impl Panel<'_> {
@@ -259,7 +277,7 @@ impl Panel<'_> {
                 ])
                 .custom_y_axes(vec![
                     egui_plot::AxisHints::new_y()
-                        .label(self.y_label)
+                        .label(y_label(ui, spec, self.height))
                         .formatter(tick_text)
                         .label_spacing(14.0..=20.0),
                 ])
@@ -384,7 +402,6 @@ pub fn plots_ui(
         for (spec, key) in &row {
             let panel = Panel {
                 id: spec.id,
-                y_label: spec.y_label,
                 width,
                 height,
                 size_px,
