@@ -238,14 +238,7 @@ fn every_part_of_the_timeline_is_on_a_phone_screen() {
         h.run();
         let width = UI_WIDTH.with(|w| w.get());
         let slider = common::slider(&h, "timeline (s)").rect();
-        let label = h
-            .get(
-                egui_kittest::kittest::by()
-                    .label("timeline (s)")
-                    .role(egui::accesskit::Role::Label)
-                    .include_labels(),
-            )
-            .rect();
+        let label = common::label_rect(&h, "timeline (s)");
         let mut parts = vec![("the slider", slider), ("its label", label)];
         for label in [
             "|< (Home)",

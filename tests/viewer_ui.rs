@@ -136,14 +136,7 @@ fn the_video_path_field_sits_beside_its_label_across_the_panel() {
         );
         h.run();
         let record = h.get_by_label("Record video").rect();
-        let label = h
-            .get(
-                egui_kittest::kittest::by()
-                    .label("to")
-                    .role(egui::accesskit::Role::Label)
-                    .include_labels(),
-            )
-            .rect();
+        let label = common::label_rect(&h, "to");
         let field = h
             .get_by_role_and_label(egui::accesskit::Role::TextInput, "to")
             .rect();
@@ -236,15 +229,8 @@ fn every_plot_tab_is_in_sight_at_1024_by_700() {
         "estimates θ̂ (solid) and true θ (dotted)",
         "Lyapunov function V",
     ];
-    let plot_title = |h: &Harness<'static, ViewerState>, title: &str| {
-        h.query_all(
-            egui_kittest::kittest::by()
-                .label(title)
-                .role(Role::Label)
-                .include_labels(),
-        )
-        .count()
-    };
+    let plot_title =
+        |h: &Harness<'static, ViewerState>, title: &str| common::label_rects(h, title).len();
     let tabs: Vec<egui::Rect> = titles
         .iter()
         .map(|t| h.get_by_role_and_label(Role::Button, t).rect())
@@ -403,16 +389,7 @@ fn an_out_of_range_typed_value_is_refused_with_the_range_shown() {
 /// hid θ̂₅ to θ̂₇ and "θ true" under the estimates).
 #[test]
 fn every_plot_title_and_key_entry_is_whole() {
-    use egui::accesskit::Role;
-    use mecanum_mrac::plot_spec;
-    let specs = [
-        plot_spec::position(),
-        plot_spec::heading(),
-        plot_spec::errors(),
-        plot_spec::forces(),
-        plot_spec::estimates(),
-        plot_spec::lyapunov(),
-    ];
+    let specs = mecanum_mrac::viewer::plot_ui::shown_specs(&Default::default());
     for size in [egui::vec2(1024.0, 700.0), egui::vec2(1280.0, 800.0)] {
         let mut h = common::viewer_harness("paper-slope", size, common::ViewerPart::Whole);
         h.state_mut().run_to(3.0).expect("runs");
@@ -422,15 +399,7 @@ fn every_plot_title_and_key_entry_is_whole() {
         let mut shown = 0;
         let mut key_tops = Vec::new();
         for spec in &specs {
-            let titles: Vec<egui::Rect> = h
-                .query_all(
-                    egui_kittest::kittest::by()
-                        .label(spec.title)
-                        .role(Role::Label)
-                        .include_labels(),
-                )
-                .map(|n| n.rect())
-                .collect();
+            let titles = common::label_rects(&h, spec.title);
             let Some(title) = titles.first() else {
                 continue;
             };
@@ -453,15 +422,7 @@ fn every_plot_title_and_key_entry_is_whole() {
                 title.width()
             );
             for entry in &spec.key {
-                let entries: Vec<egui::Rect> = h
-                    .query_all(
-                        egui_kittest::kittest::by()
-                            .label(entry.text.as_str())
-                            .role(Role::Label)
-                            .include_labels(),
-                    )
-                    .map(|n| n.rect())
-                    .collect();
+                let entries = common::label_rects(&h, &entry.text);
                 assert!(
                     !entries.is_empty(),
                     "at {size:?} \"{}\" is not in the key of \"{}\"",
@@ -525,16 +486,7 @@ fn text_shapes(
 /// down into the key), at 1280×800 and 1920×1080, and in lecture mode at 1920×1080.
 #[test]
 fn every_plot_text_keeps_its_ink_and_each_axis_label_its_plot() {
-    use egui::accesskit::Role;
-    use mecanum_mrac::plot_spec;
-    let specs = [
-        plot_spec::position(),
-        plot_spec::heading(),
-        plot_spec::errors(),
-        plot_spec::forces(),
-        plot_spec::estimates(),
-        plot_spec::lyapunov(),
-    ];
+    let specs = mecanum_mrac::viewer::plot_ui::shown_specs(&Default::default());
     for (size, lecture) in [
         (egui::vec2(1280.0, 800.0), false),
         (egui::vec2(1920.0, 1080.0), false),
@@ -552,20 +504,13 @@ fn every_plot_text_keeps_its_ink_and_each_axis_label_its_plot() {
             h.run();
             h.run();
         }
-        let by_label = |h: &egui_kittest::Harness<'static, _>, text: &str| -> Vec<egui::Rect> {
-            h.query_all(
-                egui_kittest::kittest::by()
-                    .label(text)
-                    .role(Role::Label)
-                    .include_labels(),
-            )
-            .map(|n| n.rect())
-            .collect()
-        };
-        let titles: Vec<egui::Rect> = specs.iter().flat_map(|s| by_label(&h, s.title)).collect();
+        let titles: Vec<egui::Rect> = specs
+            .iter()
+            .flat_map(|s| common::label_rects(&h, s.title))
+            .collect();
         let key_tops: Vec<f32> = specs
             .iter()
-            .flat_map(|s| by_label(&h, &s.key[0].text))
+            .flat_map(|s| common::label_rects(&h, &s.key[0].text))
             .map(|r| r.top())
             .collect();
         assert!(titles.len() >= 3, "{what}: {} plot titles", titles.len());

@@ -177,3 +177,25 @@ pub fn slider<'a>(
     use egui_kittest::kittest::Queryable;
     h.get_by_role_and_label(egui::accesskit::Role::Slider, label)
 }
+
+/// The rectangles of the text labels (`egui::Label`s and other text widgets read as labels, which kittest
+/// leaves out unless asked) whose text is `text`.
+pub fn label_rects<S>(h: &egui_kittest::Harness<'_, S>, text: &str) -> Vec<egui::Rect> {
+    use egui_kittest::kittest::Queryable;
+    h.query_all(
+        egui_kittest::kittest::by()
+            .label(text)
+            .role(egui::accesskit::Role::Label)
+            .include_labels(),
+    )
+    .map(|node| node.rect())
+    .collect()
+}
+
+/// The rectangle of the one text label whose text is `text`; panics naming it when there is not exactly one.
+pub fn label_rect<S>(h: &egui_kittest::Harness<'_, S>, text: &str) -> egui::Rect {
+    match label_rects(h, text)[..] {
+        [rect] => rect,
+        ref rects => panic!("not one label \"{text}\" but {}: {rects:?}", rects.len()),
+    }
+}
