@@ -483,14 +483,19 @@ fn text_shapes(
 /// The plots' text keeps its ink: every key entry's glyphs lie inside what they are clipped to (θ̂'s hat
 /// over a key's first row was clipped away, and "θ̂₁" read as the true θ₁), and each value axis's label lies
 /// between the titles and the keys ("θ̂, θ (kg, kg·m², kg·m)" ran up past its plot into the title's row and
-/// down into the key), at 1280×800 and 1920×1080, and in lecture mode at 1920×1080.
+/// down into the key), at 1280×800 and 1920×1080, in lecture mode at 1920×1080 and on a phone both ways up.
 #[test]
 fn every_plot_text_keeps_its_ink_and_each_axis_label_its_plot() {
+    use egui::accesskit::Role;
     let specs = mecanum_mrac::viewer::plot_ui::shown_specs(&Default::default());
+    let estimates = mecanum_mrac::plot_spec::estimates().title;
     for (size, lecture) in [
         (egui::vec2(1280.0, 800.0), false),
         (egui::vec2(1920.0, 1080.0), false),
         (egui::vec2(1920.0, 1080.0), true),
+        // A phone, upright and on its side: one plot at a time, the estimates' chosen by its tab.
+        (egui::vec2(390.0, 844.0), false),
+        (egui::vec2(844.0, 390.0), false),
     ] {
         let what = format!(
             "at {size:?}{}",
@@ -504,6 +509,15 @@ fn every_plot_text_keeps_its_ink_and_each_axis_label_its_plot() {
             h.run();
             h.run();
         }
+        if common::label_rects(&h, estimates).is_empty() {
+            // Swiped into sight along the phone's row of tabs, then tapped.
+            h.get_by_role_and_label(Role::Button, estimates)
+                .scroll_to_me();
+            h.run();
+            h.get_by_role_and_label(Role::Button, estimates).click();
+            h.run();
+            h.run();
+        }
         let titles: Vec<egui::Rect> = specs
             .iter()
             .flat_map(|s| common::label_rects(&h, s.title))
@@ -513,7 +527,7 @@ fn every_plot_text_keeps_its_ink_and_each_axis_label_its_plot() {
             .flat_map(|s| common::label_rects(&h, &s.key[0].text))
             .map(|r| r.top())
             .collect();
-        assert!(titles.len() >= 3, "{what}: {} plot titles", titles.len());
+        assert!(!titles.is_empty(), "{what}: no plot titles");
         let titles_bottom = titles.iter().map(|r| r.bottom()).fold(f32::MIN, f32::max);
         let keys_top = key_tops.iter().copied().fold(f32::MAX, f32::min);
         let scene = h.state().scene_view.rect.expect("the scene is drawn");
