@@ -366,3 +366,101 @@ fn the_cluster_examples_cover_every_point_exactly_once() {
     assert_eq!(indices, (0..count).collect::<Vec<_>>());
     assert!(matrix.contains(&format!("--shard ${{{{ matrix.index }}}}/{count}")));
 }
+
+/// The texts of an SVG picture (plotters writes each `<text>` with its content on a line of its own).
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let content = t.split_once('>')?.1.split_once("</text>")?.0;
+            Some(
+                content
+                    .trim()
+                    .replace("&lt;", "<")
+                    .replace("&gt;", ">")
+                    .replace("&amp;", "&"),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn the_heat_map_names_its_axes_metric_and_best_point_in_words_with_units() {
+    let d = tempfile::tempdir().expect("dir");
+    // Twelve values of K: more than ten, so that not every cell is labelled, and the last one is not on the
+    // stride (it was left unlabelled before).
+    ok(bin()
+        .args(["sweep", "-s", "paper-slope", "--set", "sim.duration=2"])
+        .args(["--vary", "controller.k[*]=lin:20:200:12"])
+        .args(["--vary", "controller.lambda[1]=log:0.1:2:3"])
+        .args(["--metric", "wheels[0].peak_abs_applied_n", "--out"])
+        .arg(d.path())
+        .output()
+        .expect("runs"));
+    let svg = String::from_utf8(read(&d.path().join("heatmap.svg"))).expect("utf-8");
+    let texts = svg_texts(&svg);
+    let has = |want: &str| texts.iter().any(|t| t == want);
+    assert!(
+        has("paper-slope: wheel 1: peak |u_s| applied (N)"),
+        "{texts:?}"
+    );
+    assert!(
+        has("K, x, y and φ alike (x: N·s/m, y: N·s/m, φ: N·m·s) · controller.k[*]"),
+        "{texts:?}"
+    );
+    assert!(has("λ_y (1/s) · controller.lambda[1]"), "{texts:?}");
+    assert!(has("peak |u_s| (N)"), "the colour bar's heading: {texts:?}");
+    // Both ends of each axis are labelled.
+    for tick in ["20", "200", "0.1", "2"] {
+        assert!(has(tick), "tick {tick}: {texts:?}");
+    }
+    // The best point: the smallest value in the table, at its keys' values.
+    let t = table(d.path());
+    let metric = t
+        .column("wheels[0].peak_abs_applied_n")
+        .expect("metric column");
+    let number = |row: &Vec<String>, c: usize| row[c].parse::<f64>().expect("number");
+    let best = t
+        .rows
+        .iter()
+        .min_by(|a, b| number(a, metric).total_cmp(&number(b, metric)))
+        .expect("rows");
+    let text = texts
+        .iter()
+        .find_map(|t| t.strip_prefix("best (circled): "))
+        .unwrap_or_else(|| panic!("no best point written: {texts:?}"));
+    let (value, at) = text.split_once(" N at ").expect("value, unit, keys");
+    let close = |shown: &str, exact: f64| {
+        let shown: f64 = shown.parse().unwrap_or(f64::NAN);
+        (shown - exact).abs() <= 5e-4 * exact.abs()
+    };
+    assert!(close(value, number(best, metric)), "{text}");
+    // The colour bar's ends are the smallest and the largest value.
+    let largest = t
+        .rows
+        .iter()
+        .map(|r| number(r, metric))
+        .fold(f64::NEG_INFINITY, f64::max);
+    for end in [number(best, metric), largest] {
+        assert!(
+            texts.iter().any(|t| close(t, end)),
+            "no label for the bar's end {end}: {texts:?}"
+        );
+    }
+    let (k, lambda) = at.split_once(", ").expect("two keys");
+    let k = k.strip_prefix("controller.k[*] = ").expect("K named");
+    let lambda = lambda
+        .strip_prefix("controller.lambda[1] = ")
+        .expect("λ named");
+    assert!(
+        close(k, number(best, t.column("controller.k[*]").expect("k"))),
+        "{text}"
+    );
+    assert!(
+        close(
+            lambda,
+            number(best, t.column("controller.lambda[1]").expect("λ"))
+        ),
+        "{text}"
+    );
+}

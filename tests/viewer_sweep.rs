@@ -1,5 +1,5 @@
 //! "Open sweep…" in the viewer through egui_kittest, by accessible labels: a sweep written by the command line
-//! opens as a heat map; a click on a cell applies its values to the running robot, a Shift+click to the second
+//! opens as a heat map, its metric said in words; a click on a cell applies its values to the running robot, a Shift+click to the second
 //! robot; a file that is not a sweep is refused in the status line.
 
 mod common;
@@ -40,13 +40,24 @@ fn a_clicked_cell_applies_its_point_and_shift_sends_it_to_the_second_robot() {
     h.run();
     open(&mut h, &d.path().display().to_string());
     assert!(h.state().sweep.is_some(), "{}", h.state().session.status);
+    // The metric in words, with its unit, and the keys as `--vary` took them.
+    common::label_rect(
+        &h,
+        "settling time of y to 5 cm (s) over controller.k[*] × controller.lambda[1] (click: apply; \
+         Shift+click: to the second robot)",
+    );
     // Point 5: K = 110 on all three axes, λ_y = 2, the other λ as they were.
     h.get_by_label("sweep point 5").click();
     h.run();
     let gains = h.state().session.sim.controller().gains.clone();
     assert_eq!(gains.k.as_slice(), &[110.0, 110.0, 110.0]);
     assert_eq!(gains.lambda.as_slice(), &[0.4, 2.0, 0.4]);
-    assert!(h.state().session.status.contains("applied"));
+    let status = &h.state().session.status;
+    assert!(status.contains("applied"), "{status}");
+    assert!(
+        status.contains("settling time of y to 5 cm (s) = "),
+        "the metric in words: {status}"
+    );
     assert!(h.state().session.second.is_none());
     h.get_by_label("sweep point 0")
         .click_modifiers(egui::Modifiers::SHIFT);

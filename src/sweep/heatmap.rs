@@ -4,6 +4,7 @@
 //! dash, invalid ones white with a "?", none of them a colour of the scale; the best point (the smallest value)
 //! is circled.
 
+use super::labels::{key_label, metric_label};
 use super::table::Table;
 use crate::figures::{FONT, FigureError, register_font};
 use plotters::coord::Shift;
@@ -174,7 +175,8 @@ fn paint<DB: DrawingBackend>(
             }
         }
     }
-    let mut title = format!("{}: {}", input.scenario, input.metric);
+    let metric_words = metric_label(input.metric);
+    let mut title = format!("{}: {}", input.scenario, metric_words.long);
     if !held.is_empty() {
         title.push_str(&format!(" (rest at the best point: {})", held.join(", ")));
     }
@@ -185,14 +187,36 @@ fn paint<DB: DrawingBackend>(
         (FONT, 26).into_font().color(&BLACK),
     ))?;
     let (plot_area, bar_area) = body.split_horizontally(w_of(root) - 170);
-    let legend = "best circled · diverged ■× · never settled ▒– · invalid ?";
-    let (plot_area, legend_area) = plot_area.split_vertically(plot_area.dim_in_pixel().1 - 36);
+    // The best point in words (its keys' values and the metric), then what the marks mean.
+    let best_text = match best {
+        Some((b, v)) => {
+            let at: Vec<String> = input
+                .keys
+                .iter()
+                .filter_map(|k| Some(format!("{k} = {}", short(&t.rows[b][t.column(k)?]))))
+                .collect();
+            let value = short(&format!("{v}"));
+            let value = match metric_words.unit {
+                Some(unit) => format!("{value} {unit}"),
+                None => value,
+            };
+            format!("best (circled): {value} at {}", at.join(", "))
+        }
+        None => "no point has a value".to_string(),
+    };
+    let legend = "diverged ■× · never settled ▒– · invalid ?";
+    let (plot_area, legend_area) = plot_area.split_vertically(plot_area.dim_in_pixel().1 - 56);
     legend_area.draw(&Text::new(
-        legend,
-        (100, 6),
+        best_text,
+        (100, 2),
         (FONT, 20).into_font().color(&BLACK),
     ))?;
-    draw_bar(&bar_area, lo, hi, input.metric)?;
+    legend_area.draw(&Text::new(
+        legend,
+        (100, 28),
+        (FONT, 20).into_font().color(&BLACK),
+    ))?;
+    draw_bar(&bar_area, lo, hi, &metric_words.short)?;
     let row_refs: Vec<&Vec<String>> = rows.iter().map(|&r| &t.rows[r]).collect();
     let x_col = key_col(&input.keys[0]);
     let xs = axis_values(t, &row_refs, x_col);
@@ -243,12 +267,12 @@ fn paint<DB: DrawingBackend>(
             Some(c) => {
                 let ys = axis_values(t, &row_refs, c);
                 (
-                    input.keys[1].clone(),
+                    key_label(&input.keys[1]),
                     row_refs.iter().map(|r| pos(r, c, &ys)).collect(),
                 )
             }
             None => (
-                input.metric.to_string(),
+                metric_words.long.clone(),
                 rows.iter()
                     .map(|&r| match cells[r] {
                         Cell::Value(v) => v,
@@ -265,7 +289,7 @@ fn paint<DB: DrawingBackend>(
             .build_cartesian_2d(x0..x1, y0..y1)?;
         chart
             .configure_mesh()
-            .x_desc(input.keys[0].as_str())
+            .x_desc(key_label(&input.keys[0]))
             .y_desc(y_label.as_str())
             .axis_desc_style((FONT, 22))
             .label_style((FONT, 18))
@@ -298,8 +322,8 @@ fn paint<DB: DrawingBackend>(
     chart
         .configure_mesh()
         .disable_mesh()
-        .x_desc(input.keys[0].as_str())
-        .y_desc(input.keys[1].as_str())
+        .x_desc(key_label(&input.keys[0]))
+        .y_desc(key_label(&input.keys[1]))
         .axis_desc_style((FONT, 22))
         .label_style((FONT, 18))
         // Ticks every half cell, so that every centre has one; the formatter names every stride-th centre.
@@ -340,12 +364,11 @@ fn w_of<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>) -> u32 {
     area.dim_in_pixel().0
 }
 
-/// The label of a grid axis at `v`: the value's text at every stride-th cell centre (at most ten labelled),
-/// nothing elsewhere.
+/// The label of a grid axis at `v`: the value's text at the centres of the labelled cells (see
+/// [`labelled`]), nothing elsewhere.
 fn index_label(v: f64, names: &[String]) -> String {
     let i = v - 0.5;
-    let stride = names.len().div_ceil(10).max(1);
-    if (i - i.round()).abs() < 1e-6 && i >= 0.0 && (i.round() as usize).is_multiple_of(stride) {
+    if (i - i.round()).abs() < 1e-6 && i >= 0.0 && labelled(i.round() as usize, names.len()) {
         names
             .get(i.round() as usize)
             .map(|s| short(s))
@@ -353,6 +376,13 @@ fn index_label(v: f64, names: &[String]) -> String {
     } else {
         String::new()
     }
+}
+
+/// Whether cell `i` of `n` is labelled: every stride-th from the first (at most ten in all) and the last
+/// always (the ends of the range are what a reader looks for), never two within a stride of each other.
+fn labelled(i: usize, n: usize) -> bool {
+    let stride = n.div_ceil(10).max(1);
+    i + 1 == n || (i.is_multiple_of(stride) && i + stride < n)
 }
 
 fn range(values: &[f64]) -> (f64, f64) {
@@ -365,11 +395,44 @@ fn range(values: &[f64]) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// The colour bar's labelled values, lowest first: its two ends (the smallest and largest value drawn) and
+/// the round numbers between them (multiples of 1, 2 or 5 × 10ⁿ, at most six steps over the range), leaving
+/// out those closer to an end than `min_gap` (a fraction of the range).
+fn bar_ticks(lo: f64, hi: f64, min_gap: f64) -> Vec<f64> {
+    let range = hi - lo;
+    if !(range.is_finite() && range > 0.0) {
+        return vec![lo];
+    }
+    // The finest step with at most six steps over the range.
+    let magnitude = 10_f64.powf((range / 6.0).log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * magnitude)
+        .find(|&s| range / s <= 6.0)
+        .unwrap_or(10.0 * magnitude);
+    let mut ticks = vec![lo];
+    let first = (lo / step).ceil();
+    // At most seven round numbers fit; counting them also ends the loop where `first + j` no longer changes
+    // (a range of round-off on large values).
+    for j in 0..8_u8 {
+        let v = (first + f64::from(j)) * step;
+        if v > hi {
+            break;
+        }
+        let last = ticks.last().copied().unwrap_or(lo);
+        if v > last && v - lo >= min_gap * range && hi - v >= min_gap * range {
+            ticks.push(v);
+        }
+    }
+    ticks.push(hi);
+    ticks
+}
+
 fn draw_bar<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     lo: f64,
     hi: f64,
-    metric: &str,
+    heading: &str,
 ) -> DrawResult<DB> {
     let (_, h) = area.dim_in_pixel();
     let (top, bottom) = (40_i32, h as i32 - 80);
@@ -383,17 +446,20 @@ fn draw_bar<DB: DrawingBackend>(
             ViridisRGB::get_color(f0 as f32).filled(),
         ))?;
     }
-    for k in 0..=4 {
-        let f = f64::from(k) / 4.0;
+    // Labels at least 30 px apart: the ends and the round numbers between them.
+    let min_gap = 30.0 / f64::from((bottom - top).max(1));
+    for v in bar_ticks(lo, hi, min_gap) {
+        let f = (v - lo) / (hi - lo);
         let y = bottom - ((bottom - top) as f64 * f) as i32;
+        area.draw(&PathElement::new(vec![(50, y), (56, y)], BLACK))?;
         area.draw(&Text::new(
-            short(&format!("{}", lo + (hi - lo) * f)),
-            (58, y - 9),
+            short(&format!("{v}")),
+            (60, y - 9),
             (FONT, 18).into_font().color(&BLACK),
         ))?;
     }
     area.draw(&Text::new(
-        metric.rsplit('.').next().unwrap_or(metric).to_string(),
+        heading.to_string(),
         (10, 10),
         (FONT, 18).into_font().color(&BLACK),
     ))?;
@@ -402,7 +468,51 @@ fn draw_bar<DB: DrawingBackend>(
 
 #[cfg(test)]
 mod tests {
-    use super::short;
+    use super::{bar_ticks, labelled, short};
+
+    #[test]
+    fn the_colour_bar_labels_its_ends_and_round_numbers_between() {
+        let shown = |lo, hi| -> Vec<String> {
+            bar_ticks(lo, hi, 0.05)
+                .iter()
+                .map(|v| short(&format!("{v}")))
+                .collect()
+        };
+        assert_eq!(shown(1.47, 39.91), ["1.47", "10", "20", "30", "39.91"]);
+        assert_eq!(
+            shown(0.002, 0.029),
+            ["0.002", "0.005", "0.01", "0.015", "0.02", "0.025", "0.029"]
+        );
+        // 0 is within 5 % of the end -0.01, so only the end is labelled there.
+        assert_eq!(
+            shown(-0.01, 1.0),
+            ["-0.01", "0.2", "0.4", "0.6", "0.8", "1"]
+        );
+        assert_eq!(shown(3.0, 3.0), ["3"]);
+        // Round-off on large values: 1e17 and the next float up, 16 apart, where the step (5) times the count
+        // (2e16) stays the same when the count goes up by one. It ends, with the two ends only.
+        assert_eq!(bar_ticks(1e17, 1e17 + 16.0, 0.05), [1e17, 1e17 + 16.0]);
+        let tiny = bar_ticks(100.0, 100.0 + 1e-12, 0.05);
+        assert!(
+            tiny.len() <= 9 && tiny.windows(2).all(|w| w[0] < w[1]),
+            "{tiny:?}"
+        );
+    }
+
+    #[test]
+    fn at_most_ten_cells_are_labelled_the_ends_always() {
+        for n in 1..=40 {
+            let shown: Vec<usize> = (0..n).filter(|&i| labelled(i, n)).collect();
+            assert!(shown.len() <= 10, "{n}: {shown:?}");
+            assert_eq!((shown[0], shown[shown.len() - 1]), (0, n - 1), "{n}");
+            // Every cell up to ten; beyond that no two side by side (their labels would overlap).
+            if n <= 10 {
+                assert_eq!(shown.len(), n);
+            } else {
+                assert!(shown.windows(2).all(|w| w[1] - w[0] >= 2), "{n}: {shown:?}");
+            }
+        }
+    }
 
     #[test]
     fn labels_keep_four_significant_digits_and_whole_numbers() {

@@ -5,11 +5,12 @@
 //! - [`plan`]: the points and the overrides that make each one a scenario.
 //! - [`table`]: rows as CSV, and back; [`manifest`]: what a sweep was.
 //! - [`partial`]: the file of points done so far, which `--resume` trusts row by row.
-//! - [`heatmap`]: the picture of one metric over the first two keys.
+//! - [`heatmap`]: the picture of one metric over the first two keys; [`labels`]: its keys and metrics in words.
 //! - [`runner`]: the parallel run into a directory, resuming, and merging shards.
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod heatmap;
+pub mod labels;
 pub mod manifest;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod partial;

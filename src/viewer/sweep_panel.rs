@@ -110,7 +110,8 @@ impl LoadedSweep {
         Some((varies, values))
     }
 
-    /// The values of row `row` as `key = value` text.
+    /// The values of row `row` as `key = value` text, the metric in words ("settling time of y to 5 cm (s) =
+    /// 2.19").
     pub fn describe(&self, row: usize) -> String {
         let Some(cells) = self.table.rows.get(row) else {
             return String::new();
@@ -124,7 +125,7 @@ impl LoadedSweep {
             let value = cells.get(c).map_or("", String::as_str);
             parts.push(format!(
                 "{} = {}",
-                self.metric,
+                crate::sweep::labels::metric_label(&self.metric).long,
                 if value.is_empty() { "never" } else { value }
             ));
         }
@@ -169,9 +170,10 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &LoadedSweep, actions: &mut Vec<Action
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(v), b.max(v))
         });
+    let words = crate::sweep::labels::metric_label(&sweep.metric);
     ui.label(format!(
         "{} over {} × {} (click: apply; Shift+click: to the second robot)",
-        sweep.metric,
+        words.long,
         sweep.keys[0],
         sweep.keys.get(1).map_or("-", String::as_str)
     ));
@@ -211,15 +213,19 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &LoadedSweep, actions: &mut Vec<Action
                 ui.scope_id().with(("sweep cell", row)),
                 egui::Sense::click(),
             )
-            .on_hover_text(sweep.describe(row));
+            // Built only while the cell is hovered, not for every cell every frame.
+            .on_hover_ui(|ui| {
+                ui.label(sweep.describe(row));
+            });
         response.widget_info(|| egui::WidgetInfo::labeled(egui::Role::Button, true, label.clone()));
         if response.clicked() {
             actions.push(Action::ApplySweepPoint { row, second: shift });
         }
     }
     if lo.is_finite() {
+        let unit = words.unit.map(|u| format!(" {u}")).unwrap_or_default();
         ui.label(format!(
-            "dark {} · yellow {} · grey never · black diverged",
+            "dark {}{unit} · yellow {}{unit} · grey never · black diverged",
             crate::text::number(lo),
             crate::text::number(hi)
         ));
