@@ -206,10 +206,13 @@ fn damage_tracking_and_both_present_paths_show_the_same_centred_frame() {
             .zip(other.pixels())
             .filter(|(a, b)| a.0.iter().zip(b.0).any(|(x, y)| x.abs_diff(y) > 2))
             .count();
-        assert!(
-            differing < 50,
-            "{differing} pixels differ by more than 2 levels between the default window and {name}"
-        );
+        if differing >= 50 {
+            let kept = keep_for_diagnosis(&[("tracked", &tracked), (name, other)]);
+            panic!(
+                "{differing} pixels differ by more than 2 levels between the default window and {name}; both \
+                 are in {kept}"
+            );
+        }
     }
     // The camera, framed for the central area, puts the deck's centroid in its middle third (drawn full-window,
     // it landed near y = 420), on both backends.
@@ -219,6 +222,49 @@ fn damage_tracking_and_both_present_paths_show_the_same_centred_frame() {
             (cx - 814.0).abs() < 932.0 / 6.0 && (cy - 270.0).abs() < 540.0 / 6.0,
             "{name}: deck centroid ({cx:.0}, {cy:.0}) should be in the middle third of the central area, around \
              (814, 270)"
+        );
+    }
+}
+
+/// A counted frame is the same however fast the frames before it came: with `--exit-after-frames`, egui's
+/// animations (which advance with the clock) are off, so the second frame already shows the panel, the plots
+/// and the scene as the tenth does. The scene's legend is left out of the comparison: it takes its size on
+/// its first frame and its place on its second. With animations on, the second frame differed from the
+/// tenth in 3,900 to 5,600 pixels outside the legend, and a 3-frame screenshot taken under load once differed from the settled
+/// window in 7,653 (the panel's scroll bar half slid in, so everything right of it one pixel over).
+#[test]
+fn a_counted_frame_does_not_wait_for_animations() {
+    let _display = require_display();
+    let d = tempfile::tempdir().expect("dir");
+    let shot = |frames: u64| {
+        let path = d.path().join(format!("frame-{frames}.png"));
+        park_pointer();
+        let o = paused_viewer("vulkan", frames)
+            .arg("--screenshot")
+            .arg(&path)
+            .output()
+            .expect("runs");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        image::open(&path).expect("screenshot").to_rgb8()
+    };
+    let (second, tenth) = (shot(2), shot(10));
+    assert_eq!(second.dimensions(), (1280, 800));
+    // The legend's band across the scene at 1280×800 (y 290 to 475), the rest compared.
+    let outside_legend = |image: &image::RgbImage| {
+        let mut out = image.clone();
+        for y in 290..475 {
+            for x in 0..out.width() {
+                out.put_pixel(x, y, image::Rgb([0, 0, 0]));
+            }
+        }
+        out
+    };
+    let differing = differing_pixels(&outside_legend(&second), &outside_legend(&tenth));
+    if differing >= 50 {
+        let kept = keep_for_diagnosis(&[("frame-2", &second), ("frame-10", &tenth)]);
+        panic!(
+            "{differing} pixels outside the legend differ between the second and the tenth frame; both are in \
+             {kept}"
         );
     }
 }
@@ -264,6 +310,16 @@ fn grab_viewer_window() -> Option<image::RgbImage> {
     None
 }
 
+/// Saves images as `NAME.png` in the tests' target directory, where a failed run leaves them to be looked at;
+/// returns the directory.
+fn keep_for_diagnosis(images: &[(&str, &image::RgbImage)]) -> String {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"));
+    for (name, image) in images {
+        image.save(dir.join(format!("{name}.png"))).expect("save");
+    }
+    dir.display().to_string()
+}
+
 fn differing_pixels(a: &image::RgbImage, b: &image::RgbImage) -> usize {
     if a.dimensions() != b.dimensions() {
         return usize::MAX;
@@ -307,13 +363,13 @@ fn the_screen_shows_what_the_screenshot_shows() {
         let (differing, grabbed) =
             best.expect("a viewable mecanum-mrac window appeared within 60 s");
         if differing >= 50 {
-            let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-                .join(format!("screen-{backend}-actual.png"));
-            grabbed.save(&out).expect("save");
+            let kept = keep_for_diagnosis(&[
+                (&format!("screen-{backend}-actual"), &grabbed),
+                (&format!("screen-{backend}-expected"), &expected),
+            ]);
             panic!(
                 "{backend}: {differing} pixels on screen differ from the screenshot by more than 2 levels; the \
-                 screen is in {}",
-                out.display()
+                 screen and the screenshot are in {kept}"
             );
         }
     }

@@ -24,7 +24,8 @@ pub struct ViewArgs {
     /// After --exit-after-frames frames, write what the window showed (scene and UI) to this PNG.
     #[arg(long)]
     screenshot: Option<PathBuf>,
-    /// Run this many frames, then exit 0 (with --screenshot: for tests under Xvfb); prints the median frame time.
+    /// Run this many frames, then exit 0 (with --screenshot: for tests under Xvfb), without UI animations;
+    /// prints the median frame time.
     #[arg(long, allow_negative_numbers = true, value_parser = clap::value_parser!(u64).range(1..))]
     exit_after_frames: Option<u64>,
     /// Graphics backend: auto (WGPU_BACKEND, else Vulkan, then GL), vulkan or gl.

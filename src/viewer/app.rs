@@ -19,7 +19,8 @@ use winit::window::{Window, WindowId};
 /// How the viewer runs, on any host.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct ViewerOptions {
-    /// Exit after this many frames (with a screenshot, for CI under Xvfb), presenting without vsync.
+    /// Exit after this many frames (with a screenshot, for CI under Xvfb), presenting without vsync and
+    /// without egui's animations, so that the last frame does not depend on how fast the frames before it came.
     pub exit_after_frames: Option<u64>,
     /// MSAA samples for the 3D scene (1 or 4); `None` picks 4 on a GPU and 1 on a software rasteriser.
     pub msaa: Option<u32>,
@@ -67,6 +68,11 @@ impl<H: Host> App<H> {
     pub fn new(state: ViewerState, host: H, options: ViewerOptions) -> Self {
         let egui_ctx = egui::Context::default();
         super::style::apply_style(&egui_ctx);
+        if options.exit_after_frames.is_some() {
+            // An animation (the panel's scroll bar sliding in over its first frames, say) advances with the
+            // clock, so a counted frame would catch it further along on a slower machine.
+            egui_ctx.all_styles_mut(|style| style.animation_time = 0.0);
+        }
         Self {
             state,
             host,
