@@ -1,6 +1,6 @@
 //! "Open sweep…" in the viewer through egui_kittest, by accessible labels: a sweep written by the command line
 //! opens as a heat map, its metric said in words; a click on a cell applies its values to the running robot, a Shift+click to the second
-//! robot; a file that is not a sweep is refused in the status line.
+//! robot; a file that is not a sweep is refused in the status line, and an empty field asks for a path.
 
 mod common;
 
@@ -40,11 +40,31 @@ fn a_clicked_cell_applies_its_point_and_shift_sends_it_to_the_second_robot() {
     h.run();
     open(&mut h, &d.path().display().to_string());
     assert!(h.state().sweep.is_some(), "{}", h.state().session.status);
-    // The metric in words, with its unit, and the keys as `--vary` took them.
+    // The metric in words, with its unit; each axis's key in words and as `--vary` took it, with its range.
     common::label_rect(
         &h,
-        "settling time of y to 5 cm (s) over controller.k[*] × controller.lambda[1] (click: apply; \
-         Shift+click: to the second robot)",
+        "settling time of y to 5 cm (s) (click: apply; Shift+click: to the second robot)",
+    );
+    common::label_rect(
+        &h,
+        "→ K, x, y and φ alike (x: N·s/m, y: N·s/m, φ: N·m·s) · controller.k[*]: 20 to 200",
+    );
+    common::label_rect(&h, "↑ λ_y (1/s) · controller.lambda[1]: 0.1 to 2");
+    // Point 4's tooltip: K = 110 and the middle λ_y to four significant digits (the CSV holds
+    // 0.4472135954999579).
+    h.get_by_label("sweep point 4").hover();
+    h.run_steps(60);
+    let tooltip =
+        "controller.k[*] = 110, controller.lambda[1] = 0.4472, settling time of y to 5 cm (s) = ";
+    assert_eq!(
+        h.query_all(
+            egui_kittest::kittest::by()
+                .label_contains(tooltip)
+                .include_labels()
+        )
+        .count(),
+        1,
+        "the hovered cell's tooltip, \"{tooltip}…\""
     );
     // Point 5: K = 110 on all three axes, λ_y = 2, the other λ as they were.
     h.get_by_label("sweep point 5").click();
@@ -54,9 +74,18 @@ fn a_clicked_cell_applies_its_point_and_shift_sends_it_to_the_second_robot() {
     assert_eq!(gains.lambda.as_slice(), &[0.4, 2.0, 0.4]);
     let status = &h.state().session.status;
     assert!(status.contains("applied"), "{status}");
+    let (applied, value) = status
+        .split_once(", settling time of y to 5 cm (s) = ")
+        .unwrap_or_else(|| panic!("the metric in words: {status}"));
     assert!(
-        status.contains("settling time of y to 5 cm (s) = "),
-        "the metric in words: {status}"
+        applied.ends_with("applied controller.k[*] = 110, controller.lambda[1] = 2"),
+        "the point's values as written: {status}"
+    );
+    let value = value.split(' ').next().unwrap_or_default();
+    let digits = value.trim_start_matches(['0', '.']).replace('.', "");
+    assert!(
+        value == "never" || (value.parse::<f64>().is_ok() && digits.len() <= 4),
+        "the metric to four significant digits: {status}"
     );
     assert!(h.state().session.second.is_none());
     h.get_by_label("sweep point 0")
@@ -87,5 +116,18 @@ fn a_file_that_is_not_a_sweep_is_refused_in_the_status() {
         h.state().session.status.contains("not a sweep table"),
         "{}",
         h.state().session.status
+    );
+}
+
+#[test]
+fn an_empty_sweep_field_asks_for_a_path() {
+    let mut h = harness();
+    h.run();
+    h.get_by_label("Open sweep…").click();
+    h.run();
+    assert!(h.state().sweep.is_none());
+    assert_eq!(
+        h.state().session.status,
+        "sweep: type the directory `mecanum-mrac sweep --out` wrote, or its sweep.csv, first"
     );
 }

@@ -4,7 +4,7 @@
 //! dash, invalid ones white with a "?", none of them a colour of the scale; the best point (the smallest value)
 //! is circled.
 
-use super::labels::{key_label, metric_label};
+use super::labels::{key_label, metric_label, value_text};
 use super::table::Table;
 use crate::figures::{FONT, FigureError, register_font};
 use plotters::coord::Shift;
@@ -96,35 +96,6 @@ fn axis_values(table: &Table, rows: &[&Vec<String>], column: usize) -> Vec<Strin
     out
 }
 
-fn short(text: &str) -> String {
-    match text.parse::<f64>() {
-        Ok(v) => {
-            // Four significant digits.
-            let magnitude = if v == 0.0 {
-                0
-            } else {
-                v.abs().log10().floor() as i32
-            };
-            let decimals = usize::try_from(3 - magnitude).unwrap_or(0);
-            let s = format!("{v:.decimals$}");
-            let s = if s.contains('.') {
-                s.trim_end_matches('0').trim_end_matches('.').to_string()
-            } else {
-                s
-            };
-            if s.is_empty() || s == "-0" {
-                "0".to_string()
-            } else {
-                s
-            }
-        }
-        Err(_) => text
-            .trim_matches('"')
-            .replace(".0,", ",")
-            .replace(".0]", "]"),
-    }
-}
-
 fn paint<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     input: &HeatmapInput<'_>,
@@ -171,7 +142,7 @@ fn paint<DB: DrawingBackend>(
                 let c = key_col(k);
                 let v = t.rows[b][c].clone();
                 rows.retain(|&r| t.rows[r][c] == v);
-                held.push(format!("{k} = {}", short(&v)));
+                held.push(format!("{k} = {}", value_text(&v)));
             }
         }
     }
@@ -193,9 +164,9 @@ fn paint<DB: DrawingBackend>(
             let at: Vec<String> = input
                 .keys
                 .iter()
-                .filter_map(|k| Some(format!("{k} = {}", short(&t.rows[b][t.column(k)?]))))
+                .filter_map(|k| Some(format!("{k} = {}", value_text(&t.rows[b][t.column(k)?]))))
                 .collect();
-            let value = short(&format!("{v}"));
+            let value = value_text(&format!("{v}"));
             let value = match metric_words.unit {
                 Some(unit) => format!("{value} {unit}"),
                 None => value,
@@ -371,7 +342,7 @@ fn index_label(v: f64, names: &[String]) -> String {
     if (i - i.round()).abs() < 1e-6 && i >= 0.0 && labelled(i.round() as usize, names.len()) {
         names
             .get(i.round() as usize)
-            .map(|s| short(s))
+            .map(|s| value_text(s))
             .unwrap_or_default()
     } else {
         String::new()
@@ -453,7 +424,7 @@ fn draw_bar<DB: DrawingBackend>(
         let y = bottom - ((bottom - top) as f64 * f) as i32;
         area.draw(&PathElement::new(vec![(50, y), (56, y)], BLACK))?;
         area.draw(&Text::new(
-            short(&format!("{v}")),
+            value_text(&format!("{v}")),
             (60, y - 9),
             (FONT, 18).into_font().color(&BLACK),
         ))?;
@@ -468,14 +439,14 @@ fn draw_bar<DB: DrawingBackend>(
 
 #[cfg(test)]
 mod tests {
-    use super::{bar_ticks, labelled, short};
+    use super::{bar_ticks, labelled, value_text};
 
     #[test]
     fn the_colour_bar_labels_its_ends_and_round_numbers_between() {
         let shown = |lo, hi| -> Vec<String> {
             bar_ticks(lo, hi, 0.05)
                 .iter()
-                .map(|v| short(&format!("{v}")))
+                .map(|v| value_text(&format!("{v}")))
                 .collect()
         };
         assert_eq!(shown(1.47, 39.91), ["1.47", "10", "20", "30", "39.91"]);
@@ -512,16 +483,5 @@ mod tests {
                 assert!(shown.windows(2).all(|w| w[1] - w[0] >= 2), "{n}: {shown:?}");
             }
         }
-    }
-
-    #[test]
-    fn labels_keep_four_significant_digits_and_whole_numbers() {
-        assert_eq!(short("200.0"), "200");
-        assert_eq!(short("1000.0"), "1000");
-        assert_eq!(short("38.94736842105263"), "38.95");
-        assert_eq!(short("0.13713737056616552"), "0.1371");
-        assert_eq!(short("0.0"), "0");
-        assert_eq!(short("\"emod\""), "emod");
-        assert_eq!(short("[80.0, 80.0, 80.0]"), "[80, 80, 80]");
     }
 }

@@ -225,6 +225,37 @@ pub fn key_label(key: &str) -> String {
     format!("{text} · {key}")
 }
 
+/// A cell of `sweep.csv` as a label writes it: a number to four significant digits without trailing zeros
+/// (`38.94736842105263` → `38.95`, `200.0` → `200`), a TOML string without its quotes, an array without `.0`.
+pub fn value_text(text: &str) -> String {
+    match text.parse::<f64>() {
+        Ok(v) => {
+            // Four significant digits.
+            let magnitude = if v == 0.0 {
+                0
+            } else {
+                v.abs().log10().floor() as i32
+            };
+            let decimals = usize::try_from(3 - magnitude).unwrap_or(0);
+            let s = format!("{v:.decimals$}");
+            let s = if s.contains('.') {
+                s.trim_end_matches('0').trim_end_matches('.').to_string()
+            } else {
+                s
+            };
+            if s.is_empty() || s == "-0" {
+                "0".to_string()
+            } else {
+                s
+            }
+        }
+        Err(_) => text
+            .trim_matches('"')
+            .replace(".0,", ",")
+            .replace(".0]", "]"),
+    }
+}
+
 /// A metric (a column of `sweep.csv`) said in words, long (a title) and short (a colour bar's heading).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct MetricLabel {
@@ -411,5 +442,16 @@ mod tests {
         ] {
             assert!(metric_label(m).short.chars().count() <= 16, "{m}");
         }
+    }
+
+    #[test]
+    fn labels_keep_four_significant_digits_and_whole_numbers() {
+        assert_eq!(value_text("200.0"), "200");
+        assert_eq!(value_text("1000.0"), "1000");
+        assert_eq!(value_text("38.94736842105263"), "38.95");
+        assert_eq!(value_text("0.13713737056616552"), "0.1371");
+        assert_eq!(value_text("0.0"), "0");
+        assert_eq!(value_text("\"emod\""), "emod");
+        assert_eq!(value_text("[80.0, 80.0, 80.0]"), "[80, 80, 80]");
     }
 }

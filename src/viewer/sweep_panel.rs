@@ -3,6 +3,7 @@
 //! to the comparison robot).
 
 use super::action::Action;
+use crate::sweep::labels::{key_label, metric_label, value_text};
 use crate::sweep::manifest::SweepManifest;
 use crate::sweep::spec::Vary;
 use crate::sweep::table::Table;
@@ -31,8 +32,15 @@ impl LoadedSweep {
     /// Reads `path` (a `sweep.csv`, or the directory holding it) and its manifest.
     ///
     /// # Errors
-    /// A message naming the file: unreadable, not a sweep table, or without a manifest.
+    /// A message naming the file: unreadable, not a sweep table, or without a manifest; or asking for a path
+    /// when `path` is empty.
     pub fn load(path: &Path) -> Result<Self, SweepOpenError> {
+        if path.as_os_str().is_empty() {
+            return Err(SweepOpenError(
+                "sweep: type the directory `mecanum-mrac sweep --out` wrote, or its sweep.csv, first"
+                    .to_string(),
+            ));
+        }
         let csv = if path.is_dir() {
             path.join("sweep.csv")
         } else {
@@ -119,18 +127,36 @@ impl LoadedSweep {
         let mut parts: Vec<String> = self
             .keys
             .iter()
-            .filter_map(|k| Some(format!("{k} = {}", cells[self.table.column(k)?])))
+            .filter_map(|k| {
+                Some(format!(
+                    "{k} = {}",
+                    value_text(&cells[self.table.column(k)?])
+                ))
+            })
             .collect();
         if let Some(c) = self.table.column(&self.metric) {
             let value = cells.get(c).map_or("", String::as_str);
             parts.push(format!(
                 "{} = {}",
-                crate::sweep::labels::metric_label(&self.metric).long,
-                if value.is_empty() { "never" } else { value }
+                metric_label(&self.metric).long,
+                if value.is_empty() {
+                    "never".to_string()
+                } else {
+                    value_text(value)
+                }
             ));
         }
         parts.join(", ")
     }
+}
+
+/// The smallest and largest of `values`.
+fn range(values: &[f64]) -> (f64, f64) {
+    values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        })
 }
 
 fn viridis(f: f64) -> egui::Color32 {
@@ -163,19 +189,11 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &LoadedSweep, actions: &mut Vec<Action
             .and_then(|c| r.get(c))
             .and_then(|s| s.parse::<f64>().ok())
     };
-    let (lo, hi) = t
-        .rows
-        .iter()
-        .filter_map(value)
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
-            (a.min(v), b.max(v))
-        });
-    let words = crate::sweep::labels::metric_label(&sweep.metric);
+    let (lo, hi) = range(&t.rows.iter().filter_map(value).collect::<Vec<_>>());
+    let words = metric_label(&sweep.metric);
     ui.label(format!(
-        "{} over {} × {} (click: apply; Shift+click: to the second robot)",
-        words.long,
-        sweep.keys[0],
-        sweep.keys.get(1).map_or("-", String::as_str)
+        "{} (click: apply; Shift+click: to the second robot)",
+        words.long
     ));
     let width = ui.available_width().min(300.0);
     let (nx, ny) = (xs.len().max(1), ys.len().max(1));
@@ -222,12 +240,36 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &LoadedSweep, actions: &mut Vec<Action
             actions.push(Action::ApplySweepPoint { row, second: shift });
         }
     }
+    // The axes below the map: what each key is, in words, and the range of its values.
+    let axis = |arrow: &str, key: &str, values: &[&String]| {
+        let numbers: Option<Vec<f64>> = values.iter().map(|v| v.parse().ok()).collect();
+        let (first, last) = match numbers {
+            Some(n) if !n.is_empty() => {
+                let (lo, hi) = range(&n);
+                (format!("{lo}"), format!("{hi}"))
+            }
+            _ => (
+                values.first().map_or(String::new(), |v| v.to_string()),
+                values.last().map_or(String::new(), |v| v.to_string()),
+            ),
+        };
+        let ends = match values.len() {
+            0 => String::new(),
+            1 => format!(": {}", value_text(&first)),
+            _ => format!(": {} to {}", value_text(&first), value_text(&last)),
+        };
+        format!("{arrow} {}{ends}", key_label(key))
+    };
+    ui.label(axis("→", &sweep.keys[0], &xs));
+    if let Some(y_key) = sweep.keys.get(1) {
+        ui.label(axis("↑", y_key, &ys));
+    }
     if lo.is_finite() {
         let unit = words.unit.map(|u| format!(" {u}")).unwrap_or_default();
         ui.label(format!(
             "dark {}{unit} · yellow {}{unit} · grey never · black diverged",
-            crate::text::number(lo),
-            crate::text::number(hi)
+            value_text(&format!("{lo}")),
+            value_text(&format!("{hi}"))
         ));
     }
 }
