@@ -150,11 +150,11 @@ impl LoadedSweep {
     }
 }
 
-/// The smallest and largest of `values`.
-fn range(values: &[f64]) -> (f64, f64) {
+/// The smallest and largest of `values` (infinite ends when there are none).
+fn range(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
     values
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+        .into_iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
             (a.min(v), b.max(v))
         })
 }
@@ -189,7 +189,7 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &LoadedSweep, actions: &mut Vec<Action
             .and_then(|c| r.get(c))
             .and_then(|s| s.parse::<f64>().ok())
     };
-    let (lo, hi) = range(&t.rows.iter().filter_map(value).collect::<Vec<_>>());
+    let (lo, hi) = range(t.rows.iter().filter_map(value));
     let words = metric_label(&sweep.metric);
     ui.label(format!(
         "{} (click: apply; Shift+click: to the second robot)",
@@ -245,7 +245,7 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &LoadedSweep, actions: &mut Vec<Action
         let numbers: Option<Vec<f64>> = values.iter().map(|v| v.parse().ok()).collect();
         let (first, last) = match numbers {
             Some(n) if !n.is_empty() => {
-                let (lo, hi) = range(&n);
+                let (lo, hi) = range(n);
                 (format!("{lo}"), format!("{hi}"))
             }
             _ => (
