@@ -94,7 +94,7 @@ fn own_class(e: &(dyn std::error::Error + 'static)) -> Option<ExitClass> {
             RunError::Paused { signal, .. } | RunError::Interrupted(signal) => {
                 ExitClass::Signal(signal.signal)
             }
-            RunError::Figure(_) => ExitClass::Failure,
+            RunError::Figure(_) | RunError::Stopped { .. } => ExitClass::Failure,
         });
     }
     if let Some(e) = e.downcast_ref::<crate::simulate::SimulateError>() {

@@ -453,6 +453,11 @@ pub fn render(
             atomic::remove_stale_temporaries(&crate::output::target::parent_dir(&path))?;
         }
     }
+    // The video is held from here to the end of the run: a second render naming it is refused at once.
+    let _video_held = match &options.video {
+        Some(video) => crate::output::lock::OutputLocks::take(&[("--video", video.as_path())])?,
+        None => crate::output::lock::OutputLocks::default(),
+    };
     let mut frame_renderer =
         FrameRenderer::new(options.backend, options.size, options.msaa, options.hud)?;
     let dir = match &options.out_dir {

@@ -1,6 +1,7 @@
-//! Input files read with a bound: a scenario, a sweep manifest, a partial sweep, a shard's table. A path that
-//! names `/dev/zero`, a directory, or a file far larger than any this tool writes is refused with a reason
-//! instead of filling memory; text that is not UTF-8 is refused naming the line.
+//! Input files read with a bound: a scenario, a sweep manifest, a partial sweep, a shard's table, a recording.
+//! A path that names a directory, a FIFO or a device (`/dev/zero`), or a file far larger than any this tool
+//! writes, is refused with a reason instead of waiting or filling memory; text that is not UTF-8 is refused
+//! naming the line.
 
 use std::io::{BufRead, Read};
 use std::path::Path;
@@ -21,6 +22,12 @@ pub enum InputError {
     /// A directory where a file was expected.
     #[error("is a directory, not a file")]
     Directory,
+    /// A FIFO, device or socket where a file was expected (refused before reading: it may never end).
+    #[error("is {what}, not a regular file; give a file")]
+    Special {
+        /// What it is ("a FIFO", "a character device", …).
+        what: &'static str,
+    },
     /// More bytes than any file of this kind holds.
     #[error("is larger than {} bytes, more than any {what} holds", limit_bytes)]
     TooLarge {
@@ -45,11 +52,58 @@ pub enum InputError {
     },
 }
 
-fn open(path: &Path) -> Result<std::fs::File, InputError> {
-    if std::fs::metadata(path).is_ok_and(|m| m.is_dir()) {
+/// Opens `path` for reading when it is a regular file (a link is followed): a directory, FIFO, device or
+/// socket is refused before a byte is read, and opening a FIFO does not wait for a writer.
+///
+/// # Errors
+/// [`InputError::Io`] when it cannot be opened; [`InputError::Directory`], [`InputError::Special`].
+pub fn open_regular(path: &Path) -> Result<std::fs::File, InputError> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(all(unix, not(target_arch = "wasm32")))]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.custom_flags(rustix::fs::OFlags::NONBLOCK.bits() as i32);
+    }
+    let file = options.open(path)?;
+    check_regular(&file.metadata()?)?;
+    Ok(file)
+}
+
+/// Refuses what is not a regular file, naming what it is.
+///
+/// # Errors
+/// [`InputError::Directory`], [`InputError::Special`].
+pub fn check_regular(meta: &std::fs::Metadata) -> Result<(), InputError> {
+    let kind = meta.file_type();
+    if kind.is_dir() {
         return Err(InputError::Directory);
     }
-    Ok(std::fs::File::open(path)?)
+    if kind.is_file() {
+        return Ok(());
+    }
+    #[cfg(unix)]
+    let what = {
+        use std::os::unix::fs::FileTypeExt;
+        if kind.is_fifo() {
+            "a FIFO"
+        } else if kind.is_char_device() {
+            "a character device"
+        } else if kind.is_block_device() {
+            "a block device"
+        } else if kind.is_socket() {
+            "a socket"
+        } else {
+            "not a regular file"
+        }
+    };
+    #[cfg(not(unix))]
+    let what = "not a regular file";
+    Err(InputError::Special { what })
+}
+
+fn open(path: &Path) -> Result<std::fs::File, InputError> {
+    open_regular(path)
 }
 
 /// The whole text of `path`, at most `limit_bytes` long (`what` names the kind of file, for the message).
@@ -150,7 +204,10 @@ mod tests {
     #[test]
     fn devices_directories_and_large_files_are_refused_with_a_reason() {
         let err = read_text(Path::new("/dev/zero"), 1000, "scenario file").expect_err("endless");
-        assert!(err.to_string().contains("larger than 1000 bytes"), "{err}");
+        assert_eq!(
+            err.to_string(),
+            "is a character device, not a regular file; give a file"
+        );
         let dir = tempfile::tempdir().expect("dir");
         let err = read_text(dir.path(), 1000, "scenario file").expect_err("a directory");
         assert!(matches!(err, InputError::Directory), "{err}");

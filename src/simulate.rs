@@ -6,10 +6,12 @@ use crate::failures::UsageError;
 use crate::interrupt::{self, Interrupted};
 use crate::metrics::MetricsAccumulator;
 use crate::output::atomic::{self, AtomicFile};
+use crate::output::lock::OutputLocks;
 use crate::output::target::{self, Target};
 use crate::output::{OutputError, csv};
+use crate::recorded::limits::{SAMPLES_LIMIT, WRITE_LIMIT_BYTES};
 use crate::recording::scene::{self as recorded, RobotFrames};
-use crate::recording::{Recorder, RecordingError, topics};
+use crate::recording::{Recorder, RecordingError, size, topics};
 use crate::render::scene::{DEFAULT_FORCE_SCALE_N_PER_M, SceneOptions};
 use crate::run::{self, NoMetrics, RunOutcome, RunSummary, Sampling, StepMetrics};
 use crate::scenario::Scenario;
@@ -111,8 +113,9 @@ fn clean_beside(target: &Target) -> Result<(), OutputError> {
     Ok(())
 }
 
-/// Checks every output before anything runs: each can take a file, and no two are the same file.
-fn check_outputs(outputs: &[(&str, &Path)]) -> Result<(), OutputError> {
+/// Checks every output before anything runs: each can take a file, no two are the same file, and no other
+/// process is writing one of them (they are held until the returned locks are dropped, after the commit).
+fn check_outputs(outputs: &[(&str, &Path)]) -> Result<OutputLocks, OutputError> {
     let mut targets: Vec<(&str, Target)> = Vec::new();
     for (label, path) in outputs {
         let resolved = atomic::check_target(label, path)?;
@@ -126,10 +129,13 @@ fn check_outputs(outputs: &[(&str, &Path)]) -> Result<(), OutputError> {
                 path: path.to_path_buf(),
             });
         }
-        clean_beside(&resolved)?;
         targets.push((label, resolved));
     }
-    Ok(())
+    let locks = OutputLocks::take(outputs)?;
+    for (_, target) in &targets {
+        clean_beside(target)?;
+    }
+    Ok(locks)
 }
 
 /// Rows handed to the CSV thread at a time.
@@ -229,7 +235,10 @@ pub fn simulate(
             .filter(|_| !recording)
             .map(|(_, p)| ("--compare-out", p.as_path())),
     );
-    check_outputs(&outputs)?;
+    if recording {
+        check_recording_size(scenario, options, sampling, compare_sampling)?;
+    }
+    let _held = check_outputs(&outputs)?;
     if recording {
         return simulate_recording(scenario, options, sampling, compare_sampling);
     }
@@ -277,6 +286,49 @@ pub fn simulate(
     })
 }
 
+/// Refuses a recording that its readers would not open (more bytes of records than
+/// [`WRITE_LIMIT_BYTES`], predicted before the run), naming how long a run at this rate may be.
+fn check_recording_size(
+    scenario: &Scenario,
+    options: &SimulateOptions,
+    sampling: Sampling,
+    compare_sampling: Option<Sampling>,
+) -> Result<(), SimulateError> {
+    let compare = options
+        .compare
+        .as_ref()
+        .zip(compare_sampling)
+        .map(|((c, _), s)| (&*c.scenario, s));
+    let predicted = size::predicted_bytes(scenario, sampling, compare)?;
+    let samples = scenario.steps / sampling.steps_per_sample + 1;
+    log::debug!(
+        "a recording of {samples} samples a robot, predicted to hold up to {predicted} bytes of records"
+    );
+    if predicted <= WRITE_LIMIT_BYTES && samples <= SAMPLES_LIMIT as u64 {
+        return Ok(());
+    }
+    let mib = |b: u64| b.div_ceil(1 << 20);
+    let within =
+        (WRITE_LIMIT_BYTES as f64 / predicted as f64).min(SAMPLES_LIMIT as f64 / samples as f64);
+    let robots = if compare.is_some() {
+        "each of 2 robots"
+    } else {
+        "1 robot"
+    };
+    Err(UsageError(format!(
+        "--out {}: a recording of this run would hold up to {} MiB of records ({samples} samples of {robots} \
+         at {} Hz over {} s), more than the {} MiB (and {SAMPLES_LIMIT} samples a robot) that every reader of \
+         a recording opens; set sim.duration to at most about {} s at this rate, or lower --sample-hz",
+        options.out.display(),
+        mib(predicted),
+        crate::text::number(options.sample_hz),
+        crate::text::number(scenario.duration_s),
+        mib(WRITE_LIMIT_BYTES),
+        (scenario.duration_s * within * 0.99).floor(),
+    ))
+    .into())
+}
+
 /// The second robot and its run.
 type Compared<'a, O> = Option<(&'a Comparison, RunOutcome<O>)>;
 
@@ -291,6 +343,14 @@ fn simulate_compare<'a, M: StepMetrics>(
             Ok(Some((c, simulate_into::<M>(&c.scenario, sampling, file)?)))
         }
         _ => Ok(None),
+    }
+}
+
+/// A recording's write error as the output error of its file (exit 1, naming `--out`), or the writer's own.
+fn recording_failed(file: &AtomicFile, e: RecordingError) -> SimulateError {
+    match e {
+        RecordingError::Io(io) => file.io_error(io).into(),
+        other => other.into(),
     }
 }
 
@@ -353,18 +413,20 @@ fn simulate_recording(
     sampling: Sampling,
     compare_sampling: Option<Sampling>,
 ) -> Result<SimulateSummary, SimulateError> {
-    let mut recording_file = AtomicFile::create("--out", &options.out)?;
+    let recording_file = AtomicFile::create("--out", &options.out)?;
     let mut metrics_file = options
         .metrics
         .as_deref()
         .map(|path| AtomicFile::create("--metrics", path))
         .transpose()?;
-    let recorder = Recorder::new()?;
+    let recorder = Recorder::new(recording_file.file_handle()?)
+        .map_err(|e| recording_failed(&recording_file, e))?;
     let world = World::new(scenario, SceneOptions::default(), Horizon::Scenario);
+    let (path, extent) = world.whole_path();
     recorder.static_scene(&recorded::static_scene(
         &scenario.config.plant,
-        world.extent(),
-        world.reference_path(),
+        extent,
+        &path,
     ));
     // Both robots sample at the same rate: taking a sample of each in turn writes the messages in time order.
     let mut first = Recorded::new(&recorder, recorded::ROBOT, scenario, sampling)?;
@@ -375,8 +437,14 @@ fn simulate_recording(
         )),
         _ => None,
     };
-    loop {
+    for sample in 0_u64.. {
         interrupt::check()?;
+        // A write that failed (a full disk) ends the run now, not at the end.
+        if sample % 256 == 0 {
+            recorder
+                .check()
+                .map_err(|e| recording_failed(&recording_file, e))?;
+        }
         let more = first.advance();
         let more_second = second.as_mut().is_some_and(|(_, r)| r.advance());
         if !more && !more_second {
@@ -387,22 +455,28 @@ fn simulate_recording(
     let compared = second.map(|(c, r)| (c, r.finish(&recorder)));
     let metrics = metrics_json(scenario, &robot, compared.as_ref().map(|(c, s)| (*c, s)))
         .map_err(SimulateError::Json)?;
-    recorder.attach(
-        topics::SCENARIO_ATTACHMENT,
-        "application/toml",
-        scenario.to_toml().map_err(SimulateError::Toml)?.as_bytes(),
-    )?;
-    if let Some((c, _)) = &compared {
-        recorder.attach(
-            topics::COMPARE_SCENARIO_ATTACHMENT,
+    recorder
+        .attach(
+            topics::SCENARIO_ATTACHMENT,
             "application/toml",
-            c.scenario
-                .to_toml()
-                .map_err(SimulateError::Toml)?
-                .as_bytes(),
-        )?;
+            scenario.to_toml().map_err(SimulateError::Toml)?.as_bytes(),
+        )
+        .map_err(|e| recording_failed(&recording_file, e))?;
+    if let Some((c, _)) = &compared {
+        recorder
+            .attach(
+                topics::COMPARE_SCENARIO_ATTACHMENT,
+                "application/toml",
+                c.scenario
+                    .to_toml()
+                    .map_err(SimulateError::Toml)?
+                    .as_bytes(),
+            )
+            .map_err(|e| recording_failed(&recording_file, e))?;
     }
-    recorder.attach(topics::METRICS_ATTACHMENT, "application/json", &metrics)?;
+    recorder
+        .attach(topics::METRICS_ATTACHMENT, "application/json", &metrics)
+        .map_err(|e| recording_failed(&recording_file, e))?;
     let mut metadata = std::collections::BTreeMap::new();
     metadata.insert("scenario".to_string(), scenario.slug.clone());
     metadata.insert("name".to_string(), scenario.file.name.clone());
@@ -411,8 +485,12 @@ fn simulate_recording(
     if let Some((c, _)) = &compared {
         metadata.insert("compare".to_string(), c.label.clone());
     }
-    recorder.metadata(topics::METADATA, metadata)?;
-    recording_file.write_all(&recorder.finish()?)?;
+    recorder
+        .metadata(topics::METADATA, metadata)
+        .map_err(|e| recording_failed(&recording_file, e))?;
+    recorder
+        .finish()
+        .map_err(|e| recording_failed(&recording_file, e))?;
     let mut files = vec![recording_file];
     if let Some(mut file) = metrics_file.take() {
         file.write_all(&metrics)?;

@@ -44,7 +44,8 @@ pub fn number(value: f64) -> String {
 /// A simulated time as a message shows it: to the nanosecond, without the round-off of summing steps
 /// (`1.001`, not `1.0010000000000001`).
 pub fn seconds(t_s: f64) -> String {
-    if !t_s.is_finite() {
+    // Beyond 10¹⁵ s nanoseconds mean nothing, and the fixed form would print hundreds of digits.
+    if !t_s.is_finite() || t_s.abs() >= 1e15 {
         return number(t_s);
     }
     let text = format!("{t_s:.9}");
@@ -89,5 +90,6 @@ mod tests {
         assert_eq!(seconds(-0.0), "0");
         assert_eq!(seconds(2.5e-7), "0.00000025");
         assert_eq!(seconds(f64::INFINITY), "inf");
+        assert_eq!(seconds(1e300), "1e300", "not 301 digits");
     }
 }

@@ -24,7 +24,15 @@ pub enum Horizon {
 /// Margin around the path and start drawn as plane, m.
 const PLANE_MARGIN_M: f32 = 2.5;
 /// Reference path samples per simulated second.
-const PATH_SAMPLES_PER_S: f64 = 20.0;
+pub const PATH_SAMPLES_PER_S: f64 = 20.0;
+/// Longest run whose whole reference path is drawn from the start; a longer one (and any run past its end in
+/// the viewer) draws the last [`PATH_BEHIND_S`] and the next [`PATH_AHEAD_S`], so that the world's memory and
+/// each frame's triangles do not grow with the scenario's duration.
+pub const WHOLE_PATH_MAX_S: f64 = 120.0;
+/// Seconds of reference path drawn behind the robot once the path is drawn in part.
+const PATH_BEHIND_S: f64 = 60.0;
+/// Seconds of reference path drawn ahead of the robot once the path is drawn in part (at least 5 s are).
+const PATH_AHEAD_S: f64 = 30.0;
 
 /// The world of one scenario.
 #[derive(Debug, Clone)]
@@ -76,8 +84,12 @@ impl World {
         self.second_history = SceneHistory::default();
         self.branch.clear();
         self.events.clear();
-        self.path = self.path_between(0.0, self.duration_s);
-        self.path_end_s = self.duration_s;
+        self.path_end_s = if self.duration_s <= WHOLE_PATH_MAX_S {
+            self.duration_s
+        } else {
+            PATH_AHEAD_S
+        };
+        self.path = self.path_between(0.0, self.path_end_s);
         self.extent = PlaneExtent::covering(
             self.path.iter().copied().chain([self.start]),
             PLANE_MARGIN_M,
@@ -151,6 +163,15 @@ impl World {
         &self.path
     }
 
+    /// The reference path of the whole run (sampled at 20 Hz, plane coordinates) and the plane around it: what
+    /// a recording's static scene holds (its length is bounded by the recording's size check).
+    pub fn whole_path(&self) -> (Vec<Vec2>, PlaneExtent) {
+        let path = self.path_between(0.0, self.duration_s);
+        let extent =
+            PlaneExtent::covering(path.iter().copied().chain([self.start]), PLANE_MARGIN_M);
+        (path, extent)
+    }
+
     /// The drawn part of the plane.
     pub fn extent(&self) -> PlaneExtent {
         self.extent
@@ -169,11 +190,12 @@ impl World {
             .collect()
     }
 
-    /// With a rolling horizon: keeps the path 5 s or more ahead of the simulated time and the robot on the
-    /// drawn plane. Past the duration the path drawn is the last 60 s and the next 30 s, so its cost stays
-    /// bounded, and the plane follows it.
+    /// Keeps the path 5 s or more ahead of the simulated time (up to the duration, with a fixed horizon) and
+    /// the robot on the drawn plane. Once the whole path is not drawn, the path drawn is the last 60 s and the
+    /// next 30 s, so its cost stays bounded, and the plane follows it.
     fn keep_ahead(&mut self, snapshot: &Snapshot) {
-        if self.horizon == Horizon::Scenario {
+        let fixed = self.horizon == Horizon::Scenario;
+        if fixed && self.path_end_s >= self.duration_s {
             return;
         }
         let robot = Vec2::new(snapshot.pose.x as f32, snapshot.pose.y as f32);
@@ -181,8 +203,11 @@ impl World {
         let on_plane = robot.cmpge(self.extent.min + margin_m).all()
             && robot.cmple(self.extent.max - margin_m).all();
         if snapshot.t_s + 5.0 > self.path_end_s {
-            let start_s = (snapshot.t_s - 60.0).max(0.0);
-            self.path_end_s = snapshot.t_s + 30.0;
+            let start_s = (snapshot.t_s - PATH_BEHIND_S).max(0.0);
+            self.path_end_s = snapshot.t_s + PATH_AHEAD_S;
+            if fixed {
+                self.path_end_s = self.path_end_s.min(self.duration_s);
+            }
             self.path = self.path_between(start_s, self.path_end_s);
         } else if on_plane {
             return;
@@ -237,5 +262,54 @@ impl World {
             }),
             last_event,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::Simulation;
+
+    /// The path points drawn for `scenario` when its robot is at `t_s` (the frame built there).
+    fn drawn_at(scenario: &Scenario, horizon: Horizon, t_s: f64) -> (usize, PlaneExtent) {
+        let mut world = World::new(scenario, SceneOptions::default(), horizon);
+        let mut snapshot = Simulation::new(scenario.config.clone())
+            .expect("starts")
+            .snapshot();
+        snapshot.t_s = t_s;
+        world.keep_ahead(&snapshot);
+        (world.reference_path().len(), world.extent())
+    }
+
+    #[test]
+    fn the_drawn_path_does_not_grow_with_the_duration_and_reaches_ahead_of_the_robot() {
+        let short = Scenario::load("paper-slope", &[]).expect("built-in");
+        let long = Scenario::load("paper-slope", &["sim.duration=100000".into()]).expect("long");
+        // A 40 s run draws its whole path; a 100,000 s one draws 90 s of it wherever the robot is.
+        let most = ((PATH_BEHIND_S + PATH_AHEAD_S) * PATH_SAMPLES_PER_S) as usize + 2;
+        assert_eq!(drawn_at(&short, Horizon::Scenario, 0.0).0, 40 * 20 + 1);
+        for horizon in [Horizon::Scenario, Horizon::Rolling] {
+            for t_s in [0.0, 50_000.0, 99_990.0] {
+                let (points, extent) = drawn_at(&long, horizon, t_s);
+                assert!(points <= most, "{horizon:?} at {t_s} s: {points} points");
+                // The path ahead of the robot is drawn: its reference 5 s on lies on the plane.
+                let ahead = long
+                    .config
+                    .reference
+                    .sample((t_s + 5.0).min(100_000.0))
+                    .pose;
+                let p = Vec2::new(ahead.x as f32, ahead.y as f32);
+                assert!(
+                    p.cmpge(extent.min).all() && p.cmple(extent.max).all(),
+                    "{horizon:?} at {t_s} s: {p} off {extent:?}"
+                );
+            }
+        }
+        let (whole, _) = World::new(&long, SceneOptions::default(), Horizon::Scenario).whole_path();
+        assert_eq!(
+            whole.len(),
+            100_000 * 20 + 1,
+            "a recording's static scene keeps all of it"
+        );
     }
 }

@@ -149,7 +149,7 @@ fn endless_and_oversized_inputs_are_refused_without_reading_them_whole() {
     let started = Instant::now();
     let err = refused(&["simulate", "-s", "/dev/zero", "--out", "/dev/null"]);
     assert!(
-        err.contains("`/dev/zero`: is larger than 1048576 bytes"),
+        err.contains("`/dev/zero`: is a character device, not a regular file"),
         "{err}"
     );
     assert!(started.elapsed() < Duration::from_secs(20));

@@ -4,6 +4,7 @@
 
 mod common;
 
+use common::{signal, spawn, wait_for};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
@@ -518,41 +519,6 @@ fn outputs_of_one_run_appear_together_or_not_at_all() {
 }
 
 // 6. Interrupts -------------------------------------------------------------------------------------------------
-
-fn spawn(mut cmd: Command) -> Child {
-    cmd.stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn")
-}
-
-fn signal(child: &Child, name: &str) {
-    let sent = Command::new("kill")
-        .arg(format!("-{name}"))
-        .arg(child.id().to_string())
-        .status()
-        .expect("kill");
-    assert!(sent.success());
-}
-
-/// Waits until `path` exists (the run is under way).
-fn wait_for(path: &Path, child: &mut Child) {
-    let started = Instant::now();
-    while !path.exists() {
-        assert!(
-            child.try_wait().expect("poll").is_none(),
-            "the run ended before {} appeared",
-            path.display()
-        );
-        assert!(
-            started.elapsed() < Duration::from_secs(120),
-            "{} never appeared",
-            path.display()
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
-}
 
 /// The temporary file of `name` in `dir`, once it appears.
 fn wait_for_temporary(dir: &Path, name: &str, child: &mut Child) -> PathBuf {

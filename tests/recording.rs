@@ -208,7 +208,7 @@ fn bad_recordings_are_refused_with_their_reason() {
         .expect("sparse file");
     let err = refused(&huge);
     assert!(
-        err.contains("huge.mcap") && err.contains("larger than 1073741824 bytes"),
+        err.contains("huge.mcap") && err.contains("larger than 536870912 bytes"),
         "{err}"
     );
     // A directory, and a file that is not there.

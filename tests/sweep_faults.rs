@@ -8,13 +8,13 @@
 
 mod common;
 
-use common::{bin, ok};
+use common::{bin, ok, signal, spawn, wait_for};
 use mecanum_mrac::sweep::partial::Partial;
 use mecanum_mrac::sweep::plan::Plan;
 use mecanum_mrac::sweep::spec::Vary;
 use mecanum_mrac::sweep::verify::RowCheck;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::process::{Child, Command, Output};
 use std::time::{Duration, Instant};
 
 const SETS: [&str; 1] = ["sim.duration=0.5"];
@@ -649,42 +649,8 @@ fn outputs_that_are_directories_are_refused_before_any_point_is_computed() {
     }
 }
 
-fn spawn(mut cmd: Command) -> Child {
-    cmd.stdin(Stdio::null())
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn")
-}
-
-fn wait_for(path: &Path, child: &mut Child) {
-    let started = Instant::now();
-    while !path.exists() {
-        assert!(
-            child.try_wait().expect("poll").is_none(),
-            "ended before {} appeared",
-            path.display()
-        );
-        assert!(
-            started.elapsed() < Duration::from_secs(120),
-            "never appeared"
-        );
-        std::thread::sleep(Duration::from_millis(10));
-    }
-}
-
 fn finish(child: Child) -> Output {
     child.wait_with_output().expect("output")
-}
-
-/// Sends `signal` (`STOP`, `CONT`, `INT`) to `child`.
-fn signal(child: &Child, signal: &str) {
-    let sent = Command::new("kill")
-        .arg(format!("-{signal}"))
-        .arg(child.id().to_string())
-        .status()
-        .expect("kill");
-    assert!(sent.success());
 }
 
 /// A sweep that takes a few seconds in this build: 40 points of 10 s on one job.

@@ -191,6 +191,32 @@ fn compare_with_run_equals_compare_of_the_same_two_settings() {
 #[test]
 fn runs_that_cannot_be_shown_say_why_and_change_nothing() {
     let d = tempfile::tempdir().expect("tmp");
+    // A run of the same scenario's name on another reference path (only the name was compared, and the
+    // viewer drew x_d = 0.5 t beside 2 + 0.01 t²): refused, naming the field and both values.
+    let refx = d.path().join("refx.mcap");
+    simulate(&[
+        "-s",
+        "payload-shift",
+        "--set",
+        "sim.duration=16",
+        "--set",
+        "reference.x={poly=[0.0,0.5]}",
+        "--out",
+        refx.to_str().expect("utf-8"),
+    ]);
+    let mut h = harness("payload-shift");
+    open(&mut h, &refx, "Compare with run…");
+    let status = h.state().session.status.clone();
+    assert!(
+        status.contains(
+            "refx.mcap is a run of `payload-shift` whose reference.x is { poly = [0.0, 0.5] }"
+        ) && status
+            .contains("it compares only with a run on the same reference path from the same start"),
+        "{status}"
+    );
+    assert!(
+        h.state().session.second.is_none() && h.state().session.scenario.slug == "payload-shift"
+    );
     let flat = d.path().join("flat.mcap");
     simulate(&[
         "-s",
@@ -200,16 +226,6 @@ fn runs_that_cannot_be_shown_say_why_and_change_nothing() {
         "--out",
         flat.to_str().expect("utf-8"),
     ]);
-    let mut h = harness("payload-shift");
-    open(&mut h, &flat, "Compare with run…");
-    let status = h.state().session.status.clone();
-    assert!(
-        status.contains("flat.mcap is a run of `paper-flat`; it compares only with a run of the same scenario (this is `payload-shift`)"),
-        "{status}"
-    );
-    assert!(
-        h.state().session.second.is_none() && h.state().session.scenario.slug == "payload-shift"
-    );
 
     // A CSV whose numbers were edited: refused at the first sample that differs.
     let (csv_path, json) = (d.path().join("run.csv"), d.path().join("run.json"));

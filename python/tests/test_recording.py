@@ -55,7 +55,8 @@ def test_every_channel_decodes_and_counts_equal_the_samples(recorded):
             topic = f"/{robot}/{leaf}"
             assert schemas[topic].name == schema
             assert counts[topic] == rows, topic
-        # The whole trail ten times a simulated second, at t = 0, 0.1, …, 20 s.
+        # The trail ten times a simulated second, at t = 0, 0.1, …, 20 s (a short one: a long trail is sent less
+        # often, its points at most 16 KiB per simulated second).
         assert counts[f"/{robot}/trail"] == 201
     assert counts["/scene/static"] == 1
     assert schemas["/events"].name == "foxglove.Log"

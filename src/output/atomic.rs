@@ -5,36 +5,16 @@
 
 use super::error::OutputError;
 use super::target::{self, Target};
-use std::collections::BTreeSet;
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
-use std::sync::{Mutex, MutexGuard, PoisonError};
 
 /// The marker in every temporary file's name: `.NAME.mecanum-mrac-PID-N.partial`.
 const TEMP_MARKER: &str = ".mecanum-mrac-";
 const TEMP_SUFFIX: &str = ".partial";
 
-/// The temporary files this process has open. Creating, renaming and removing one happen under this lock, so
-/// the interrupt path sees each file either registered or already gone.
-static LIVE_TEMPORARIES: Mutex<BTreeSet<PathBuf>> = Mutex::new(BTreeSet::new());
-
-fn live() -> MutexGuard<'static, BTreeSet<PathBuf>> {
-    LIVE_TEMPORARIES
-        .lock()
-        .unwrap_or_else(PoisonError::into_inner)
-}
-
-/// Removes every temporary file of this process and exits with `code`, holding the registry lock so that no
-/// other thread creates one meanwhile. For signal handling: nothing half-written stays behind.
-pub fn remove_temporaries_and_exit(code: i32) -> ! {
-    let guard = live();
-    for path in guard.iter() {
-        // Best effort: the process is ending and has no one left to tell.
-        let _ = std::fs::remove_file(path);
-    }
-    std::process::exit(code)
-}
+use super::registry::live;
+pub use super::registry::remove_temporaries_and_exit;
 
 /// Checks, without creating anything, that `path` can take an output named by option `label`.
 ///
@@ -157,6 +137,25 @@ impl AtomicFile {
         }
     }
 
+    /// A second handle on the file being written (the temporary file, or a device or FIFO written in place),
+    /// for a writer that must own its file; nothing may be written through this one meanwhile.
+    ///
+    /// # Errors
+    /// Standard output (it has no file to hand over), or the handle cannot be duplicated.
+    pub fn file_handle(&self) -> Result<File, OutputError> {
+        let file = match &self.sink {
+            Some(Sink::Temporary { writer, .. } | Sink::InPlace(writer)) => writer.get_ref(),
+            _ => {
+                return Err(OutputError::unusable(
+                    "--out",
+                    &self.path,
+                    "is standard output; this output needs a file",
+                ));
+            }
+        };
+        file.try_clone().map_err(|e| self.io_error(e))
+    }
+
     /// The device or FIFO written in place, when the output is one.
     pub fn in_place_path(&self) -> Option<PathBuf> {
         match &self.sink {
@@ -274,18 +273,21 @@ pub fn commit_all(mut files: Vec<AtomicFile>) -> Result<(), OutputError> {
     Ok(())
 }
 
-/// Writes `bytes` to the output `path` (named by option `label`) atomically.
+/// Writes `bytes` to the output `path` (named by option `label`) atomically, refused while another process
+/// writes it.
 ///
 /// # Errors
-/// As [`AtomicFile::create`] and [`AtomicFile::commit`].
+/// As [`AtomicFile::create`] and [`AtomicFile::commit`]; [`OutputError::InUse`].
 pub fn write_bytes(label: &str, path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let _held = super::lock::OutputLocks::take(&[(label, path)])?;
     let mut file = AtomicFile::create(label, path)?;
     file.write_all(bytes)?;
     file.commit()
 }
 
 /// Removes the temporary files that a process of this tool left in `dir` when it was killed (its process id
-/// is in the name and it no longer runs). Returns how many were removed.
+/// is in the name and it no longer runs), and the output lock files no process holds. Returns how many were
+/// removed.
 ///
 /// # Errors
 /// The directory cannot be listed, or a stale file cannot be removed.
@@ -299,6 +301,10 @@ pub fn remove_stale_temporaries(dir: &Path) -> Result<usize, OutputError> {
     for entry in entries {
         let entry = entry.map_err(|e| OutputError::io(dir, e))?;
         let name = entry.file_name();
+        if super::lock::is_lock_file_name(&name.to_string_lossy()) {
+            removed += usize::from(super::lock::remove_if_unheld(&entry.path()));
+            continue;
+        }
         let Some(pid) = temporary_owner(&name.to_string_lossy()) else {
             continue;
         };

@@ -73,10 +73,15 @@ impl OutputDir {
     /// # Errors
     /// As [`OutputDir::claim`], and [`OutputError::Unusable`] when it does not exist.
     pub fn claim_existing(label: &str, path: &Path) -> Result<Self, OutputError> {
-        if std::fs::metadata(path).is_err() {
-            return Err(OutputError::unusable(label, path, "no such directory"));
+        match std::fs::metadata(path) {
+            Err(_) => Err(OutputError::unusable(label, path, "no such directory")),
+            Ok(meta) if !meta.is_dir() => Err(OutputError::unusable(
+                label,
+                path,
+                "is a file, not a directory; give the directory the shards were written into",
+            )),
+            Ok(_) => Self::hold(label, path, Contents::Any, Hold::Exclusive),
         }
-        Self::hold(label, path, Contents::Any, Hold::Exclusive)
     }
 
     /// Creates and holds `path` beside other shared holders (but no exclusive one). Temporary files are not

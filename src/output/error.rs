@@ -38,6 +38,17 @@ pub enum OutputError {
         /// The directory.
         path: PathBuf,
     },
+    /// Another process is writing this output file.
+    #[error(
+        "{label} {}: another mecanum-mrac process is writing this file; wait for it to finish or choose \
+         another name", path.display()
+    )]
+    InUse {
+        /// The option that named it.
+        label: String,
+        /// The path as given.
+        path: PathBuf,
+    },
     /// The output directory already holds files and overwriting was not asked for.
     #[error("{label} {}: the directory is not empty; pass --overwrite to write into it", path.display())]
     NotEmpty {

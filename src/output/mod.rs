@@ -1,4 +1,4 @@
-//! Writing results: what an output path names, atomic files, output directories, CSV, PNG and video.
+//! Writing results: what an output path names, atomic files, locked outputs and directories, CSV, PNG and video.
 
 #[cfg(not(target_arch = "wasm32"))]
 pub mod atomic;
@@ -6,7 +6,11 @@ pub mod csv;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod dir;
 pub mod error;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod lock;
 pub mod png;
+#[cfg(not(target_arch = "wasm32"))]
+mod registry;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod target;
 #[cfg(not(target_arch = "wasm32"))]

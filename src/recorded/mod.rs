@@ -1,7 +1,10 @@
 //! A run read back from a recording or a CSV: what the viewer replays and compares against. A recording's
-//! bytes are read here ([`mcap`], on every platform); files are opened by `recording::reader` (desktop) and
-//! the page's host (browser).
+//! bytes are read here ([`mcap`], on every platform, within [`limits`]); files are opened by
+//! `recording::reader` (desktop) and the page's host (browser); [`check`] is the one check every front end
+//! runs before it shows a run.
 
+pub mod check;
+pub mod limits;
 pub mod mcap;
 pub mod topics;
 pub mod wire;
@@ -36,6 +39,16 @@ pub struct Recording {
     pub topics: BTreeMap<String, u64>,
     /// Samples per simulated second.
     pub sample_hz: f64,
+    /// Bytes of records once decompressed, as counted against `limits::DECOMPRESSED_LIMIT_BYTES` (0 for a
+    /// CSV).
+    pub record_bytes: u64,
+    /// What [`check::check`] found: every reader runs it, so a `Recording` read from a file replays here.
+    pub checked: check::Checked,
+}
+
+/// A simulated time in nanoseconds, as every message of a recording is logged at.
+pub fn time_ns(t_s: f64) -> u64 {
+    (t_s.max(0.0) * 1e9).round() as u64
 }
 
 /// Samples per second from the first two rows' times (1 for a single row).

@@ -5,6 +5,7 @@
 pub mod reader;
 pub mod sample;
 pub mod scene;
+pub mod size;
 mod writer;
 
 pub use crate::recorded::topics;
@@ -12,8 +13,11 @@ pub use crate::recorded::topics;
 pub use reader::{ReadError, RecordedRobot, Recording, open};
 pub use writer::{Recorder, RecordingError, Track};
 
-/// Whether a path names a recording (`.mcap`, any case) rather than a CSV.
+/// Whether a path names a recording (its file name ends in `.mcap`, any case, `.mcap` itself included)
+/// rather than a CSV.
 pub fn is_recording(path: &std::path::Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("mcap"))
+    path.file_name().is_some_and(|name| {
+        let name = name.as_encoded_bytes();
+        name.len() >= 5 && name[name.len() - 5..].eq_ignore_ascii_case(b".mcap")
+    })
 }

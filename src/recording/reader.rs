@@ -5,6 +5,7 @@
 use super::topics;
 use crate::input::{self, InputError};
 use crate::output::csv;
+use crate::recorded::check::{self, CheckError};
 use crate::recorded::mcap::{self, McapError};
 use crate::recorded::rate_of;
 pub use crate::recorded::{RecordedRobot, Recording};
@@ -13,8 +14,8 @@ use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-/// Most bytes of a recording read (about 40 simulated minutes of two robots at 100 Hz).
-pub const RECORDING_LIMIT_BYTES: u64 = 1 << 30;
+/// Most bytes of a recording read (the limit every reader shares, docs/RECORDINGS.md).
+pub const RECORDING_LIMIT_BYTES: u64 = crate::recorded::limits::FILE_LIMIT_BYTES;
 
 /// Why a recording (or a CSV + metrics pair) could not be read. Every variant names the file.
 #[derive(Debug, thiserror::Error)]
@@ -40,6 +41,39 @@ pub enum ReadError {
         /// The file.
         path: PathBuf,
         /// What the MCAP reader said.
+        reason: String,
+    },
+    /// It does not replay here (the check every reader runs).
+    #[error("{} {source}", path.display())]
+    Replay {
+        /// The file.
+        path: PathBuf,
+        /// What does not hold.
+        #[source]
+        source: Box<CheckError>,
+    },
+    /// More than any recording of this program holds.
+    #[error("{} holds {what}, more than any recording of `simulate` (docs/RECORDINGS.md, \"Limits\")", path.display())]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// What it holds too much of.
+        what: String,
+    },
+    /// Chunks compressed in a way this reader does not decode.
+    #[error("{}: its chunks are compressed with `{compression}`, which this reader does not read (it reads zstd, lz4 and uncompressed chunks)", path.display())]
+    Compression {
+        /// The file.
+        path: PathBuf,
+        /// The compression named by a chunk.
+        compression: String,
+    },
+    /// Parts that contradict each other (samples of a second robot without its scenario, …).
+    #[error("{}: {reason}: it was not written by `mecanum-mrac simulate`, or was edited since", path.display())]
+    Inconsistent {
+        /// The file.
+        path: PathBuf,
+        /// What contradicts what.
         reason: String,
     },
     /// An attachment every recording of this program has is missing.
@@ -116,25 +150,39 @@ pub fn open(path: &Path) -> Result<Recording, ReadError> {
     }
 }
 
-fn read_bounded(path: &Path, limit_bytes: u64, what: &'static str) -> Result<Vec<u8>, ReadError> {
+/// Opens `path` for reading: a regular file of at most `limit_bytes` (devices, FIFOs and directories are
+/// refused before a byte is read, and a larger file by its size).
+fn open_bounded(
+    path: &Path,
+    limit_bytes: u64,
+    what: &'static str,
+) -> Result<std::fs::File, ReadError> {
     let fail = |source| ReadError::Input {
         path: path.to_path_buf(),
         source,
     };
-    let meta = std::fs::metadata(path).map_err(|e| fail(InputError::Io(e)))?;
-    if meta.is_dir() {
-        return Err(fail(InputError::Directory));
-    }
-    if meta.len() > limit_bytes {
+    let file = input::open_regular(path).map_err(fail)?;
+    let len = file.metadata().map_err(|e| fail(InputError::Io(e)))?.len();
+    if len > limit_bytes {
         return Err(fail(InputError::TooLarge { limit_bytes, what }));
     }
-    let file = std::fs::File::open(path).map_err(|e| fail(InputError::Io(e)))?;
+    Ok(file)
+}
+
+fn read_bounded(path: &Path, limit_bytes: u64, what: &'static str) -> Result<Vec<u8>, ReadError> {
+    let file = open_bounded(path, limit_bytes, what)?;
     let mut bytes = Vec::new();
     file.take(limit_bytes + 1)
         .read_to_end(&mut bytes)
-        .map_err(|e| fail(InputError::Io(e)))?;
+        .map_err(|e| ReadError::Input {
+            path: path.to_path_buf(),
+            source: InputError::Io(e),
+        })?;
     if bytes.len() as u64 > limit_bytes {
-        return Err(fail(InputError::TooLarge { limit_bytes, what }));
+        return Err(ReadError::Input {
+            path: path.to_path_buf(),
+            source: InputError::TooLarge { limit_bytes, what },
+        });
     }
     Ok(bytes)
 }
@@ -144,10 +192,14 @@ fn read_bounded(path: &Path, limit_bytes: u64, what: &'static str) -> Result<Vec
 /// # Errors
 /// [`ReadError`] naming the file and what is wrong with it.
 pub fn read_mcap(path: &Path) -> Result<Recording, ReadError> {
-    let bytes = read_bounded(path, RECORDING_LIMIT_BYTES, "recording")?;
+    let file = open_bounded(path, RECORDING_LIMIT_BYTES, "recording")?;
     let path = path.to_path_buf();
-    mcap::parse(&bytes).map_err(|e| match e {
+    mcap::read(std::io::BufReader::with_capacity(1 << 20, file)).map_err(|e| match e {
         McapError::NotMcap => ReadError::NotMcap { path },
+        McapError::Replay(source) => ReadError::Replay { path, source },
+        McapError::TooLarge(what) => ReadError::TooLarge { path, what },
+        McapError::Compression(compression) => ReadError::Compression { path, compression },
+        McapError::Inconsistent(reason) => ReadError::Inconsistent { path, reason },
         McapError::Damaged(reason) => ReadError::Damaged { path, reason },
         McapError::MissingAttachment(name) => ReadError::MissingAttachment { path, name },
         McapError::Message { topic, reason } => ReadError::Message {
@@ -253,7 +305,7 @@ pub fn read_csv_pair(csv_path: &Path, metrics_path: &Path) -> Result<Recording, 
         return Err(csv_error(2, "no samples".into()));
     }
     let sample_hz = rate_of(&rows);
-    Ok(Recording {
+    let mut run = Recording {
         scenario,
         compare_scenario: None,
         metrics,
@@ -262,5 +314,12 @@ pub fn read_csv_pair(csv_path: &Path, metrics_path: &Path) -> Result<Recording, 
         events: Vec::new(),
         topics: BTreeMap::new(),
         sample_hz,
-    })
+        record_bytes: 0,
+        checked: check::Checked::default(),
+    };
+    run.checked = check::check(&run).map_err(|source| ReadError::Replay {
+        path: csv_path.to_path_buf(),
+        source: Box::new(source),
+    })?;
+    Ok(run)
 }

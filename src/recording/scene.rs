@@ -50,9 +50,7 @@ pub fn timestamp(t_s: f64) -> Timestamp {
 }
 
 /// A simulated time in nanoseconds (what every message is logged at).
-pub fn time_ns(t_s: f64) -> u64 {
-    (t_s.max(0.0) * 1e9).round() as u64
-}
+pub use crate::recorded::time_ns;
 
 fn vector(x: f64, y: f64, z: f64) -> Vector3 {
     Vector3 { x, y, z }

@@ -1,5 +1,6 @@
 //! The recording being written: one Foxglove context of its own (so that two recordings in one process never
-//! share channels), its channels, and the MCAP file held in memory until it is finished.
+//! share channels), its channels, and the MCAP file streamed to disk chunk by chunk (about 1 MiB held at a
+//! time), so that memory does not grow with the run's duration.
 
 use super::sample::RobotSample;
 use super::scene::{self, RobotFrames};
@@ -9,23 +10,87 @@ use crate::sim::{Simulation, Snapshot};
 use foxglove::schemas::{FrameTransforms, Log, SceneUpdate, log};
 use foxglove::{Channel, Context, McapAttachment, McapCompression, McapWriteOptions};
 use std::borrow::Cow;
-use std::collections::BTreeMap;
-use std::io::Cursor;
-use std::sync::Arc;
+use std::collections::{BTreeMap, VecDeque};
+use std::fs::File;
+use std::io::{BufWriter, Seek, SeekFrom, Write};
+use std::sync::{Arc, Mutex, PoisonError};
 
 /// Why a recording could not be made.
 #[derive(Debug, thiserror::Error)]
-#[error("writing the MCAP recording failed")]
-pub struct RecordingError(#[source] foxglove::FoxgloveError);
+pub enum RecordingError {
+    /// The MCAP writer refused (not expected: every message is this program's own).
+    #[error("writing the MCAP recording failed")]
+    Writer(#[source] foxglove::FoxgloveError),
+    /// Writing the file failed (disk full, …); the caller names the file.
+    #[error(transparent)]
+    Io(std::io::Error),
+}
 
-type Handle = foxglove::McapWriterHandle<Cursor<Vec<u8>>>;
+/// The file under the MCAP writer: buffered, counting its position (the writer asks for nothing but that,
+/// since it buffers each chunk itself), and keeping the first write error, which the Foxglove SDK's logging
+/// calls do not return, for [`Recorder::finish`] to report.
+struct FileSink {
+    file: BufWriter<File>,
+    position: u64,
+    failed: Arc<Mutex<Option<std::io::Error>>>,
+}
 
-/// An MCAP recording of one run (and its comparison robot's), built in memory; [`Recorder::finish`] hands the
-/// file's bytes over, so that they go to disk the way every other output does (atomically).
+impl FileSink {
+    fn fail(&self, e: &std::io::Error) -> std::io::Error {
+        let mut failed = self.failed.lock().unwrap_or_else(PoisonError::into_inner);
+        if failed.is_none() {
+            *failed = Some(std::io::Error::new(e.kind(), e.to_string()));
+        }
+        std::io::Error::new(e.kind(), e.to_string())
+    }
+
+    fn check(&self) -> std::io::Result<()> {
+        match &*self.failed.lock().unwrap_or_else(PoisonError::into_inner) {
+            Some(e) => Err(std::io::Error::new(e.kind(), e.to_string())),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Write for FileSink {
+    fn write(&mut self, bytes: &[u8]) -> std::io::Result<usize> {
+        self.check()?;
+        match self.file.write(bytes) {
+            Ok(n) => {
+                self.position += n as u64;
+                Ok(n)
+            }
+            Err(e) => Err(self.fail(&e)),
+        }
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.check()?;
+        self.file.flush().map_err(|e| self.fail(&e))
+    }
+}
+
+impl Seek for FileSink {
+    fn seek(&mut self, to: SeekFrom) -> std::io::Result<u64> {
+        match to {
+            SeekFrom::Current(0) => Ok(self.position),
+            _ => Err(std::io::Error::new(
+                std::io::ErrorKind::Unsupported,
+                "the recording is written front to back",
+            )),
+        }
+    }
+}
+
+type Handle = foxglove::McapWriterHandle<FileSink>;
+
+/// An MCAP recording of one run (and its comparison robot's), streamed into a file; [`Recorder::finish`]
+/// closes it (summary, indexes, footer) and reports the first write error, if any.
 pub struct Recorder {
     context: Arc<Context>,
     handle: Handle,
     events: Arc<Channel<Log>>,
+    failed: Arc<Mutex<Option<std::io::Error>>>,
 }
 
 impl std::fmt::Debug for Recorder {
@@ -35,23 +100,49 @@ impl std::fmt::Debug for Recorder {
 }
 
 impl Recorder {
-    /// An empty recording, zstd-compressed in chunks.
+    /// An empty recording written into `file` from its current position, zstd-compressed in chunks of
+    /// about 1 MiB, each buffered until it is whole.
     ///
     /// # Errors
-    /// [`RecordingError`] if the writer cannot start (not expected: it writes into memory).
-    pub fn new() -> Result<Self, RecordingError> {
+    /// [`RecordingError`] if the writer cannot start (its header cannot be written).
+    pub fn new(file: File) -> Result<Self, RecordingError> {
         let context = Context::new();
-        let options = McapWriteOptions::new().compression(Some(McapCompression::Zstd));
+        let options = McapWriteOptions::new()
+            .compression(Some(McapCompression::Zstd))
+            .disable_seeking(true);
+        let failed = Arc::new(Mutex::new(None));
+        let sink = FileSink {
+            file: BufWriter::with_capacity(1 << 16, file),
+            position: 0,
+            failed: Arc::clone(&failed),
+        };
         let handle = context
             .mcap_writer_with_options(options)
-            .create(Cursor::new(Vec::new()))
-            .map_err(RecordingError)?;
+            .create(sink)
+            .map_err(RecordingError::Writer)?;
         let events = Arc::new(context.channel_builder(topics::EVENTS).build::<Log>());
-        Ok(Self {
+        let recorder = Self {
             context,
             handle,
             events,
-        })
+            failed,
+        };
+        recorder.check()?;
+        Ok(recorder)
+    }
+
+    /// The first write error so far, if any (the SDK's logging calls do not return one).
+    ///
+    /// # Errors
+    /// [`RecordingError::Io`]: that error.
+    pub fn check(&self) -> Result<(), RecordingError> {
+        match &*self.failed.lock().unwrap_or_else(PoisonError::into_inner) {
+            Some(e) => Err(RecordingError::Io(std::io::Error::new(
+                e.kind(),
+                e.to_string(),
+            ))),
+            None => Ok(()),
+        }
     }
 
     /// Logs the scene that does not move, at t = 0.
@@ -84,7 +175,7 @@ impl Recorder {
             sample: self.context.channel_builder(topic(topics::SAMPLE)).build(),
             events: Arc::clone(&self.events),
             trail_line: TrailLine::default(),
-            trail_tick: None,
+            trail_due_s: 0.0,
             trail_pending: None,
             events_logged: 0,
         }
@@ -109,7 +200,15 @@ impl Recorder {
                 media_type: media_type.into(),
                 data: Cow::Borrowed(data),
             })
-            .map_err(RecordingError)
+            .map_err(|e| self.writer_error(e))
+    }
+
+    /// A writer error, or the write error beneath it.
+    fn writer_error(&self, e: foxglove::FoxgloveError) -> RecordingError {
+        match self.check() {
+            Err(io) => io,
+            Ok(()) => RecordingError::Writer(e),
+        }
     }
 
     /// Adds a metadata record.
@@ -123,23 +222,37 @@ impl Recorder {
     ) -> Result<(), RecordingError> {
         self.handle
             .write_metadata(name, values)
-            .map_err(RecordingError)
+            .map_err(|e| self.writer_error(e))
     }
 
-    /// Ends the recording (summary, indexes, footer) and returns the file.
+    /// Ends the recording (summary, indexes, footer) and flushes the file.
     ///
     /// # Errors
-    /// [`RecordingError`] from the writer.
-    pub fn finish(self) -> Result<Vec<u8>, RecordingError> {
+    /// [`RecordingError`]: the first write error of the whole recording, or the writer's.
+    pub fn finish(self) -> Result<(), RecordingError> {
+        self.check()?;
         let Self {
             context,
             handle,
             events,
+            failed,
         } = self;
         drop(events);
-        let bytes = handle.close().map_err(RecordingError)?.into_inner();
+        let closed = handle.close();
         drop(context);
-        Ok(bytes)
+        let io_error = || {
+            failed
+                .lock()
+                .unwrap_or_else(PoisonError::into_inner)
+                .take()
+                .map(RecordingError::Io)
+        };
+        let mut sink = match closed {
+            Ok(sink) => sink,
+            Err(e) => return Err(io_error().unwrap_or(RecordingError::Writer(e))),
+        };
+        sink.flush().map_err(RecordingError::Io)?;
+        io_error().map_or(Ok(()), Err)
     }
 }
 
@@ -165,8 +278,8 @@ pub struct Track {
     sample: Channel<RobotSample>,
     events: Arc<Channel<Log>>,
     trail_line: TrailLine,
-    /// The tenth of a second of the last trail message.
-    trail_tick: Option<u64>,
+    /// The simulated time from which the next trail message is due.
+    trail_due_s: f64,
     /// The time of the last sample when its trail has not been logged.
     trail_pending: Option<f64>,
     events_logged: usize,
@@ -180,8 +293,15 @@ impl std::fmt::Debug for Track {
     }
 }
 
-/// Trail messages per simulated second (each carries the whole trail, so any one of them is a complete scene).
+/// Most trail messages per simulated second (each carries the trail, so any one of them is a complete scene).
 const TRAIL_HZ: f64 = 10.0;
+/// Most bytes of trail points per simulated second, on average: a long trail is sent less often, so that the
+/// recording grows linearly with the run (each message holds at most [`TRAIL_MAX_POINTS`]).
+pub const TRAIL_POINT_BYTES_PER_S: f64 = 16_384.0;
+/// Most bytes one trail point takes in a message (a `foxglove.Point3` of three doubles, with its key and length).
+pub const TRAIL_POINT_BYTES: f64 = 30.0;
+/// Most points of a trail message: the newest ones of the trail simplified to 2 mm.
+pub const TRAIL_MAX_POINTS: usize = 2000;
 
 impl Track {
     /// Logs one sample at its simulated time: frames, scene, the CSV row, the trail (10 times a second) and
@@ -198,9 +318,7 @@ impl Track {
         self.sample
             .log_with_time(&RobotSample::from_values(&csv::row_values(s)), t_ns);
         self.trail_line.push([s.pose.x, s.pose.y]);
-        let tick = (s.t_s * TRAIL_HZ + 1e-6).floor() as u64;
-        if self.trail_tick != Some(tick) {
-            self.trail_tick = Some(tick);
+        if s.t_s + 1e-9 >= self.trail_due_s {
             self.log_trail(s.t_s);
         } else {
             self.trail_pending = Some(s.t_s);
@@ -229,6 +347,10 @@ impl Track {
     fn log_trail(&mut self, t_s: f64) {
         self.trail_pending = None;
         let points = self.trail_line.points();
+        // Due again in a tenth of a second, or later for a long trail: at most TRAIL_POINT_BYTES_PER_S.
+        let wait_s =
+            (points.len() as f64 * TRAIL_POINT_BYTES / TRAIL_POINT_BYTES_PER_S).max(1.0 / TRAIL_HZ);
+        self.trail_due_s = t_s + wait_s;
         self.trail.log_with_time(
             &scene::trail_scene(self.frames, t_s, &points),
             scene::time_ns(t_s),
@@ -238,10 +360,10 @@ impl Track {
 
 /// A trail simplified as it grows, by the same greedy rule as [`crate::polyline::simplify`] (a point is left
 /// out while every point since the last kept one lies within 2 mm of the chord, up to 64 ahead), at O(64)
-/// per point.
+/// per point; the oldest kept points go beyond [`TRAIL_MAX_POINTS`].
 #[derive(Debug, Default)]
 struct TrailLine {
-    kept: Vec<[f64; 2]>,
+    kept: VecDeque<[f64; 2]>,
     /// Points after the last kept one.
     tail: Vec<[f64; 2]>,
 }
@@ -251,8 +373,8 @@ const TRAIL_LOOKAHEAD: usize = 64;
 
 impl TrailLine {
     fn push(&mut self, p: [f64; 2]) {
-        let Some(&anchor) = self.kept.last() else {
-            self.kept.push(p);
+        let Some(&anchor) = self.kept.back() else {
+            self.kept.push_back(p);
             return;
         };
         let fits = self.tail.len() < TRAIL_LOOKAHEAD
@@ -261,15 +383,19 @@ impl TrailLine {
                 .iter()
                 .all(|&q| crate::polyline::segment_distance(q, anchor, p) <= TRAIL_TOLERANCE_M);
         if !fits && let Some(&last) = self.tail.last() {
-            self.kept.push(last);
+            self.kept.push_back(last);
             self.tail.clear();
+            // Room for the newest point beside them.
+            while self.kept.len() >= TRAIL_MAX_POINTS {
+                self.kept.pop_front();
+            }
         }
         self.tail.push(p);
     }
 
-    /// The line so far: the kept points and the newest one.
+    /// The line so far: the kept points and the newest one (at most [`TRAIL_MAX_POINTS`]).
     fn points(&self) -> Vec<[f64; 2]> {
-        let mut points = self.kept.clone();
+        let mut points: Vec<[f64; 2]> = self.kept.iter().copied().collect();
         points.extend(self.tail.last());
         points
     }

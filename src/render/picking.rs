@@ -97,7 +97,9 @@ pub fn targets(
         ),
     });
     let plane_m = world_from_plane(plant.slope_rad);
-    for e in events.iter().filter(|e| e.t_s <= s.t_s) {
+    // The pins drawn: the last few fired.
+    let fired = events.partition_point(|e| e.t_s <= s.t_s);
+    for e in &events[fired.saturating_sub(crate::render::scene::PINS_SHOWN)..fired] {
         let up = plane_m.transform_vector3(Vec3::Z);
         list.push(PickTarget {
             world_m: plane_m.transform_point3(e.at_m.extend(0.0)) + up * 0.55,

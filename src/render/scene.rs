@@ -328,6 +328,9 @@ pub const UPHILL_COLOR: (u8, u8, u8) = (40, 120, 60);
 pub const GHOST_COLOR: (u8, u8, u8) = (80, 175, 235);
 pub const GRAVITY_COLOR: (u8, u8, u8) = (145, 60, 200);
 pub const COG_YELLOW: (u8, u8, u8) = (250, 200, 0);
+/// Most event pins drawn (the latest): a scenario's hundreds of events cost no more per frame than these.
+pub const PINS_SHOWN: usize = 50;
+
 /// The pins where events fired.
 pub const EVENT_COLOR: (u8, u8, u8) = (150, 30, 40);
 /// A push's arrow.
@@ -423,11 +426,14 @@ impl FrameScene {
         scene
     }
 
-    /// A pin on the path where each event fired (the last four named), and a push's arrow at the robot,
-    /// sized by its impulse and labelled in N·s, for [`PUSH_SHOWN_S`] after it.
+    /// A pin on the path where each of the last [`PINS_SHOWN`] events fired (the last four named), and a
+    /// push's arrow at the robot, sized by its impulse and labelled in N·s, for [`PUSH_SHOWN_S`] after it.
     fn build_events(&mut self, input: &FrameInput<'_>, plane_m: &Mat4, up: Vec3) {
         let now = input.snapshot.t_s;
-        let shown: Vec<&EventMark> = input.events.iter().filter(|e| e.t_s <= now).collect();
+        let fired = input.events.partition_point(|e| e.t_s <= now);
+        let shown: Vec<&EventMark> = input.events[fired.saturating_sub(PINS_SHOWN)..fired]
+            .iter()
+            .collect();
         let push = shown
             .iter()
             .rev()

@@ -19,6 +19,14 @@ pub(super) fn resolve(file: &ScenarioFile, duration_s: f64) -> Result<Vec<Event>
     if file.events.is_empty() {
         return Ok(Vec::new());
     }
+    if file.events.len() > super::MAX_EVENTS {
+        return Err(ParamError::new(
+            "events",
+            format!("{} events", file.events.len()),
+            format!("a scenario holds at most {} events", super::MAX_EVENTS),
+        )
+        .into());
+    }
     let mut table = match Value::try_from(file) {
         Ok(Value::Table(table)) => table,
         _ => Table::new(),

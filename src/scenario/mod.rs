@@ -195,6 +195,10 @@ pub struct Scenario {
 /// Largest number of steps a scenario may ask for (about a day at 1 ms).
 pub const MAX_STEPS: u64 = 100_000_000;
 
+/// Most `[[events]]` of a scenario (the built-in ones have one or two; the viewer, the renderer and every
+/// reader of a recording are measured to handle this many, docs/SCENARIOS.md).
+pub const MAX_EVENTS: usize = 1000;
+
 /// How far from a whole number of steps a duration may be, in steps (floating-point rounding only).
 const WHOLE_STEP_TOLERANCE: f64 = 1e-6;
 
@@ -724,16 +728,21 @@ fn to_config(file: &ScenarioFile) -> Result<SimulationConfig, ParamError> {
 
 /// Checks duration and dt; returns the duration and the whole number of steps.
 fn check_timing(duration_s: f64, dt_s: f64) -> Result<(f64, u64), ParamError> {
-    if !(duration_s.is_finite() && duration_s > 0.0) {
-        return Err(ParamError::new(
-            "sim.duration",
-            duration_s,
-            "must be positive (> 0 s)",
-        ));
-    }
-    if !(dt_s.is_finite() && dt_s > 0.0) {
-        return Err(ParamError::new("sim.dt", dt_s, "must be positive (> 0 s)"));
-    }
+    let positive = |field: &str, value: f64| {
+        if value.is_finite() && value > 0.0 {
+            Ok(())
+        } else if value.is_finite() {
+            Err(ParamError::new(field, value, "must be positive (> 0 s)"))
+        } else {
+            Err(ParamError::new(
+                field,
+                value,
+                "must be a finite number of seconds (> 0 s, not nan or inf)",
+            ))
+        }
+    };
+    positive("sim.duration", duration_s)?;
+    positive("sim.dt", dt_s)?;
     if dt_s > duration_s {
         return Err(ParamError::new(
             "sim.dt",

@@ -61,6 +61,12 @@ pub const INERTIA_RANGE_KG_M2: (f64, f64) = (1e-9, 1e9);
 /// Half-width, half-length, wheel radius and moment arm accepted, m.
 pub const LENGTH_RANGE_M: (f64, f64) = (1e-3, 1e3);
 /// Friction coefficient accepted (μ = 1e9 stands for "never slips").
+/// Largest |θ̂ᵢ| a run keeps: beyond it the run counts as diverged, so θ̂(0) must lie within it.
+pub const THETA_LIMIT: f64 = 1e12;
+/// Largest |x|, |y| (m) and |φ| (rad) a run keeps, and so a start may have.
+pub const POSE_LIMIT: f64 = 1e6;
+/// Largest |v_bx|, |v_by| (m/s) and |ω| (rad/s) a run keeps, and so a start may have.
+pub const VELOCITY_LIMIT: f64 = 1e4;
 pub const FRICTION_RANGE: (f64, f64) = (1e-6, 1e12);
 /// Gravitational acceleration accepted, m/s².
 pub const GRAVITY_RANGE_M_S2: (f64, f64) = (1e-6, 1e4);
@@ -372,11 +378,17 @@ impl ControllerConfig {
     /// a positive finite number.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.gains.validate()?;
-        if !self.theta0.iter().all(|v| v.is_finite()) {
+        if !self
+            .theta0
+            .iter()
+            .all(|v| v.is_finite() && v.abs() < THETA_LIMIT)
+        {
             return Err(ParamError::new(
                 "controller.theta0",
                 format_list(self.theta0.as_slice()),
-                "must be seven finite numbers",
+                format!(
+                    "must be seven finite numbers within ±{THETA_LIMIT:e} (beyond it a run counts as diverged)"
+                ),
             ));
         }
         for (field, corner) in [

@@ -12,7 +12,9 @@ use super::information::InformationWindow;
 use super::integrator::{StageTime, rk4_step};
 use super::model::{Heading, Model, Theta};
 use super::param_error::ParamError;
-use super::params::{ControllerConfig, Gains, PlantParams, RegressorVariant};
+use super::params::{
+    ControllerConfig, Gains, POSE_LIMIT, PlantParams, RegressorVariant, THETA_LIMIT, VELOCITY_LIMIT,
+};
 use super::reference::{Reference, ReferenceSample};
 use crate::text::format_list;
 use nalgebra::{SVector, Vector3, Vector4};
@@ -70,7 +72,19 @@ const STATE_NAMES: [&str; 13] = [
 ];
 /// Bounds beyond which a state component counts as diverged: 1e6 m or rad, 1e4 m/s or rad/s, 1e12 for θ̂.
 const STATE_LIMITS: [f64; 13] = [
-    1e6, 1e6, 1e6, 1e4, 1e4, 1e4, 1e12, 1e12, 1e12, 1e12, 1e12, 1e12, 1e12,
+    POSE_LIMIT,
+    POSE_LIMIT,
+    POSE_LIMIT,
+    VELOCITY_LIMIT,
+    VELOCITY_LIMIT,
+    VELOCITY_LIMIT,
+    THETA_LIMIT,
+    THETA_LIMIT,
+    THETA_LIMIT,
+    THETA_LIMIT,
+    THETA_LIMIT,
+    THETA_LIMIT,
+    THETA_LIMIT,
 ];
 
 /// One instant of the simulation, as the renderer, the plots and the CSV read it.
@@ -218,14 +232,16 @@ pub struct Checkpoint {
     pub state: State,
 }
 
-fn check_vector3(field: &str, v: &Vector3<f64>) -> Result<(), ParamError> {
-    if v.iter().all(|x| x.is_finite()) {
+fn check_vector3(field: &str, v: &Vector3<f64>, limit: f64, unit: &str) -> Result<(), ParamError> {
+    if v.iter().all(|x| x.is_finite() && x.abs() < limit) {
         Ok(())
     } else {
         Err(ParamError::new(
             field,
             format_list(v.as_slice()),
-            "must be three finite numbers",
+            format!(
+                "must be three finite numbers within ±{limit:e} {unit} (beyond it a run counts as diverged)"
+            ),
         ))
     }
 }
@@ -238,8 +254,18 @@ impl Simulation {
     pub fn new(config: SimulationConfig) -> Result<Self, ParamError> {
         let model = Model::new(config.plant)?;
         config.controller.validate()?;
-        check_vector3("initial.pose", &config.initial_pose)?;
-        check_vector3("initial.velocity", &config.initial_velocity_b)?;
+        check_vector3(
+            "initial.pose",
+            &config.initial_pose,
+            POSE_LIMIT,
+            "m, m, rad",
+        )?;
+        check_vector3(
+            "initial.velocity",
+            &config.initial_velocity_b,
+            VELOCITY_LIMIT,
+            "m/s, m/s, rad/s",
+        )?;
         if !(config.dt_s.is_finite() && config.dt_s > 0.0) {
             return Err(ParamError::new(
                 "sim.dt",

@@ -112,6 +112,14 @@ fn open_locked(path: &Path) -> Result<File, PartialError> {
             .create(true)
             .open(path)
             .map_err(|e| OutputError::io(path, e))?;
+        // A FIFO or device named like the partial file would never end a read.
+        if let Err(e) = file
+            .metadata()
+            .map_err(input::InputError::Io)
+            .and_then(|m| input::check_regular(&m))
+        {
+            return Err(OutputError::read(path, e).into());
+        }
         match file.try_lock() {
             Ok(()) => {}
             Err(std::fs::TryLockError::WouldBlock) => {
@@ -121,27 +129,13 @@ fn open_locked(path: &Path) -> Result<File, PartialError> {
             }
             Err(std::fs::TryLockError::Error(e)) => return Err(OutputError::io(path, e).into()),
         }
-        if same_file(&file, path) {
+        if crate::output::lock::same_file(&file, path) {
             return Ok(file);
         }
     }
     Err(PartialError::Locked {
         path: path.to_path_buf(),
     })
-}
-
-#[cfg(unix)]
-fn same_file(file: &File, path: &Path) -> bool {
-    use std::os::unix::fs::MetadataExt;
-    match (file.metadata(), std::fs::metadata(path)) {
-        (Ok(a), Ok(b)) => a.dev() == b.dev() && a.ino() == b.ino(),
-        _ => false,
-    }
-}
-
-#[cfg(not(unix))]
-fn same_file(_file: &File, path: &Path) -> bool {
-    path.exists()
 }
 
 /// What the lines of an existing file told.

@@ -48,6 +48,18 @@ pub enum RunError {
         /// The partial file.
         partial: PathBuf,
     },
+    /// A file operation failed (a full disk) after points were computed; those done are kept for `--resume`.
+    #[error(
+        "{source}; the points done are kept in `{}`: make room (or fix the file system) and run the same command \
+         with --resume to continue", partial.display()
+    )]
+    Stopped {
+        /// What failed.
+        #[source]
+        source: OutputError,
+        /// The partial file.
+        partial: PathBuf,
+    },
     /// A signal arrived (while merging, or before the partial file existed).
     #[error(transparent)]
     Interrupted(#[from] Interrupted),
@@ -74,6 +86,7 @@ impl RunError {
             }
             Self::Partial(_) => 2,
             Self::Paused { signal, .. } => signal.exit_code(),
+            Self::Stopped { .. } => 1,
             Self::Interrupted(i) => i.exit_code(),
             Self::Figure(_) => 1,
         }
@@ -174,7 +187,23 @@ fn output_names(shard: Option<(u64, u64)>) -> Vec<String> {
 /// Checks, before any work, that every output of this run can be written where it goes.
 fn check_outputs(dir: &OutputDir, names: &[String]) -> Result<(), OutputError> {
     for name in names {
-        atomic::check_target("--out", &dir.join(name))?;
+        let path = dir.join(name);
+        match atomic::check_target("--out", &path) {
+            Err(OutputError::Unusable { reason, .. }) => {
+                let what = reason.split(';').next().unwrap_or(&reason);
+                return Err(OutputError::unusable(
+                    "--out",
+                    dir.path(),
+                    format!(
+                        "`{}`, where the sweep writes its results, {what}; remove it or give another --out",
+                        path.display()
+                    ),
+                ));
+            }
+            other => {
+                other?;
+            }
+        }
     }
     Ok(())
 }
@@ -286,8 +315,13 @@ pub fn run_sweep(
         total: indices.len() as u64,
         partial: partial_path.clone(),
     };
+    let stopped = |source: OutputError| RunError::Stopped {
+        source,
+        partial: partial_path.clone(),
+    };
     let computed = match computed {
         Err(RunError::Interrupted(signal)) => return Err(paused(signal)),
+        Err(RunError::Output(e)) if !e.is_usage() => return Err(stopped(e)),
         other => other?,
     };
     interrupt::check().map_err(paused)?;
@@ -318,12 +352,12 @@ pub fn run_sweep(
             table_check: format!("{:016x}", fnv1a64(&table_bytes)),
         }),
     };
-    let mut files = vec![bytes_file(&dir.join(&names[0]), &table_bytes)?];
-    files.push(bytes_file(&dir.join(&names[1]), &manifest.to_bytes())?);
+    let mut files = vec![bytes_file(&dir.join(&names[0]), &table_bytes).map_err(stopped)?];
+    files.push(bytes_file(&dir.join(&names[1]), &manifest.to_bytes()).map_err(stopped)?);
     if options.shard.is_none() {
         files.extend(heatmap_files(&dir, &table, &manifest)?);
     }
-    atomic::commit_all(files)?;
+    atomic::commit_all(files).map_err(stopped)?;
     partial.remove()?;
     Ok(SweepSummary {
         computed: total,

@@ -118,6 +118,9 @@ fn bucket_seconds(span_s: f64, visible_s: f64, width_px: f64) -> f64 {
     shown_s / (width_px / BUCKET_PX).max(1.0)
 }
 
+/// Most event marks a plot draws (the latest within its span).
+pub const EVENT_MARKS: usize = 20;
+
 /// The plots' data: the robot, and optionally the second robot with its name, and events to mark.
 pub struct PlotData<'a> {
     /// The robot's samples.
@@ -133,6 +136,21 @@ pub struct PlotData<'a> {
 }
 
 impl PlotData<'_> {
+    /// The events marked: those within the plotted samples' time span, the latest [`EVENT_MARKS`] of them (a
+    /// scenario's hundreds of events cost no more per frame than these).
+    fn shown_events(&self) -> &[(f64, String)] {
+        let samples = self.robot.samples();
+        let (Some(first), Some(last)) = (samples.front(), samples.back()) else {
+            return &[];
+        };
+        let start = self.events.partition_point(|(t, _)| *t < first.t_s);
+        let end = self
+            .events
+            .partition_point(|(t, _)| *t <= last.t_s)
+            .max(start);
+        &self.events[start.max(end.saturating_sub(EVENT_MARKS))..end]
+    }
+
     fn span_s(&self) -> f64 {
         let samples = self.robot.samples();
         match (samples.front(), samples.back()) {
@@ -286,7 +304,7 @@ impl Panel<'_> {
                 .label_formatter(hover)
                 .show(ui, |p| {
                     let resolution = Resolution::of(p, data.span_s(), self.size_px);
-                    for (t, name) in data.events {
+                    for (t, name) in data.shown_events() {
                         p.vline(
                             VLine::new(format!("event: {name}"), *t)
                                 .color(egui::Color32::from_gray(120))

@@ -1,16 +1,16 @@
 //! Opening a recorded run in the viewer. A recording carries its scenario as run, and the simulation is
-//! deterministic, so the viewer simulates that scenario again and checks it against every recorded sample,
-//! all 32 columns to the last bit. The timeline then holds the recorded run's exact states (every 10 ms, also
-//! between samples of a coarser recording). It scrubs, plays and continues like any run. A recording this
-//! build does not reproduce is refused, naming the first sample and column that differ.
+//! deterministic: every reader has checked that the scenario simulated here gives every recorded sample to
+//! the last bit (`recorded::check`), so the viewer simulates that scenario again to the last sample and its
+//! timeline holds the recorded run's exact states (every 10 ms, also between samples of a coarser recording).
+//! It scrubs, plays and continues like any run. A recording to compare with must follow the same reference
+//! path from the same start.
 
 use super::plots::PlotBuffers;
 use super::session::{Second, Session};
-use crate::output::csv;
 use crate::recorded::{RecordedRobot, Recording};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sim::{ParamError, Simulation};
-use crate::text::seconds;
+use crate::text::{clip, seconds};
 
 /// Why a recorded run cannot be shown.
 #[derive(Debug, thiserror::Error)]
@@ -33,26 +33,6 @@ pub enum ReplayError {
         #[source]
         source: Box<ScenarioError>,
     },
-    /// A sample this build simulates differently.
-    #[error(
-        "{name} does not replay here: at t = {t} s its {robot}'s `{column}` was recorded as {recorded} and \
-         simulates to {simulated} (a recording of another version, or a CSV whose run had --set values its \
-         JSON does not keep)"
-    )]
-    Differs {
-        /// The file.
-        name: String,
-        /// "robot" or "second robot".
-        robot: &'static str,
-        /// Simulated time, as text.
-        t: String,
-        /// The CSV column.
-        column: &'static str,
-        /// The recorded value.
-        recorded: f64,
-        /// The simulated value.
-        simulated: f64,
-    },
     /// The simulation diverged before the recording's last sample.
     #[error(
         "{name} does not replay here: the simulation diverged at t = {t} s, before its last sample"
@@ -63,25 +43,31 @@ pub enum ReplayError {
         /// When, as text.
         t: String,
     },
-    /// A recording of another scenario cannot be the comparison robot.
-    #[error(
-        "{name} is a run of `{theirs}`; it compares only with a run of the same scenario (this is `{ours}`): \
-         open it with \"Open run…\" instead"
-    )]
-    OtherScenario {
-        /// The file.
-        name: String,
-        /// Its scenario.
-        theirs: String,
-        /// The one shown.
-        ours: String,
-    },
+    /// A recording on another path, or from another start, cannot be the comparison robot.
+    #[error(transparent)]
+    OtherPath(Box<OtherPath>),
 }
 
-/// The robots whose recorded samples a replay checks.
-struct Checked<'a> {
-    robot: Option<&'a RecordedRobot>,
-    second: Option<&'a RecordedRobot>,
+/// A recording to compare with that follows another reference path or starts elsewhere.
+#[derive(Debug, thiserror::Error)]
+#[error(
+    "{name} is a run of `{theirs}` whose {field} is {their_value}, where this scenario's (`{ours}`) is \
+     {our_value}; it compares only with a run on the same reference path from the same start: open it with \
+     \"Open run…\" instead"
+)]
+pub struct OtherPath {
+    /// The file.
+    pub name: String,
+    /// Its scenario.
+    pub theirs: String,
+    /// The one shown.
+    pub ours: String,
+    /// The first field that differs (`reference.x`, `initial.pose`).
+    pub field: &'static str,
+    /// Its value in the recording, as TOML (cut when long).
+    pub their_value: String,
+    /// Its value here.
+    pub our_value: String,
 }
 
 fn second_of(scenario: &Scenario, label: String) -> Result<Second, ParamError> {
@@ -92,73 +78,31 @@ fn second_of(scenario: &Scenario, label: String) -> Result<Second, ParamError> {
     })
 }
 
-/// The first column where `simulated` and `recorded` differ (NaN equals NaN).
-fn first_difference(
-    simulated: &[f64; csv::COLUMNS],
-    recorded: &[f64; csv::COLUMNS],
-) -> Option<usize> {
-    (0..csv::COLUMNS).find(|&i| {
-        let (s, r) = (simulated[i], recorded[i]);
-        s.to_bits() != r.to_bits() && !(s.is_nan() && r.is_nan())
-    })
+/// The step at which a robot's last recorded sample was taken (0 without samples).
+fn last_step(robot: Option<&RecordedRobot>, dt_s: f64) -> u64 {
+    robot
+        .and_then(|r| r.rows.last())
+        .map_or(0, |row| (row[0] / dt_s).round() as u64)
 }
 
-/// The step of a simulation with steps of `dt_s` at which `row` was sampled.
-fn step_of(row: &[f64; csv::COLUMNS], dt_s: f64) -> u64 {
-    (row[0] / dt_s).round() as u64
-}
-
-/// Steps `session` from t = 0 to the last sample of the robots checked, comparing each sample when its
-/// robot's simulation reaches its step (each robot with its own dt).
-fn replay(session: &mut Session, name: &str, checked: &Checked<'_>) -> Result<(), ReplayError> {
-    let mut next = [0_usize; 2];
-    loop {
-        let mut pending = false;
-        for (k, label) in [(0, "robot"), (1, "second robot")] {
-            let recorded = if k == 0 {
-                checked.robot
-            } else {
-                checked.second
-            };
-            let sim = if k == 0 {
-                Some(&session.sim)
-            } else {
-                session.second.as_ref().map(|s| &s.sim)
-            };
-            let (Some(recorded), Some(sim)) = (recorded, sim) else {
-                continue;
-            };
-            let Some(row) = recorded.rows.get(next[k]) else {
-                continue;
-            };
-            let simulated = csv::row_values(&sim.snapshot());
-            let due = step_of(row, sim.dt_s());
-            if due > sim.step_count() {
-                pending = true;
-                continue;
-            }
-            // A sample off the step grid (or out of order) is never reached: it differs in `t`.
-            let differs = if due < sim.step_count() {
-                Some(0)
-            } else {
-                first_difference(&simulated, row)
-            };
-            if let Some(i) = differs {
-                return Err(ReplayError::Differs {
-                    name: name.to_string(),
-                    robot: label,
-                    t: seconds(row[0]),
-                    column: csv::column_names().nth(i).unwrap_or("?"),
-                    recorded: row[i],
-                    simulated: simulated[i],
-                });
-            }
-            next[k] += 1;
-            pending |= recorded.rows.get(next[k]).is_some();
-        }
-        if !pending {
-            return Ok(());
-        }
+/// Steps `session` until each robot has reached its last recorded sample.
+fn replay(
+    session: &mut Session,
+    name: &str,
+    robot: Option<&RecordedRobot>,
+    second: Option<&RecordedRobot>,
+) -> Result<(), ReplayError> {
+    let robot_end = last_step(robot, session.sim.dt_s());
+    let second_end = session
+        .second
+        .as_ref()
+        .map_or(0, |s| last_step(second, s.sim.dt_s()));
+    while session.sim.step_count() < robot_end
+        || session
+            .second
+            .as_ref()
+            .is_some_and(|s| s.sim.step_count() < second_end)
+    {
         if session.step().is_err() {
             return Err(ReplayError::Diverged {
                 name: name.to_string(),
@@ -166,14 +110,41 @@ fn replay(session: &mut Session, name: &str, checked: &Checked<'_>) -> Result<()
             });
         }
     }
+    Ok(())
+}
+
+/// The first of the fields that decide the path a robot follows where two scenarios differ, with both values.
+fn path_difference(theirs: &Scenario, ours: &Scenario) -> Option<(&'static str, String, String)> {
+    type Field = (&'static str, Result<toml::Value, toml::ser::Error>);
+    let fields = |file: &crate::scenario::schema::ScenarioFile| -> [Field; 5] {
+        [
+            ("reference.x", toml::Value::try_from(&file.reference.x)),
+            ("reference.y", toml::Value::try_from(&file.reference.y)),
+            ("reference.phi", toml::Value::try_from(&file.reference.phi)),
+            ("initial.pose", toml::Value::try_from(file.initial.pose)),
+            (
+                "initial.velocity",
+                toml::Value::try_from(file.initial.velocity),
+            ),
+        ]
+    };
+    let text = |value: &Result<toml::Value, toml::ser::Error>| match value {
+        Ok(v) => clip(&v.to_string()),
+        Err(e) => e.to_string(),
+    };
+    fields(&theirs.file)
+        .into_iter()
+        .zip(fields(&ours.file))
+        .find(|((_, a), (_, b))| a.as_ref().ok() != b.as_ref().ok() || a.is_err())
+        .map(|((field, a), (_, b))| (field, text(&a), text(&b)))
 }
 
 impl Session {
-    /// A session showing `run` (named `name`): its scenario (and second robot) simulated to its last sample
-    /// and checked against every recorded one, the status saying so.
+    /// A session showing `run` (named `name`), which its reader has checked: its scenario (and second robot)
+    /// simulated to its last sample, the status saying so.
     ///
     /// # Errors
-    /// [`ReplayError`]: the scenario does not start, or a sample differs.
+    /// [`ReplayError`]: the scenario does not start.
     pub fn open_run(run: &Recording, name: &str) -> Result<Self, ReplayError> {
         let param = |source| ReplayError::Param {
             name: name.to_string(),
@@ -185,39 +156,39 @@ impl Session {
                     .metrics
                     .pointer("/compare/label")
                     .and_then(|l| l.as_str())
-                    .unwrap_or("second robot")
-                    .to_string();
+                    .map_or_else(|| "second robot".to_string(), clip);
                 Some(second_of(scenario, label).map_err(param)?)
             }
             None => None,
         };
         let mut session = Self::with_second(run.scenario.clone(), second).map_err(param)?;
-        let checked = Checked {
-            robot: Some(&run.robot),
-            second: run.compare.as_ref(),
-        };
-        replay(&mut session, name, &checked)?;
+        replay(&mut session, name, Some(&run.robot), run.compare.as_ref())?;
         let samples = run.robot.rows.len() + run.compare.as_ref().map_or(0, |c| c.rows.len());
         session.status = format!(
             "opened {name}: {samples} samples at {} Hz to t = {} s, each equal to its scenario simulated here",
-            run.sample_hz,
+            crate::text::number(run.sample_hz),
             seconds(session.sim.time_s())
         );
         Ok(session)
     }
 
     /// This session's settings as shown (the panel's edits included) from t = 0, with `run` (named `name`)
-    /// as the second robot, both simulated to its last sample; the recording's samples are checked.
+    /// as the second robot, both simulated to its last sample.
     ///
     /// # Errors
-    /// [`ReplayError`]: `run` is of another scenario, or does not replay here.
+    /// [`ReplayError`]: `run` follows another reference path or starts elsewhere, or does not start.
     pub fn compare_run(&self, run: &Recording, name: &str) -> Result<Self, ReplayError> {
-        if run.scenario.slug != self.scenario.slug {
-            return Err(ReplayError::OtherScenario {
+        if let Some((field, their_value, our_value)) =
+            path_difference(&run.scenario, &self.scenario)
+        {
+            return Err(ReplayError::OtherPath(Box::new(OtherPath {
                 name: name.to_string(),
                 theirs: run.scenario.slug.clone(),
                 ours: self.scenario.slug.clone(),
-            });
+                field,
+                their_value,
+                our_value,
+            })));
         }
         // The panel's edits as they stand, from before any scheduled event changed the plant.
         let (plant, controller) = self.sim.reset_params();
@@ -241,11 +212,7 @@ impl Session {
         };
         let second = second_of(&run.scenario, name.to_string()).map_err(param)?;
         let mut session = Self::with_second(live, Some(second)).map_err(param)?;
-        let checked = Checked {
-            robot: None,
-            second: Some(&run.robot),
-        };
-        replay(&mut session, name, &checked)?;
+        replay(&mut session, name, None, Some(&run.robot))?;
         session.status = format!(
             "comparing with {name}: {} samples to t = {} s, each equal to its scenario simulated here",
             run.robot.rows.len(),

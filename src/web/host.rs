@@ -83,8 +83,8 @@ pub struct WebHost {
     run_link: Rc<RefCell<Option<(String, Option<String>)>>>,
 }
 
-/// Most bytes of a recording the page fetches (about 20 simulated minutes of two robots at 100 Hz).
-const RUN_LIMIT_BYTES: u32 = 512 << 20;
+/// Most bytes of a recording the page fetches: what every reader accepts (`recorded::limits`).
+const RUN_LIMIT_BYTES: u32 = crate::recorded::limits::FILE_LIMIT_BYTES as u32;
 
 /// The link query of a scenario's settings as they are (`None` where a link cannot name them).
 fn settings_query(

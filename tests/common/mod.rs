@@ -199,3 +199,40 @@ pub fn label_rect<S>(h: &egui_kittest::Harness<'_, S>, text: &str) -> egui::Rect
         ref rects => panic!("not one label \"{text}\" but {}: {rects:?}", rects.len()),
     }
 }
+
+/// Starts `cmd` with no input, its output dropped and its stderr kept (for a run the test interrupts).
+pub fn spawn(mut cmd: std::process::Command) -> std::process::Child {
+    cmd.stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("spawn")
+}
+
+/// Sends `signal` (`STOP`, `CONT`, `INT`, `KILL`, …) to `child`.
+pub fn signal(child: &std::process::Child, signal: &str) {
+    let sent = std::process::Command::new("kill")
+        .arg(format!("-{signal}"))
+        .arg(child.id().to_string())
+        .status()
+        .expect("kill");
+    assert!(sent.success());
+}
+
+/// Waits until `path` exists (the run is under way), at most 120 s, failing if `child` ends first.
+pub fn wait_for(path: &std::path::Path, child: &mut std::process::Child) {
+    let started = std::time::Instant::now();
+    while !path.exists() {
+        assert!(
+            child.try_wait().expect("poll").is_none(),
+            "the run ended before {} appeared",
+            path.display()
+        );
+        assert!(
+            started.elapsed() < std::time::Duration::from_secs(120),
+            "{} never appeared",
+            path.display()
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+}

@@ -81,7 +81,13 @@ pub fn timeline(
         if !events.is_empty() {
             ui.separator();
             ui.label("events:");
-            for (t, name) in events {
+            // The latest few, so that a scenario with hundreds of events keeps the bar one row.
+            let earlier = events.len().saturating_sub(EVENT_BUTTONS);
+            if earlier > 0 {
+                ui.label(format!("{earlier} earlier,"))
+                    .on_hover_text("scrub back to see them on the timeline and in the plots");
+            }
+            for (t, name) in &events[earlier..] {
                 if ui.small_button(format!("{name} @ {t:.2} s")).clicked() {
                     actions.push(Action::ScrubTo(Some(*t)));
                 }
@@ -90,6 +96,9 @@ pub fn timeline(
     });
     actions
 }
+
+/// Most event buttons the bar shows (the latest).
+const EVENT_BUTTONS: usize = 6;
 
 fn step_back_buttons(ui: &mut egui::Ui, first_s: f64, actions: &mut Vec<Action>) {
     if ui
