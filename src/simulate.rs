@@ -9,7 +9,7 @@ use crate::output::atomic::{self, AtomicFile};
 use crate::output::lock::OutputLocks;
 use crate::output::target::{self, Target};
 use crate::output::{OutputError, csv};
-use crate::recorded::limits::{SAMPLES_LIMIT, WRITE_LIMIT_BYTES};
+use crate::recorded::limits::{SAMPLES_LIMIT, STEPS_LIMIT, WRITE_LIMIT_BYTES};
 use crate::recording::scene::{self as recorded, RobotFrames};
 use crate::recording::{Recorder, RecordingError, size, topics};
 use crate::render::scene::{DEFAULT_FORCE_SCALE_N_PER_M, SceneOptions};
@@ -299,6 +299,22 @@ fn check_recording_size(
         .as_ref()
         .zip(compare_sampling)
         .map(|((c, _), s)| (&*c.scenario, s));
+    // Every reader simulates a recording's scenario again: its steps are bounded too.
+    for (label, s) in
+        std::iter::once(("", scenario)).chain(compare.map(|(c, _)| ("the second robot's ", c)))
+    {
+        if s.steps > STEPS_LIMIT {
+            return Err(UsageError(format!(
+                "--out {}: {label}sim.duration = {} s takes {} steps of {} s; a recording may take at most \
+                 {STEPS_LIMIT} (every reader simulates them again): shorten the run, or write a CSV",
+                options.out.display(),
+                crate::text::number(s.duration_s),
+                s.steps,
+                crate::text::number(s.config.dt_s),
+            ))
+            .into());
+        }
+    }
     let predicted = size::predicted_bytes(scenario, sampling, compare)?;
     let samples = scenario.steps / sampling.steps_per_sample + 1;
     log::debug!(

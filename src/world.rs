@@ -49,7 +49,8 @@ pub struct World {
     /// Where events fired, oldest first.
     events: Vec<EventMark>,
     path: Vec<Vec2>,
-    /// Simulated time (s) up to which `path` is drawn.
+    /// Simulated times (s) from and up to which `path` is drawn.
+    path_start_s: f64,
     path_end_s: f64,
     extent: PlaneExtent,
     /// Drawing options.
@@ -70,6 +71,7 @@ impl World {
             branch: Vec::new(),
             events: Vec::new(),
             path: Vec::new(),
+            path_start_s: 0.0,
             path_end_s: 0.0,
             extent: PlaneExtent::covering([], 0.0),
             options,
@@ -84,6 +86,7 @@ impl World {
         self.second_history = SceneHistory::default();
         self.branch.clear();
         self.events.clear();
+        self.path_start_s = 0.0;
         self.path_end_s = if self.duration_s <= WHOLE_PATH_MAX_S {
             self.duration_s
         } else {
@@ -192,23 +195,27 @@ impl World {
 
     /// Keeps the path 5 s or more ahead of the simulated time (up to the duration, with a fixed horizon) and
     /// the robot on the drawn plane. Once the whole path is not drawn, the path drawn is the last 60 s and the
-    /// next 30 s, so its cost stays bounded, and the plane follows it.
+    /// next 30 s, so its cost stays bounded, and the plane follows it; a moment scrubbed to before the drawn
+    /// stretch draws its own.
     fn keep_ahead(&mut self, snapshot: &Snapshot) {
         let fixed = self.horizon == Horizon::Scenario;
-        if fixed && self.path_end_s >= self.duration_s {
+        let whole = self.path_start_s <= 0.0 && self.path_end_s >= self.duration_s;
+        if fixed && whole {
             return;
         }
         let robot = Vec2::new(snapshot.pose.x as f32, snapshot.pose.y as f32);
         let margin_m = 1.0;
         let on_plane = robot.cmpge(self.extent.min + margin_m).all()
             && robot.cmple(self.extent.max - margin_m).all();
-        if snapshot.t_s + 5.0 > self.path_end_s {
-            let start_s = (snapshot.t_s - PATH_BEHIND_S).max(0.0);
+        let ahead_short =
+            snapshot.t_s + 5.0 > self.path_end_s && !(fixed && self.path_end_s >= self.duration_s);
+        if ahead_short || snapshot.t_s < self.path_start_s {
+            self.path_start_s = (snapshot.t_s - PATH_BEHIND_S).max(0.0);
             self.path_end_s = snapshot.t_s + PATH_AHEAD_S;
             if fixed {
                 self.path_end_s = self.path_end_s.min(self.duration_s);
             }
-            self.path = self.path_between(start_s, self.path_end_s);
+            self.path = self.path_between(self.path_start_s, self.path_end_s);
         } else if on_plane {
             return;
         }
@@ -305,6 +312,21 @@ mod tests {
                 );
             }
         }
+        // Scrubbed back from late in the run to early: the stretch drawn is the early one.
+        let mut world = World::new(&long, SceneOptions::default(), Horizon::Scenario);
+        let mut snapshot = Simulation::new(long.config.clone())
+            .expect("starts")
+            .snapshot();
+        for t_s in [500.0, 10.0] {
+            snapshot.t_s = t_s;
+            world.keep_ahead(&snapshot);
+        }
+        let at = |t_s: f64| {
+            let p = long.config.reference.sample(t_s).pose;
+            Vec2::new(p.x as f32, p.y as f32)
+        };
+        let path = world.reference_path();
+        assert_eq!((path[0], path[path.len() - 1]), (at(0.0), at(40.0)));
         let (whole, _) = World::new(&long, SceneOptions::default(), Horizon::Scenario).whole_path();
         assert_eq!(
             whole.len(),

@@ -579,9 +579,10 @@ fn signals_remove_temporaries_and_exit_128_plus_the_signal() {
     assert!(!d.path().join("run.csv").exists());
     assert_no_temporaries(d.path());
 
+    // A recording's scenario may take at most 10⁷ steps (its readers simulate it again).
     let mut cmd = bin();
     cmd.arg("simulate")
-        .args(long_run)
+        .args(["--set", "sim.duration=9000", "--sample-hz", "1"])
         .arg("--out")
         .arg(d.path().join("run.mcap"));
     let mut child = spawn(cmd);

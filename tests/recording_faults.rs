@@ -124,25 +124,69 @@ fn a_recording_grows_linearly_within_its_predicted_size_and_one_no_reader_opens_
     let ratio = sizes[1] / sizes[0];
     assert!((3.6..4.4).contains(&ratio), "{sizes:?}: {ratio}");
 
-    // 100,000 s: refused before any work (at once, no file), saying how long a run at this rate may be.
+    // 5,000 s at 100 Hz: refused before any work (at once, no file), saying how long a run at this rate may
+    // be; 100,000 s at 0.01 Hz, small but 10⁸ steps for every reader to simulate again, too.
     let out = d.path().join("long.mcap");
-    let started = Instant::now();
-    let o = simulate(&["--set", "sim.duration=100000"], &out);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("--out")
-            && err.contains("long.mcap")
-            && err.contains("MiB")
-            && err.contains("at most about"),
-        "{err}"
-    );
-    assert!(started.elapsed() < Duration::from_secs(10));
+    for (set, hz, says) in [
+        ("sim.duration=5000", "100", "at most about"),
+        (
+            "sim.duration=100000",
+            "0.01",
+            "a recording may take at most 10000000",
+        ),
+    ] {
+        let started = Instant::now();
+        let o = simulate(&["--set", set, "--sample-hz", hz], &out);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("--out") && err.contains("long.mcap") && err.contains(says),
+            "{err}"
+        );
+        assert!(started.elapsed() < Duration::from_secs(10));
+    }
     assert_eq!(
         std::fs::read_dir(d.path()).expect("list").count(),
         2,
         "only c30 and c120"
     );
+
+    // A run that diverges after its last sample (at step 3 of 5, sampled every 10 steps) logs the divergence
+    // and reads back as not completed; an event label of 200 characters is kept as readers keep it.
+    let diverged = d.path().join("diverged.mcap");
+    let o = simulate(
+        &[
+            "--set",
+            "controller.k=[90000, 90000, 90000]",
+            "--set",
+            "terrain.friction=1e9",
+            "--set",
+            "sim.duration=0.005",
+        ],
+        &diverged,
+    );
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let o = ok(bin().arg("inspect").arg(&diverged).output().expect("runs"));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("completed   no"));
+    let label = "a".repeat(200);
+    let long_label = write(
+        d.path(),
+        "label.toml",
+        format!(
+            "name = \"label\"\n[sim]\nduration = 2.0\n[[events]]\nat = 1.0\nlabel = \"{label}\"\nimpulse = [1.0, 0.0, 0.0]\n"
+        )
+        .as_bytes(),
+    );
+    let labelled = d.path().join("label.mcap");
+    ok(bin()
+        .arg("simulate")
+        .arg("-s")
+        .arg(&long_label)
+        .arg("--out")
+        .arg(&labelled)
+        .output()
+        .expect("runs"));
+    ok(bin().arg("inspect").arg(&labelled).output().expect("runs"));
 }
 
 // N2 ------------------------------------------------------------------------------------------------------------

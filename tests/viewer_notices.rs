@@ -5,7 +5,7 @@
 mod common;
 
 use egui_kittest::Harness;
-use egui_kittest::kittest::Queryable;
+use egui_kittest::kittest::{NodeT, Queryable};
 use mecanum_mrac::sim::Event;
 use mecanum_mrac::viewer::state::ViewerState;
 
@@ -117,4 +117,72 @@ fn a_lost_robot_is_said_and_re_frame_brings_it_back_into_view() {
             .next()
             .is_none()
     );
+}
+
+/// A scenario of `n` pushes, one every 0.1 s, in `dir`.
+fn pushes(dir: &std::path::Path, n: usize) -> String {
+    let mut text = format!(
+        "name = \"{n} pushes\"\n[sim]\nduration = {}.0\n",
+        n / 10 + 1
+    );
+    for i in 0..n {
+        text.push_str(&format!(
+            "[[events]]\nat = {:.1}\nlabel = \"push {i}\"\nimpulse = [0.1, 0.0, 0.0]\n",
+            (i + 1) as f64 * 0.1
+        ));
+    }
+    let path = dir.join("pushes.toml");
+    std::fs::write(&path, text).expect("write");
+    path.to_str().expect("utf-8").to_string()
+}
+
+#[test]
+fn a_thousand_events_show_as_their_latest_few_in_the_bar_the_corner_and_the_scene() {
+    let d = tempfile::tempdir().expect("dir");
+    let scenario = pushes(d.path(), mecanum_mrac::scenario::MAX_EVENTS);
+    let mut state = ViewerState::new(common::scenario(&scenario, &[]), false).expect("state");
+    state.run_to(50.0).expect("runs");
+    let mut h = Harness::builder()
+        .with_size(egui::vec2(1280.0, 800.0))
+        .build_ui_state(
+            |ui, state: &mut ViewerState| {
+                mecanum_mrac::viewer::style::apply_style(ui.ctx());
+                state.advance(1.0 / 60.0, std::time::Duration::from_millis(200));
+                for action in state.ui(ui) {
+                    state.apply(action);
+                }
+            },
+            state,
+        );
+    h.run();
+    // The timeline bar: the last three fired, and how many came before.
+    let buttons: Vec<String> = h
+        .query_all(
+            egui_kittest::kittest::by()
+                .label_contains(" @ ")
+                .predicate(|node| node.role() == egui::accesskit::Role::Button),
+        )
+        .filter_map(|n| n.accesskit_node().label())
+        .collect();
+    assert_eq!(
+        buttons,
+        [
+            "push 497 @ 49.80 s",
+            "push 498 @ 49.90 s",
+            "push 499 @ 50.00 s"
+        ]
+    );
+    assert!(h.query_by_label("497 earlier,").is_some());
+    // The corner: the newest three of the 500 that fired while opening.
+    let said = &h.state().toasts;
+    assert_eq!(said.len(), 3, "{said:?}");
+    assert_eq!(said[2].0, "push 499");
+    // The scene: four named pins (and the push's own arrow label), the pins of the last 50 fired.
+    let scene = h.state_mut().frame_scene();
+    let named = scene
+        .labels
+        .iter()
+        .filter(|l| l.text.contains(" @ "))
+        .count();
+    assert!(named <= 4, "{named} named pins");
 }

@@ -53,7 +53,7 @@ impl NativeHost {
         let rgb = image.read_rgb(&gpu.ctx)?;
         let (w, h) = image.size();
         let png = crate::output::png::encode_rgb(&rgb, w, h)?;
-        Ok(crate::output::atomic::write_bytes(
+        Ok(crate::output::atomic::write_bytes_held(
             "--screenshot",
             path,
             &png,
@@ -99,7 +99,7 @@ impl NativeHost {
 /// Writes the current settings as a scenario file at `path` (atomically); the status line says what happened.
 pub fn save_settings(state: &mut ViewerState, path: &std::path::Path) {
     state.session.status = match state.session.current_toml() {
-        Ok(text) => match crate::output::atomic::write_bytes("save", path, text.as_bytes()) {
+        Ok(text) => match crate::output::atomic::write_bytes_held("save", path, text.as_bytes()) {
             Ok(()) => format!("saved {}", full_path(path)),
             Err(e) => e.to_string(),
         },

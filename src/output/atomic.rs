@@ -273,16 +273,25 @@ pub fn commit_all(mut files: Vec<AtomicFile>) -> Result<(), OutputError> {
     Ok(())
 }
 
-/// Writes `bytes` to the output `path` (named by option `label`) atomically, refused while another process
-/// writes it.
+/// Writes `bytes` to the output `path` (named by option `label`) atomically (a file in a locked output
+/// directory: a frame, a manifest).
 ///
 /// # Errors
-/// As [`AtomicFile::create`] and [`AtomicFile::commit`]; [`OutputError::InUse`].
+/// As [`AtomicFile::create`] and [`AtomicFile::commit`].
 pub fn write_bytes(label: &str, path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
-    let _held = super::lock::OutputLocks::take(&[(label, path)])?;
     let mut file = AtomicFile::create(label, path)?;
     file.write_all(bytes)?;
     file.commit()
+}
+
+/// As [`write_bytes`] for a file of its own (a screenshot, saved settings), refused while another process
+/// writes it.
+///
+/// # Errors
+/// As [`write_bytes`]; [`OutputError::InUse`].
+pub fn write_bytes_held(label: &str, path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
+    let _held = super::lock::OutputLocks::take(&[(label, path)])?;
+    write_bytes(label, path, bytes)
 }
 
 /// Removes the temporary files that a process of this tool left in `dir` when it was killed (its process id

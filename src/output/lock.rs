@@ -8,13 +8,12 @@ use super::target::{self, Target};
 use std::fs::File;
 use std::path::{Path, PathBuf};
 
-/// The lock file's name beside an output: `.NAME.mecanum-mrac.lock`.
+/// The lock file's name beside an output: `.NAME.mecanum-mrac.lock` (the name's bytes as they are).
 fn lock_path_of(final_path: &Path) -> PathBuf {
-    let name = final_path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    target::parent_dir(final_path).join(format!(".{name}{LOCK_SUFFIX}"))
+    let mut name = std::ffi::OsString::from(".");
+    name.push(final_path.file_name().unwrap_or_default());
+    name.push(LOCK_SUFFIX);
+    target::parent_dir(final_path).join(name)
 }
 
 /// Whether `name` is an output's lock file (`.NAME.mecanum-mrac.lock`).
@@ -98,10 +97,19 @@ fn take_one(lock_path: &Path, label: &str, path: &Path) -> Result<Held, OutputEr
             .truncate(false)
             .open(lock_path)
             .map_err(|e| OutputError::io(path, e))?;
-        match file.try_lock() {
-            Ok(()) => {}
-            Err(std::fs::TryLockError::WouldBlock) => return Err(in_use()),
-            Err(std::fs::TryLockError::Error(e)) => return Err(OutputError::io(path, e)),
+        // Another run's cleaning of the directory holds an unheld lock file for a moment (`remove_if_unheld`):
+        // a holder that writes holds it for the whole run.
+        let mut tries = 0;
+        loop {
+            match file.try_lock() {
+                Ok(()) => break,
+                Err(std::fs::TryLockError::WouldBlock) if tries < 10 => {
+                    tries += 1;
+                    std::thread::sleep(std::time::Duration::from_millis(5));
+                }
+                Err(std::fs::TryLockError::WouldBlock) => return Err(in_use()),
+                Err(std::fs::TryLockError::Error(e)) => return Err(OutputError::io(path, e)),
+            }
         }
         if same_file(&file, lock_path) {
             super::registry::remember(lock_path);

@@ -3,11 +3,11 @@
 //! and its scenario, simulated again here, gives every sample to the last bit (all 32 columns) and every event
 //! it logged. The simulation is deterministic, so a recording of this program passes; an edited sample (its
 //! CRC recomputed), another scenario attached, a duplicated or out-of-grid sample, or a forged event does not.
-//! The time it takes is bounded by the samples the file holds.
+//! The time it takes is bounded by the scenario's steps (`limits::STEPS_LIMIT`).
 
+use super::limits::STEPS_LIMIT;
 use super::{RecordedRobot, Recording};
 use crate::output::csv;
-use crate::run::Sampling;
 use crate::scenario::Scenario;
 use crate::sim::{ParamError, Simulation};
 use crate::text::{clip, number, seconds};
@@ -90,6 +90,17 @@ pub enum CheckError {
         robot: &'static str,
         /// When, as text.
         t: String,
+    },
+    /// More steps than a recording's scenario may take.
+    #[error(
+        "has a {robot} whose scenario takes {steps} steps, more than the {STEPS_LIMIT} a recording may (every \
+         reader simulates them again)"
+    )]
+    TooLong {
+        /// "robot" or "second robot".
+        robot: &'static str,
+        /// Its steps.
+        steps: u64,
     },
     /// The events logged are not those the run fires.
     #[error("logs other events than its scenario fires: {0}")]
@@ -209,11 +220,16 @@ fn replay(
 ) -> Result<(f64, bool), CheckError> {
     let dt_s = scenario.config.dt_s;
     let hz = number(sample_hz);
-    let sampling = Sampling::from_hz(sample_hz, dt_s).map_err(|_| CheckError::Rate {
+    if scenario.steps > STEPS_LIMIT {
+        return Err(CheckError::TooLong {
+            robot,
+            steps: scenario.steps,
+        });
+    }
+    let every = steps_per_sample(sample_hz, dt_s).ok_or_else(|| CheckError::Rate {
         hz: hz.clone(),
         steps_per_s: number(1.0 / dt_s),
     })?;
-    let every = sampling.steps_per_sample;
     let whole = scenario.steps / every + 1;
     let mut sim = Simulation::new(scenario.config.clone())
         .map_err(|source| CheckError::Param { robot, source })?;
@@ -259,11 +275,34 @@ fn replay(
             let events = sim.events();
             while events_logged <= last && events_logged < events.len() {
                 let t_s = events[events_logged].step as f64 * dt_s;
-                fired.push((t_s, prefix, events[events_logged].name(events_logged)));
+                // As a reader keeps it: cut when long.
+                fired.push((
+                    t_s,
+                    prefix,
+                    clip(&events[events_logged].name(events_logged)),
+                ));
                 events_logged += 1;
             }
         }
     }
     let end_s = recorded.rows.last().map_or(0.0, |r| r[0]);
-    Ok((end_s, recorded.rows.len() as u64 == whole))
+    if (recorded.rows.len() as u64) < whole {
+        return Ok((end_s, false));
+    }
+    // The steps after the last sample (fewer than a sample's): a run may diverge there, and log it.
+    while sim.step_count() < scenario.steps {
+        if sim.step().is_err() {
+            return Ok((end_s, false));
+        }
+    }
+    Ok((end_s, true))
+}
+
+/// Steps of `dt_s` between samples at `sample_hz`, when it is a whole number (to a millionth of a step: a
+/// CSV's rate is read back from its times).
+fn steps_per_sample(sample_hz: f64, dt_s: f64) -> Option<u64> {
+    let ratio = 1.0 / (dt_s * sample_hz);
+    let rounded = ratio.round();
+    (ratio.is_finite() && rounded >= 1.0 && (ratio - rounded).abs() <= 1e-6 * ratio)
+        .then_some(rounded as u64)
 }

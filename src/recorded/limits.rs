@@ -8,8 +8,12 @@ pub const FILE_LIMIT_BYTES: u64 = 512 << 20;
 pub const CHUNK_LIMIT_BYTES: u64 = 64 << 20;
 /// Most bytes all of a recording's records may take once decompressed, chunks and the rest together.
 pub const DECOMPRESSED_LIMIT_BYTES: u64 = 512 << 20;
-/// Most samples of one robot (2²⁰: 256 MiB of rows; the byte limits stop this program's recordings well before).
-pub const SAMPLES_LIMIT: usize = 1 << 20;
+/// Most samples of one robot (2¹⁹: 128 MiB of rows; the byte limit stops this program's recordings at about
+/// 200,000, each sample's messages taking over 2 KiB).
+pub const SAMPLES_LIMIT: usize = 1 << 19;
+/// Most steps a recording's scenario (and its second robot's) may take: every reader simulates them again,
+/// so this bounds the time a recording costs to open (10⁷, 2.8 h at 1 ms).
+pub const STEPS_LIMIT: u64 = 10_000_000;
 /// Most bytes of one attachment (a scenario is at most 1 MiB, its metrics a few KiB).
 pub const ATTACHMENT_LIMIT_BYTES: u64 = 4 << 20;
 /// Most event messages (the scenario's events for each of two robots, and a divergence each).

@@ -354,14 +354,52 @@ fn decompress(body: &[u8]) -> Result<Vec<u8>, McapError> {
 struct Contents {
     bytes: u64,
     header_seen: bool,
-    channels: BTreeMap<u16, String>,
+    channels: BTreeMap<u16, (String, Kind)>,
+    channel_counts: BTreeMap<u16, u64>,
     attachments: BTreeMap<String, Vec<u8>>,
     metadata: BTreeMap<String, BTreeMap<String, String>>,
     robot: RecordedRobot,
     compare: RecordedRobot,
     events: Vec<(f64, String, String)>,
-    topic_counts: BTreeMap<String, u64>,
 }
+
+/// What a channel's messages are to this reader.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+enum Kind {
+    /// `/robot/sample`.
+    RobotSample,
+    /// `/compare/sample`.
+    CompareSample,
+    /// `/events`.
+    Events,
+    /// Anything else (counted, not decoded).
+    #[default]
+    Other,
+}
+
+impl Kind {
+    fn of(topic: &str) -> Self {
+        let sample = |prefix: &str| {
+            topic
+                .strip_prefix('/')
+                .and_then(|t| t.strip_prefix(prefix))
+                .and_then(|t| t.strip_prefix('/'))
+                == Some(topics::SAMPLE)
+        };
+        if sample(topics::ROBOT_PREFIX) {
+            Self::RobotSample
+        } else if sample(topics::COMPARE_PREFIX) {
+            Self::CompareSample
+        } else if topic == topics::EVENTS {
+            Self::Events
+        } else {
+            Self::Other
+        }
+    }
+}
+
+/// Most bytes of a topic's name (this program's are under 20).
+const TOPIC_LIMIT_BYTES: usize = 1024;
 
 impl Contents {
     /// Counts `n` more bytes of records, refusing past [`DECOMPRESSED_LIMIT_BYTES`].
@@ -388,12 +426,14 @@ impl Contents {
                 let id = body.u16()?;
                 let _schema = body.u16()?;
                 let topic = body.string()?;
-                if self.channels.len() >= usize::from(u16::MAX) {
-                    return Err(McapError::TooLarge(
-                        "more channels than MCAP numbers".into(),
-                    ));
+                if topic.len() > TOPIC_LIMIT_BYTES {
+                    return Err(McapError::TooLarge(format!(
+                        "a topic of {} bytes (at most {TOPIC_LIMIT_BYTES} are read)",
+                        topic.len()
+                    )));
                 }
-                self.channels.insert(id, topic);
+                let kind = Kind::of(&topic);
+                self.channels.insert(id, (topic, kind));
             }
             op::MESSAGE => {
                 let channel = body.u16()?;
@@ -445,24 +485,21 @@ impl Contents {
     }
 
     fn message(&mut self, channel: u16, log_time_ns: u64, data: &[u8]) -> Result<(), McapError> {
-        let topic = self.channels.get(&channel).ok_or_else(|| {
+        let (topic, kind) = self.channels.get(&channel).ok_or_else(|| {
             McapError::Damaged(format!(
                 "a message on channel {channel} before that channel"
             ))
         })?;
-        *self.topic_counts.entry(topic.clone()).or_insert(0) += 1;
+        // Counted by channel (its topic is named once, at the end): a message costs the same whatever its topic.
+        *self.channel_counts.entry(channel).or_insert(0) += 1;
         let undecodable = |reason: String| McapError::Message {
             topic: topic.clone(),
             reason,
         };
-        let robot = match topic.strip_suffix(topics::SAMPLE) {
-            Some(prefix) if prefix == format!("/{}/", topics::ROBOT_PREFIX) => {
-                Some(&mut self.robot)
-            }
-            Some(prefix) if prefix == format!("/{}/", topics::COMPARE_PREFIX) => {
-                Some(&mut self.compare)
-            }
-            _ => None,
+        let robot = match kind {
+            Kind::RobotSample => Some(&mut self.robot),
+            Kind::CompareSample => Some(&mut self.compare),
+            Kind::Events | Kind::Other => None,
         };
         if let Some(robot) = robot {
             if robot.rows.len() >= SAMPLES_LIMIT {
@@ -472,7 +509,7 @@ impl Contents {
             }
             let row = wire::decode_row(data).map_err(|e| undecodable(e.to_string()))?;
             robot.rows.push(row);
-        } else if topic == topics::EVENTS {
+        } else if *kind == Kind::Events {
             if self.events.len() >= EVENT_MESSAGES_LIMIT {
                 return Err(McapError::TooLarge(format!(
                     "more than {EVENT_MESSAGES_LIMIT} messages on `{topic}`"
@@ -493,14 +530,21 @@ impl Contents {
     fn finish(self) -> Result<Recording, McapError> {
         let Self {
             bytes,
+            channels,
+            channel_counts,
             attachments,
             metadata,
             robot,
             compare,
             mut events,
-            topic_counts,
             ..
         } = self;
+        let mut topic_counts = BTreeMap::new();
+        for (channel, count) in channel_counts {
+            if let Some((topic, _)) = channels.get(&channel) {
+                *topic_counts.entry(topic.clone()).or_insert(0) += count;
+            }
+        }
         let attachment = |name: &'static str| {
             attachments
                 .get(name)

@@ -142,6 +142,28 @@ mod tests {
     }
 
     #[test]
+    fn of_many_events_the_pins_drawn_are_the_ones_named() {
+        let (s, plant) = snapshot();
+        let marks: Vec<EventMark> = (0..1000)
+            .map(|k| EventMark {
+                t_s: f64::from(k) * 0.0004,
+                at_m: glam::Vec2::ZERO,
+                name: format!("push {k}"),
+                impulse_ns: None,
+            })
+            .collect();
+        let list = targets(&s, &plant, SceneOptions::default(), &marks);
+        let events: Vec<&str> = list
+            .iter()
+            .filter_map(|t| t.name.strip_prefix("event: "))
+            .collect();
+        // 0.5 s: the 1,000 marks up to 0.3996 s fired; the last 50 of them are drawn and named.
+        assert_eq!(events.len(), crate::render::scene::PINS_SHOWN);
+        assert_eq!(events.last(), Some(&"push 999"));
+        assert_eq!(events[0], "push 950");
+    }
+
+    #[test]
     fn every_wheel_the_cogs_and_both_poses_are_named_with_their_values() {
         let (s, plant) = snapshot();
         let list = targets(&s, &plant, SceneOptions::default(), &[]);

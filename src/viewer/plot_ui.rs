@@ -527,3 +527,42 @@ fn spec_panel(
         key,
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_plot_marks_the_latest_events_within_its_span_only() {
+        let scenario = crate::scenario::Scenario::load("paper-flat", &[]).expect("built-in");
+        let mut s = crate::sim::Simulation::new(scenario.config)
+            .expect("starts")
+            .snapshot();
+        let mut robot = PlotBuffers::default();
+        for k in 0..=1000 {
+            s.t_s = f64::from(k) * 0.05;
+            robot.offer(&s);
+        }
+        // 1,000 events every 0.05 s up to 49.95 s; the plot spans the last 30 s, 20 to 50 s.
+        let events: Vec<(f64, String)> = (0..1000)
+            .map(|k| (f64::from(k) * 0.05, format!("push {k}")))
+            .collect();
+        let data = PlotData {
+            robot: &robot,
+            second: None,
+            events: &events,
+            branch: None,
+            line_width: 1.0,
+        };
+        let shown = data.shown_events();
+        assert_eq!(shown.len(), EVENT_MARKS);
+        assert_eq!(shown[EVENT_MARKS - 1].1, "push 999");
+        // Few events: all of those within the span, none before it.
+        let few = [(5.0, "early".to_string()), (30.0, "within".to_string())];
+        let data = PlotData {
+            events: &few,
+            ..data
+        };
+        assert_eq!(data.shown_events(), &few[1..]);
+    }
+}

@@ -85,13 +85,15 @@ fn last_step(robot: Option<&RecordedRobot>, dt_s: f64) -> u64 {
         .map_or(0, |row| (row[0] / dt_s).round() as u64)
 }
 
-/// Steps `session` until each robot has reached its last recorded sample.
+/// Steps `session` until each robot has reached its last recorded sample. The robots step together, so
+/// when the first robot's run ends (it diverged) after its own last sample, the second stops there too:
+/// `Some(t)` says when.
 fn replay(
     session: &mut Session,
     name: &str,
     robot: Option<&RecordedRobot>,
     second: Option<&RecordedRobot>,
-) -> Result<(), ReplayError> {
+) -> Result<Option<f64>, ReplayError> {
     let robot_end = last_step(robot, session.sim.dt_s());
     let second_end = session
         .second
@@ -104,13 +106,26 @@ fn replay(
             .is_some_and(|s| s.sim.step_count() < second_end)
     {
         if session.step().is_err() {
+            if session.sim.step_count() >= robot_end {
+                return Ok(Some(session.sim.time_s()));
+            }
             return Err(ReplayError::Diverged {
                 name: name.to_string(),
                 t: seconds(session.sim.time_s()),
             });
         }
     }
-    Ok(())
+    Ok(None)
+}
+
+/// The status's note when the second robot was stopped with the first.
+fn stopped_note(stopped_s: Option<f64>) -> String {
+    stopped_s.map_or_else(String::new, |t| {
+        format!(
+            "; the robot's run ends at t = {} s (it diverged), and the second robot is shown to then",
+            seconds(t)
+        )
+    })
 }
 
 /// The first of the fields that decide the path a robot follows where two scenarios differ, with both values.
@@ -162,12 +177,13 @@ impl Session {
             None => None,
         };
         let mut session = Self::with_second(run.scenario.clone(), second).map_err(param)?;
-        replay(&mut session, name, Some(&run.robot), run.compare.as_ref())?;
+        let stopped = replay(&mut session, name, Some(&run.robot), run.compare.as_ref())?;
         let samples = run.robot.rows.len() + run.compare.as_ref().map_or(0, |c| c.rows.len());
         session.status = format!(
-            "opened {name}: {samples} samples at {} Hz to t = {} s, each equal to its scenario simulated here",
+            "opened {name}: {samples} samples at {} Hz to t = {} s, each equal to its scenario simulated here{}",
             crate::text::number(run.sample_hz),
-            seconds(session.sim.time_s())
+            seconds(run.checked.end_s),
+            stopped_note(stopped)
         );
         Ok(session)
     }
@@ -212,11 +228,12 @@ impl Session {
         };
         let second = second_of(&run.scenario, name.to_string()).map_err(param)?;
         let mut session = Self::with_second(live, Some(second)).map_err(param)?;
-        replay(&mut session, name, None, Some(&run.robot))?;
+        let stopped = replay(&mut session, name, None, Some(&run.robot))?;
         session.status = format!(
-            "comparing with {name}: {} samples to t = {} s, each equal to its scenario simulated here",
+            "comparing with {name}: {} samples to t = {} s, each equal to its scenario simulated here{}",
             run.robot.rows.len(),
-            seconds(session.sim.time_s())
+            seconds(run.checked.end_s),
+            stopped_note(stopped)
         );
         Ok(session)
     }

@@ -125,6 +125,8 @@ const STATUS_S: f64 = 8.0;
 const MAX_CAMERA_DT_S: f32 = 0.5;
 /// How long an event's toast shows, simulated s.
 const TOAST_S: f64 = 3.0;
+/// Most event messages shown at once (the newest).
+const MAX_TOASTS: usize = 3;
 
 impl ViewerState {
     /// A viewer on `scenario`, paused at t = 0 unless `play`.
@@ -203,6 +205,9 @@ impl ViewerState {
             self.toasts.push((name, now + TOAST_S));
         }
         self.toasts.retain(|(_, until)| *until > now);
+        // The newest few: a run opened late, or many events at once, do not fill the corner.
+        let older = self.toasts.len().saturating_sub(MAX_TOASTS);
+        self.toasts.drain(..older);
     }
 
     /// Simulates until `t_s` (to open with the plots' window already full).

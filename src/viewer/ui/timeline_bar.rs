@@ -98,7 +98,7 @@ pub fn timeline(
 }
 
 /// Most event buttons the bar shows (the latest).
-const EVENT_BUTTONS: usize = 6;
+const EVENT_BUTTONS: usize = 3;
 
 fn step_back_buttons(ui: &mut egui::Ui, first_s: f64, actions: &mut Vec<Action>) {
     if ui
