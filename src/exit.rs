@@ -1,52 +1,19 @@
 //! The exit status, decided in one place for every command and front end: each error class of the library
 //! maps to one [`ExitClass`], and each class to one number (`mecanum-mrac --help` lists them).
 
-pub use crate::failures::{Diverged, UsageError};
-use crate::headless::RenderError;
-use crate::interrupt::Interrupted;
-use crate::output::OutputError;
-use crate::output::video::VideoError;
-use crate::scenario::ScenarioError;
-use crate::sim::ParamError;
-use crate::sweep::SweepError;
-use crate::sweep::partial::PartialError;
-use crate::sweep::runner::RunError;
-use crate::viewer::error::ViewerError;
+pub use mecanum_core::failures::{Diverged, UsageError};
+use mecanum_core::scenario::ScenarioError;
+use mecanum_core::sim::ParamError;
+use mecanum_core::sweep::SweepError;
+use mecanum_io::interrupt::Interrupted;
+use mecanum_io::output::OutputError;
+use mecanum_io::output::video::VideoError;
+use mecanum_render::headless::RenderError;
+use mecanum_runs::sweep::partial::PartialError;
+use mecanum_runs::sweep::runner::RunError;
+use mecanum_viewer::error::ViewerError;
 
-/// What kind of end a run came to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum ExitClass {
-    /// A file-system operation failed while working (disk full, permission denied, read-only), or something
-    /// else went wrong that the user's input did not cause: 1.
-    Failure,
-    /// Input the user can correct: an option, a scenario field, an output path of the wrong kind, an input
-    /// file that is missing or not this tool's; always found before any work: 2.
-    Invalid,
-    /// A robot diverged; what was computed up to then is written: 3.
-    Diverged,
-    /// A signal ended the run: 128 + its number.
-    Signal(i32),
-    /// Standard output's reader went away (`| head`): 141, as a shell reports SIGPIPE, with no message.
-    ClosedStdout,
-}
-
-impl ExitClass {
-    /// The process's exit status.
-    pub fn code(self) -> u8 {
-        match self {
-            Self::Failure => 1,
-            Self::Invalid => 2,
-            Self::Diverged => 3,
-            Self::Signal(n) => u8::try_from(128 + n).unwrap_or(1),
-            Self::ClosedStdout => 141,
-        }
-    }
-
-    /// Whether the run ends without a message (the reader of its output is gone).
-    pub fn is_silent(self) -> bool {
-        self == Self::ClosedStdout
-    }
-}
+pub use mecanum_core::exit::ExitClass;
 
 fn output_class(e: &OutputError) -> ExitClass {
     if e.is_closed_stdout() {
@@ -97,8 +64,8 @@ fn own_class(e: &(dyn std::error::Error + 'static)) -> Option<ExitClass> {
             RunError::Figure(_) | RunError::Stopped { .. } => ExitClass::Failure,
         });
     }
-    if let Some(e) = e.downcast_ref::<crate::simulate::SimulateError>() {
-        use crate::simulate::SimulateError as S;
+    if let Some(e) = e.downcast_ref::<mecanum_runs::simulate::SimulateError>() {
+        use mecanum_runs::simulate::SimulateError as S;
         return Some(match e {
             S::Param(_) | S::Usage(_) => ExitClass::Invalid,
             S::Output(o) => output_class(o),
@@ -106,18 +73,20 @@ fn own_class(e: &(dyn std::error::Error + 'static)) -> Option<ExitClass> {
             S::Json(_) | S::Recording(_) | S::Toml(_) => ExitClass::Failure,
         });
     }
-    if let Some(e) = e.downcast_ref::<crate::figures::FiguresError>() {
-        use crate::figures::FiguresError as F;
+    if let Some(e) = e.downcast_ref::<mecanum_runs::figures::FiguresError>() {
+        use mecanum_runs::figures::FiguresError as F;
         return Some(match e {
             F::Usage(_) | F::Param(_) => ExitClass::Invalid,
-            F::Output(o) | F::Figure(crate::figures::FigureError::Output(o)) => output_class(o),
+            F::Output(o) | F::Figure(mecanum_runs::figures::FigureError::Output(o)) => {
+                output_class(o)
+            }
             F::Interrupted(i) => ExitClass::Signal(i.signal),
             F::Figure(_) => ExitClass::Failure,
         });
     }
-    if let Some(e) = e.downcast_ref::<crate::figures::FigureError>() {
+    if let Some(e) = e.downcast_ref::<mecanum_runs::figures::FigureError>() {
         return Some(match e {
-            crate::figures::FigureError::Output(o) => output_class(o),
+            mecanum_runs::figures::FigureError::Output(o) => output_class(o),
             _ => ExitClass::Failure,
         });
     }
@@ -134,8 +103,8 @@ fn own_class(e: &(dyn std::error::Error + 'static)) -> Option<ExitClass> {
         return Some(ExitClass::Diverged);
     }
     if e.is::<ScenarioError>()
-        || e.is::<crate::recording::ReadError>()
-        || e.is::<crate::viewer::replay::ReplayError>()
+        || e.is::<mecanum_core::recorded::file::ReadError>()
+        || e.is::<mecanum_viewer::replay::ReplayError>()
         || e.is::<ParamError>()
         || e.is::<SweepError>()
         || e.is::<UsageError>()

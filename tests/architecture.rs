@@ -1,6 +1,9 @@
-//! The module structure docs/ARCHITECTURE.md describes, read from the source: no import circle between any
-//! two modules of `src/` (a parent depends on its children; a child using its parent's items is no circle), the viewer's core never names
-//! the platform (no `cfg(target_arch)` under `src/viewer/`), and no function returns `Result<_, String>`.
+//! The structure docs/ARCHITECTURE.md describes, read from the source and from Cargo: the crates depend on one
+//! another in one order and the low ones on no graphics crate (`cargo metadata`); within each crate no two
+//! modules import each other around a circle (a parent depends on its children; a child using its parent's
+//! items is no circle); the viewer's core never names the platform (no `cfg(target_arch)` in
+//! `crates/viewer/src` but the hosts' own folders and their two declarations); and no function returns
+//! `Result<_, String>`.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -134,21 +137,55 @@ fn paths(text: &str) -> Vec<Vec<String>> {
     out
 }
 
-fn sources() -> (PathBuf, Vec<PathBuf>) {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let mut files = Vec::new();
-    rust_files(&src, &mut files);
-    files.sort();
-    (src, files)
+/// Each crate's source folder (this package's `src/` and every `crates/*/src`), with its Rust files.
+fn crates() -> Vec<(PathBuf, Vec<PathBuf>)> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut dirs = vec![root.join("src")];
+    let mut members: Vec<PathBuf> = std::fs::read_dir(root.join("crates"))
+        .expect("crates")
+        .map(|e| e.expect("entry").path().join("src"))
+        .collect();
+    members.sort();
+    dirs.extend(members);
+    dirs.into_iter()
+        .map(|src| {
+            let mut files = Vec::new();
+            rust_files(&src, &mut files);
+            files.sort();
+            (src, files)
+        })
+        .collect()
 }
 
 #[test]
 fn no_two_modules_import_each_other_around_a_circle() {
-    let (src, files) = sources();
-    let modules: BTreeSet<String> = files.iter().map(|f| module_of(&src, f)).collect();
+    let mut all_modules = 0;
+    let mut all_edges = 0;
+    let mut circles = Vec::new();
+    for (src, files) in crates() {
+        let (modules, edges, found) = circles_of(&src, &files);
+        all_modules += modules;
+        all_edges += edges;
+        circles.extend(found.into_iter().map(|c| format!("{}: {c}", src.display())));
+    }
+    assert!(
+        all_modules > 60,
+        "the source was read: {all_modules} modules"
+    );
+    assert!(all_edges > 150, "imports were found");
+    assert!(
+        circles.is_empty(),
+        "import circles:\n{}",
+        circles.join("\n")
+    );
+}
+
+/// The modules of one crate, its import edges, and the circles among them.
+fn circles_of(src: &Path, files: &[PathBuf]) -> (usize, usize, Vec<String>) {
+    let modules: BTreeSet<String> = files.iter().map(|f| module_of(src, f)).collect();
     let mut edges: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
-    for file in &files {
-        let module = module_of(&src, file);
+    for file in files {
+        let module = module_of(src, file);
         let text = code(&std::fs::read_to_string(file).expect("read"));
         let targets = edges.entry(module.clone()).or_default();
         for path in paths(&text) {
@@ -196,42 +233,37 @@ fn no_two_modules_import_each_other_around_a_circle() {
             }
         }
     }
-    assert!(
-        modules.len() > 60,
-        "the source was read: {} modules",
-        modules.len()
-    );
-    assert!(
-        edges.values().map(BTreeSet::len).sum::<usize>() > 150,
-        "imports were found"
-    );
-    assert!(
-        circles.is_empty(),
-        "import circles:\n{}",
-        circles.join("\n")
-    );
+    let count = edges.values().map(BTreeSet::len).sum();
+    (modules.len(), count, circles)
 }
 
 #[test]
 fn the_viewer_core_never_names_the_platform_and_no_error_is_a_bare_string() {
-    let (src, files) = sources();
     let mut named = Vec::new();
     let mut strings = Vec::new();
-    for file in &files {
-        let text = std::fs::read_to_string(file).expect("read");
-        let body = code(&text);
-        let rel = file
-            .strip_prefix(&src)
-            .expect("under src")
-            .display()
-            .to_string();
-        if rel.starts_with("viewer/") && body.contains("target_arch") {
-            named.push(rel.clone());
-        }
-        for (n, line) in body.lines().enumerate() {
-            let compact: String = line.chars().filter(|c| !c.is_whitespace()).collect();
-            if compact.contains(",String>{") && compact.contains("->Result<") {
-                strings.push(format!("{rel}:{}", n + 1));
+    for (src, files) in crates() {
+        let viewer = src.ends_with("crates/viewer/src");
+        for file in &files {
+            let text = std::fs::read_to_string(file).expect("read");
+            let body = code(&text);
+            let rel = file
+                .strip_prefix(&src)
+                .expect("under src")
+                .display()
+                .to_string();
+            let host = rel.starts_with("native/") || rel.starts_with("web/");
+            // The crate root declares the two hosts, each for its platform; nothing else may.
+            let declared = body
+                .replace("#[cfg(not(target_arch = \"wasm32\"))]\npub mod native;", "")
+                .replace("#[cfg(target_arch = \"wasm32\")]\npub mod web;", "");
+            if viewer && !host && declared.contains("target_arch") {
+                named.push(rel.clone());
+            }
+            for (n, line) in body.lines().enumerate() {
+                let compact: String = line.chars().filter(|c| !c.is_whitespace()).collect();
+                if compact.contains(",String>{") && compact.contains("->Result<") {
+                    strings.push(format!("{}/{rel}:{}", src.display(), n + 1));
+                }
             }
         }
     }
@@ -240,4 +272,117 @@ fn the_viewer_core_never_names_the_platform_and_no_error_is_a_bare_string() {
         "the viewer's core names the platform in {named:?}"
     );
     assert!(strings.is_empty(), "errors as bare strings at {strings:?}");
+}
+
+/// This workspace's packages and, for each, the packages its normal (not dev) dependencies reach, with the
+/// members' features as `features` (extra arguments of `cargo metadata`) choose.
+fn dependency_closures(features: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
+    let out = std::process::Command::new(env!("CARGO"))
+        .args(["metadata", "--format-version", "1", "--offline"])
+        .args(features)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("cargo metadata runs");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let meta: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let name_of = |id: &str| -> String {
+        meta["packages"]
+            .as_array()
+            .and_then(|ps| ps.iter().find(|p| p["id"] == id))
+            .and_then(|p| p["name"].as_str())
+            .unwrap_or(id)
+            .to_string()
+    };
+    let mut direct: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    for node in meta["resolve"]["nodes"].as_array().expect("nodes") {
+        let deps = node["deps"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter(|d| {
+                d["dep_kinds"]
+                    .as_array()
+                    .into_iter()
+                    .flatten()
+                    .any(|k| k["kind"].is_null())
+            })
+            .map(|d| name_of(d["pkg"].as_str().unwrap_or_default()))
+            .collect();
+        direct.insert(name_of(node["id"].as_str().unwrap_or_default()), deps);
+    }
+    let members: Vec<String> = meta["workspace_members"]
+        .as_array()
+        .expect("members")
+        .iter()
+        .map(|m| name_of(m.as_str().unwrap_or_default()))
+        .collect();
+    members
+        .into_iter()
+        .map(|m| {
+            let mut seen = BTreeSet::new();
+            let mut stack = direct.get(&m).cloned().unwrap_or_default();
+            while let Some(p) = stack.pop() {
+                if seen.insert(p.clone()) {
+                    stack.extend(direct.get(&p).cloned().unwrap_or_default());
+                }
+            }
+            (m, seen)
+        })
+        .collect()
+}
+
+#[test]
+fn the_crates_depend_on_one_another_in_one_order_and_the_low_ones_on_no_graphics() {
+    let closures = dependency_closures(&[]);
+    let order = [
+        "mecanum-core",
+        "mecanum-scene",
+        "mecanum-io",
+        "mecanum-render",
+        "mecanum-runs",
+        "mecanum-viewer",
+        "mecanum-mrac",
+    ];
+    for (k, name) in order.iter().enumerate() {
+        let reached = closures
+            .get(*name)
+            .unwrap_or_else(|| panic!("no package {name}"));
+        for higher in &order[k + 1..] {
+            assert!(!reached.contains(*higher), "{name} reaches {higher}");
+        }
+    }
+    // What draws (a GPU, a window, a UI) is out of reach of the simulation, the scene and the runs.
+    for name in [
+        "mecanum-core",
+        "mecanum-scene",
+        "mecanum-io",
+        "mecanum-runs",
+    ] {
+        for graphics in ["wgpu", "winit", "egui", "egui-wgpu"] {
+            assert!(
+                !closures[name].contains(graphics),
+                "{name} reaches {graphics}"
+            );
+        }
+    }
+    assert!(
+        closures["mecanum-render"].contains("wgpu"),
+        "the graph was read"
+    );
+    // The Python package simulates and sweeps without a graphics crate: rendering is its `render` feature.
+    let simulation_only = dependency_closures(&["--no-default-features"]);
+    for graphics in ["wgpu", "winit", "egui"] {
+        assert!(
+            !simulation_only["mecanum-mrac-python"].contains(graphics),
+            "the Python package without `render` reaches {graphics}"
+        );
+    }
+    assert!(
+        closures["mecanum-mrac-python"].contains("wgpu"),
+        "with it, frames"
+    );
 }

@@ -30,10 +30,10 @@ pub fn detached<T: Send>(py: Python<'_>, work: impl FnOnce() -> T + Send) -> PyR
                     }
                     Err(mpsc::RecvTimeoutError::Timeout) => {
                         if let Err(signal) = Python::attach(|py| py.check_signals()) {
-                            mecanum_mrac::interrupt::request_ctrl_c();
+                            mecanum_io::interrupt::request_ctrl_c();
                             // The work notices at its next check and unwinds; what it returns is dropped.
                             let _ = result.recv();
-                            mecanum_mrac::interrupt::clear();
+                            mecanum_io::interrupt::clear();
                             return Err(signal);
                         }
                     }

@@ -1,7 +1,7 @@
 //! The package's exceptions and how the library's errors become them: each carries exactly the message the
 //! command line prints for the same mistake.
 
-use mecanum_mrac::error_text;
+use mecanum_core::error_text;
 use pyo3::PyErr;
 use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyValueError};
 
@@ -30,17 +30,17 @@ fn text(error: &(dyn std::error::Error + 'static)) -> String {
 }
 
 /// A scenario's refusal.
-pub fn scenario(error: &mecanum_mrac::scenario::ScenarioError) -> PyErr {
+pub fn scenario(error: &mecanum_core::scenario::ScenarioError) -> PyErr {
     ScenarioError::new_err(text(error))
 }
 
 /// A parameter's refusal.
-pub fn param(error: &mecanum_mrac::sim::ParamError) -> PyErr {
+pub fn param(error: &mecanum_core::sim::ParamError) -> PyErr {
     ParamError::new_err(text(error))
 }
 
 /// An output file that could not be written.
-pub fn output(error: &mecanum_mrac::output::OutputError) -> PyErr {
+pub fn output(error: &mecanum_io::output::OutputError) -> PyErr {
     PyOSError::new_err(text(error))
 }
 
@@ -50,8 +50,8 @@ pub fn interrupted() -> PyErr {
 }
 
 /// `simulate`'s errors.
-pub fn simulate(error: &mecanum_mrac::simulate::SimulateError) -> PyErr {
-    use mecanum_mrac::simulate::SimulateError as E;
+pub fn simulate(error: &mecanum_runs::simulate::SimulateError) -> PyErr {
+    use mecanum_runs::simulate::SimulateError as E;
     match error {
         E::Param(e) => param(e),
         E::Usage(e) => PyValueError::new_err(text(e)),
@@ -63,9 +63,9 @@ pub fn simulate(error: &mecanum_mrac::simulate::SimulateError) -> PyErr {
 }
 
 /// `sweep`'s errors.
-pub fn sweep(error: &mecanum_mrac::sweep::runner::RunError) -> PyErr {
-    use mecanum_mrac::sweep::SweepError;
-    use mecanum_mrac::sweep::runner::RunError;
+pub fn sweep(error: &mecanum_runs::sweep::runner::RunError) -> PyErr {
+    use mecanum_core::sweep::SweepError;
+    use mecanum_runs::sweep::runner::RunError;
     match error {
         RunError::Interrupted(_) => interrupted(),
         RunError::Sweep(SweepError::Scenario(e)) => scenario(e),
@@ -75,8 +75,9 @@ pub fn sweep(error: &mecanum_mrac::sweep::runner::RunError) -> PyErr {
 }
 
 /// `render`'s errors.
-pub fn render(error: &mecanum_mrac::headless::RenderError) -> PyErr {
-    use mecanum_mrac::headless::RenderError as E;
+#[cfg(feature = "render")]
+pub fn render(error: &mecanum_render::headless::RenderError) -> PyErr {
+    use mecanum_render::headless::RenderError as E;
     match error {
         E::Param(e) => param(e),
         E::Interrupted(_) => interrupted(),

@@ -1,9 +1,11 @@
-//! The native half of the `mecanum_mrac` Python package: thin PyO3 wrappers over the library the command line
-//! uses, so that a Python result and the command line's are the same numbers. The Python half
+//! The native half of the `mecanum_mrac` Python package: thin PyO3 wrappers over the crates the command line
+//! uses, so that a Python result and the command line's are the same numbers. Simulating and sweeping link
+//! no graphics crate; `render` (frames as arrays) is the `render` feature, on by default. The Python half
 //! (`mecanum_mrac/__init__.py`) shapes them into `Run`, `Snapshot` and tables.
 
 mod detach;
 mod errors;
+#[cfg(feature = "render")]
 mod render;
 mod scenario;
 mod simulate;
@@ -27,8 +29,11 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(simulate::columns, m)?)?;
     m.add_function(wrap_pyfunction!(simulate::time_rust_run, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::sweep, m)?)?;
-    m.add_function(wrap_pyfunction!(render::render, m)?)?;
-    m.add_function(wrap_pyfunction!(render::video, m)?)?;
+    #[cfg(feature = "render")]
+    {
+        m.add_function(wrap_pyfunction!(render::render, m)?)?;
+        m.add_function(wrap_pyfunction!(render::video, m)?)?;
+    }
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -4,12 +4,12 @@
 use crate::detach::detached;
 use crate::errors;
 use crate::scenario::PyScenario;
-use mecanum_mrac::headless::{self, FrameRenderer, RenderError, RenderOptions, SceneRunner};
-use mecanum_mrac::interrupt;
-use mecanum_mrac::render::camera::CameraPreset;
-use mecanum_mrac::render::context::BackendChoice;
-use mecanum_mrac::render::scene::SceneOptions;
-use mecanum_mrac::scenario::compare::Comparison;
+use mecanum_core::scenario::compare::Comparison;
+use mecanum_io::interrupt;
+use mecanum_render::context::BackendChoice;
+use mecanum_render::headless::{self, FrameRenderer, RenderError, RenderOptions, SceneRunner};
+use mecanum_scene::camera::CameraPreset;
+use mecanum_scene::scene::SceneOptions;
 use numpy::{PyArray1, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 use std::path::PathBuf;

@@ -2,8 +2,8 @@
 //! and overrides, so that a sweep or a render starts from exactly what the command line would read.
 
 use crate::errors;
-use mecanum_mrac::scenario::builtin;
-use mecanum_mrac::scenario::{Scenario, Source};
+use mecanum_core::scenario::builtin;
+use mecanum_core::scenario::{Scenario, Source};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 

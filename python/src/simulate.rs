@@ -4,11 +4,11 @@
 use crate::detach::detached;
 use crate::errors;
 use crate::scenario::PyScenario;
-use mecanum_mrac::interrupt;
-use mecanum_mrac::output::csv;
-use mecanum_mrac::run::{self, RunSummary, Sampling};
-use mecanum_mrac::scenario::Scenario;
-use mecanum_mrac::simulate::{SimulateError, compare_sampling, metrics_json};
+use mecanum_core::csv;
+use mecanum_core::run::{self, RunSummary, Sampling};
+use mecanum_core::scenario::Scenario;
+use mecanum_io::interrupt;
+use mecanum_runs::simulate::{SimulateError, compare_sampling, metrics_json};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

@@ -4,8 +4,8 @@
 use crate::detach::detached;
 use crate::errors;
 use crate::scenario::PyScenario;
-use mecanum_mrac::interrupt;
-use mecanum_mrac::sim::{Checkpoint, ControllerConfig, Divergence, Event, PlantParams, Simulation};
+use mecanum_core::sim::{Checkpoint, ControllerConfig, Divergence, Event, PlantParams, Simulation};
+use mecanum_io::interrupt;
 use nalgebra::{SVector, Vector3};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};

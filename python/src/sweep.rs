@@ -4,10 +4,10 @@
 use crate::detach::detached;
 use crate::errors;
 use crate::scenario::PyScenario;
-use mecanum_mrac::sweep::plan::Plan;
-use mecanum_mrac::sweep::runner::{SweepOptions, run_sweep};
-use mecanum_mrac::sweep::spec::Vary;
-use mecanum_mrac::sweep::table::Table;
+use mecanum_core::sweep::plan::Plan;
+use mecanum_core::sweep::spec::Vary;
+use mecanum_core::sweep::table::Table;
+use mecanum_runs::sweep::runner::{SweepOptions, run_sweep};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
@@ -32,7 +32,7 @@ pub fn sweep<'py>(
         .iter()
         .map(|(key, spec)| Vary::parse(&format!("{key}={spec}")))
         .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| PyValueError::new_err(mecanum_mrac::error_text(&e)))?;
+        .map_err(|e| PyValueError::new_err(mecanum_core::error_text(&e)))?;
     let plan = Plan::with_source(
         &scenario.spec,
         scenario.source(),
@@ -42,8 +42,8 @@ pub fn sweep<'py>(
         yes,
     )
     .map_err(|e| match e {
-        mecanum_mrac::sweep::SweepError::Scenario(e) => errors::scenario(&e),
-        other => PyValueError::new_err(mecanum_mrac::error_text(&other)),
+        mecanum_core::sweep::SweepError::Scenario(e) => errors::scenario(&e),
+        other => PyValueError::new_err(mecanum_core::error_text(&other)),
     })?;
     if jobs == Some(0) {
         return Err(PyValueError::new_err(

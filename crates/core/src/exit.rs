@@ -1,0 +1,37 @@
+//! The class of end a run came to, which the command line maps to its exit status (`mecanum-mrac --help`
+//! lists the numbers).
+
+/// What kind of end a run came to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExitClass {
+    /// A file-system operation failed while working (disk full, permission denied, read-only), or something
+    /// else went wrong that the user's input did not cause: 1.
+    Failure,
+    /// Input the user can correct: an option, a scenario field, an output path of the wrong kind, an input
+    /// file that is missing or not this tool's; always found before any work: 2.
+    Invalid,
+    /// A robot diverged; what was computed up to then is written: 3.
+    Diverged,
+    /// A signal ended the run: 128 + its number.
+    Signal(i32),
+    /// Standard output's reader went away (`| head`): 141, as a shell reports SIGPIPE, with no message.
+    ClosedStdout,
+}
+
+impl ExitClass {
+    /// The process's exit status.
+    pub fn code(self) -> u8 {
+        match self {
+            Self::Failure => 1,
+            Self::Invalid => 2,
+            Self::Diverged => 3,
+            Self::Signal(n) => u8::try_from(128 + n).unwrap_or(1),
+            Self::ClosedStdout => 141,
+        }
+    }
+
+    /// Whether the run ends without a message (the reader of its output is gone).
+    pub fn is_silent(self) -> bool {
+        self == Self::ClosedStdout
+    }
+}
