@@ -4,7 +4,7 @@
 //! the workspace's crates, lowest first (docs/ARCHITECTURE.md draws the graph):
 //!
 //! - `mecanum-core`: [`scenario`], [`sim`], [`run`], [`metrics`], the CSV row, sweep plans, runs read back
-//!   ([`recorded`]), exit classes; no graphics, and it builds for the browser.
+//!   ([`recording`]), exit classes; no graphics, and it builds for the browser.
 //! - `mecanum-scene`: the [`world`] around the robot and each frame's scene as data, what every plot shows.
 //! - `mecanum-io`: output files that appear whole or not at all, signals ([`interrupt`]).
 //! - `mecanum-render`: wgpu, the HUD, `render`'s [`headless`] frames.
@@ -18,7 +18,7 @@
 #[cfg(not(target_arch = "wasm32"))]
 pub mod exit;
 
-pub use mecanum_core::{error_text, failures, input, metrics, recorded, run, scenario, sim, text};
+pub use mecanum_core::{error_text, failures, input, metrics, run, scenario, sim, text};
 #[cfg(not(target_arch = "wasm32"))]
 pub use mecanum_io::interrupt;
 pub use mecanum_render::fonts;
@@ -49,11 +49,17 @@ pub mod render {
     pub use mecanum_scene::{camera, mesh, picking, scene};
 }
 
-/// Recordings: written by `simulate` (`mecanum-runs`), read back from a file (`mecanum-core`).
-#[cfg(not(target_arch = "wasm32"))]
+/// Recordings: read back and checked (`mecanum-core`: [`recording::read`], [`recording::check`],
+/// [`recording::file`]), written by `simulate` (`mecanum-runs`: [`recording::write`], its messages and its
+/// predicted size).
 pub mod recording {
-    pub use mecanum_core::recorded::file::{ReadError, RecordedRobot, Recording, open, read_mcap};
-    pub use mecanum_runs::recording::*;
+    #[cfg(not(target_arch = "wasm32"))]
+    pub use mecanum_core::recording::file::{ReadError, open, read_mcap};
+    pub use mecanum_core::recording::*;
+    #[cfg(not(target_arch = "wasm32"))]
+    pub use mecanum_runs::recording::{
+        Recorder, RecordingError, Track, sample, scene, size, write,
+    };
 }
 
 /// Sweeps: their plans (`mecanum-core`), their words (`mecanum-scene`), running them (`mecanum-runs`).

@@ -84,11 +84,10 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
-            let class = mecanum_mrac::exit::classify(error.as_ref());
-            if !class.is_silent() {
-                eprintln!("error: {}", mecanum_mrac::error_text(error.as_ref()));
+            if !error.class.is_silent() {
+                eprintln!("error: {error}");
             }
-            ExitCode::from(class.code())
+            ExitCode::from(error.class.code())
         }
     }
 }

@@ -271,7 +271,7 @@ fn well_formed_recordings_that_do_not_replay_are_refused_by_inspect_naming_what_
     edited.edit_messages(sample, |k, body| {
         if k == 100 {
             let data = mcap_craft::message_data(body).to_vec();
-            let mut row = mecanum_mrac::recorded::wire::decode_row(&data[..]).expect("decodes");
+            let mut row = mecanum_mrac::recording::wire::decode_row(&data[..]).expect("decodes");
             row[2] += 0.25;
             body.truncate(22);
             body.extend(encode_row(&row));
@@ -318,7 +318,7 @@ fn well_formed_recordings_that_do_not_replay_are_refused_by_inspect_naming_what_
     let mut far = craft.clone();
     far.edit_messages(sample, |k, body| {
         if k == 150 {
-            let mut row = mecanum_mrac::recorded::wire::decode_row(mcap_craft::message_data(body))
+            let mut row = mecanum_mrac::recording::wire::decode_row(mcap_craft::message_data(body))
                 .expect("decodes");
             row[0] = 1e300;
             body.truncate(22);
@@ -363,7 +363,7 @@ fn well_formed_recordings_that_do_not_replay_are_refused_by_inspect_naming_what_
     // A forged event label (its chunk's CRC recomputed).
     let events = pair.channel("/events");
     let mut forged = pair.clone();
-    let log = mecanum_mrac::recorded::wire::LogEntry {
+    let log = mecanum_mrac::recording::wire::LogEntry {
         message: "completed yes".into(),
         name: "robot".into(),
     };

@@ -224,7 +224,7 @@ fn no_mutated_recording_panics_hangs_or_holds_much_memory() {
                 .expect("runs"),
         );
         let bytes = std::fs::read(&path).expect("read");
-        mecanum_mrac::recorded::mcap::parse(&bytes).expect("the valid file reads");
+        mecanum_mrac::recording::read::parse(&bytes).expect("the valid file reads");
         let craft = Craft::parse(&bytes);
         goods.push((bytes, craft));
     }
@@ -239,7 +239,7 @@ fn no_mutated_recording_panics_hangs_or_holds_much_memory() {
         let base = IN_USE.load(Ordering::Relaxed);
         PEAK.store(base, Ordering::Relaxed);
         let t = Instant::now();
-        let result = mecanum_mrac::recorded::mcap::parse(&bytes);
+        let result = mecanum_mrac::recording::read::parse(&bytes);
         slowest = slowest.max(t.elapsed());
         peak_bytes = peak_bytes.max(PEAK.load(Ordering::Relaxed).saturating_sub(base));
         if let Err(e) = &result {

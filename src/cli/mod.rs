@@ -16,9 +16,8 @@ use mecanum_mrac::exit::UsageError;
 use mecanum_mrac::scenario::compare::Comparison;
 use mecanum_mrac::scenario::{Scenario, ScenarioError};
 
-/// What every command returns: the library's errors, which `mecanum_mrac::exit::classify` turns into the
-/// exit status.
-pub type Outcome = anyhow::Result<()>;
+/// What every command returns: an error with the class it arose with (`mecanum_mrac::exit`).
+pub use mecanum_mrac::exit::Outcome;
 
 #[derive(Parser, Debug)]
 #[command(

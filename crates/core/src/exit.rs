@@ -35,3 +35,60 @@ impl ExitClass {
         self == Self::ClosedStdout
     }
 }
+
+/// An error that knows its [`ExitClass`]. Every error a command can return implements it where the error is
+/// defined, so a new error type cannot fall into "failure" unnoticed: the command line accepts only errors
+/// that implement it (`mecanum_mrac::exit::CliError`).
+pub trait Classify {
+    /// The class of end this error brings a run to.
+    fn exit_class(&self) -> ExitClass;
+}
+
+impl Classify for crate::scenario::ScenarioError {
+    fn exit_class(&self) -> ExitClass {
+        ExitClass::Invalid
+    }
+}
+
+impl Classify for crate::sim::ParamError {
+    fn exit_class(&self) -> ExitClass {
+        ExitClass::Invalid
+    }
+}
+
+impl Classify for crate::failures::UsageError {
+    fn exit_class(&self) -> ExitClass {
+        ExitClass::Invalid
+    }
+}
+
+impl Classify for crate::failures::Diverged {
+    fn exit_class(&self) -> ExitClass {
+        ExitClass::Diverged
+    }
+}
+
+impl Classify for crate::sweep::SweepError {
+    fn exit_class(&self) -> ExitClass {
+        ExitClass::Invalid
+    }
+}
+
+impl Classify for crate::input::InputError {
+    fn exit_class(&self) -> ExitClass {
+        ExitClass::Invalid
+    }
+}
+
+impl Classify for crate::recording::read::McapError {
+    fn exit_class(&self) -> ExitClass {
+        ExitClass::Invalid
+    }
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+impl Classify for crate::recording::file::ReadError {
+    fn exit_class(&self) -> ExitClass {
+        ExitClass::Invalid
+    }
+}

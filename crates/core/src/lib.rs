@@ -7,7 +7,8 @@
 //! - [`run`]: drives a simulation over a scenario, sampling for output; [`metrics`] summarises it.
 //! - [`csv`]: a sample as the CSV row every output writes.
 //! - [`sweep`]: the plan of a sweep (its keys, points, rows and manifest), without running it.
-//! - [`recorded`]: a run read back from a recording or a CSV, and the check every reader runs.
+//! - [`recording`]: a run read back from a recording or a CSV ([`recording::read`], [`recording::file`]), and
+//!   the check every reader runs.
 //! - [`exit`]: the class of every error, which the command line maps to its exit status.
 //! - [`failures`], [`input`], [`text`]: errors no one module owns, input files read with a bound, numbers and
 //!   values as messages show them.
@@ -17,7 +18,7 @@ pub mod exit;
 pub mod failures;
 pub mod input;
 pub mod metrics;
-pub mod recorded;
+pub mod recording;
 pub mod run;
 pub mod scenario;
 pub mod sim;

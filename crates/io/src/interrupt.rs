@@ -20,10 +20,10 @@ pub struct Interrupted {
     pub signal: i32,
 }
 
-impl Interrupted {
-    /// The conventional exit status: 128 + the signal number (130 for Ctrl-C, 143 for SIGTERM).
-    pub fn exit_code(self) -> i32 {
-        128 + self.signal
+impl mecanum_core::exit::Classify for Interrupted {
+    /// 128 + the signal number (130 for Ctrl-C, 143 for SIGTERM).
+    fn exit_class(&self) -> mecanum_core::exit::ExitClass {
+        mecanum_core::exit::ExitClass::Signal(self.signal)
     }
 }
 

@@ -7,6 +7,7 @@ use crate::context::{BackendChoice, ContextError, GpuContext};
 use crate::limits::FrameLimits;
 use crate::offscreen::{OFFSCREEN_FORMAT, OffscreenError, OffscreenTarget};
 use crate::renderer::{DEPTH_FORMAT, Renderer};
+use mecanum_core::exit::{Classify, ExitClass};
 use mecanum_core::scenario::Scenario;
 use mecanum_core::scenario::compare::Comparison;
 use mecanum_core::sim::{Divergence, ParamError, Simulation, Snapshot};
@@ -97,17 +98,15 @@ pub enum RenderError {
     Diverged(Divergence),
 }
 
-impl RenderError {
-    /// The exit status this error deserves: 2 for input the user can correct, 3 for a divergence, 128 + the
-    /// signal for an interrupt, 1 for a failure while working.
-    pub fn exit_code(&self) -> i32 {
+impl Classify for RenderError {
+    fn exit_class(&self) -> ExitClass {
         match self {
-            Self::Param(_) => 2,
-            Self::Output(e) if e.is_usage() => 2,
-            Self::Video(e) if e.is_usage() => 2,
-            Self::Diverged(_) => 3,
-            Self::Interrupted(i) => i.exit_code(),
-            _ => 1,
+            Self::Param(_) => ExitClass::Invalid,
+            Self::Output(o) => o.exit_class(),
+            Self::Video(v) => v.exit_class(),
+            Self::Diverged(_) => ExitClass::Diverged,
+            Self::Interrupted(i) => i.exit_class(),
+            _ => ExitClass::Failure,
         }
     }
 }

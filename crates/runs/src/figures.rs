@@ -688,3 +688,24 @@ mod tests {
         );
     }
 }
+
+impl mecanum_core::exit::Classify for FigureError {
+    fn exit_class(&self) -> mecanum_core::exit::ExitClass {
+        match self {
+            Self::Output(o) => o.exit_class(),
+            _ => mecanum_core::exit::ExitClass::Failure,
+        }
+    }
+}
+
+impl mecanum_core::exit::Classify for FiguresError {
+    fn exit_class(&self) -> mecanum_core::exit::ExitClass {
+        use mecanum_core::exit::ExitClass;
+        match self {
+            Self::Usage(_) | Self::Param(_) => ExitClass::Invalid,
+            Self::Output(o) => o.exit_class(),
+            Self::Figure(f) => f.exit_class(),
+            Self::Interrupted(i) => i.exit_class(),
+        }
+    }
+}

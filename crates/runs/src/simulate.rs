@@ -7,7 +7,7 @@ use crate::recording::{Recorder, RecordingError, size, topics};
 use mecanum_core::csv;
 use mecanum_core::failures::UsageError;
 use mecanum_core::metrics::MetricsAccumulator;
-use mecanum_core::recorded::limits::{SAMPLES_LIMIT, STEPS_LIMIT, WRITE_LIMIT_BYTES};
+use mecanum_core::recording::limits::{SAMPLES_LIMIT, STEPS_LIMIT, WRITE_LIMIT_BYTES};
 use mecanum_core::run::{self, NoMetrics, RunOutcome, RunSummary, Sampling, StepMetrics};
 use mecanum_core::scenario::Scenario;
 use mecanum_core::scenario::compare::Comparison;
@@ -69,7 +69,19 @@ pub enum SimulateError {
     Toml(#[source] toml::ser::Error),
 }
 
-pub use mecanum_core::recorded::is_recording;
+impl mecanum_core::exit::Classify for SimulateError {
+    fn exit_class(&self) -> mecanum_core::exit::ExitClass {
+        use mecanum_core::exit::ExitClass;
+        match self {
+            Self::Param(_) | Self::Usage(_) => ExitClass::Invalid,
+            Self::Output(o) => o.exit_class(),
+            Self::Interrupted(i) => i.exit_class(),
+            Self::Json(_) | Self::Recording(_) | Self::Toml(_) => ExitClass::Failure,
+        }
+    }
+}
+
+pub use mecanum_core::recording::is_recording;
 
 /// The sampling of the second robot, which may have its own sim.dt.
 ///

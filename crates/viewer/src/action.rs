@@ -65,7 +65,7 @@ pub enum Action {
     /// second robot beside the run shown, both from t = 0 on one timeline.
     ShowRun {
         /// The run.
-        run: Box<mecanum_core::recorded::Recording>,
+        run: Box<mecanum_core::recording::Recording>,
         /// Its file name, for messages.
         name: String,
         /// As the second robot.

@@ -79,3 +79,15 @@ pub enum ViewerError {
     #[error("{0}")]
     Diverged(String),
 }
+
+impl mecanum_core::exit::Classify for ViewerError {
+    fn exit_class(&self) -> mecanum_core::exit::ExitClass {
+        use mecanum_core::exit::ExitClass;
+        match self {
+            Self::Output(o) => mecanum_core::exit::Classify::exit_class(o),
+            Self::Interrupted { signal, .. } => ExitClass::Signal(*signal),
+            Self::Diverged(_) => ExitClass::Diverged,
+            _ => ExitClass::Failure,
+        }
+    }
+}

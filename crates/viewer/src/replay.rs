@@ -1,13 +1,13 @@
 //! Opening a recorded run in the viewer. A recording carries its scenario as run, and the simulation is
 //! deterministic: every reader has checked that the scenario simulated here gives every recorded sample to
-//! the last bit (`recorded::check`), so the viewer simulates that scenario again to the last sample and its
+//! the last bit (`recording::check`), so the viewer simulates that scenario again to the last sample and its
 //! timeline holds the recorded run's exact states (every 10 ms, also between samples of a coarser recording).
 //! It scrubs, plays and continues like any run. A recording to compare with must follow the same reference
 //! path from the same start.
 
 use super::plots::PlotBuffers;
 use super::session::{Second, Session};
-use mecanum_core::recorded::{RecordedRobot, Recording};
+use mecanum_core::recording::{RecordedRobot, Recording};
 use mecanum_core::scenario::{Scenario, ScenarioError};
 use mecanum_core::sim::{ParamError, Simulation};
 use mecanum_core::text::{clip, seconds};
@@ -46,6 +46,12 @@ pub enum ReplayError {
     /// A recording on another path, or from another start, cannot be the comparison robot.
     #[error(transparent)]
     OtherPath(Box<OtherPath>),
+}
+
+impl mecanum_core::exit::Classify for ReplayError {
+    fn exit_class(&self) -> mecanum_core::exit::ExitClass {
+        mecanum_core::exit::ExitClass::Invalid
+    }
 }
 
 /// A recording to compare with that follows another reference path or starts elsewhere.

@@ -266,7 +266,7 @@ impl ViewerState {
     /// replay here.
     pub fn show_run(
         &mut self,
-        run: &mecanum_core::recorded::Recording,
+        run: &mecanum_core::recording::Recording,
         name: &str,
         compare: bool,
     ) -> Result<(), super::replay::ReplayError> {

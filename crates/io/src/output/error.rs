@@ -121,3 +121,16 @@ impl OutputError {
         }
     }
 }
+
+impl mecanum_core::exit::Classify for OutputError {
+    fn exit_class(&self) -> mecanum_core::exit::ExitClass {
+        use mecanum_core::exit::ExitClass;
+        if self.is_closed_stdout() {
+            ExitClass::ClosedStdout
+        } else if self.is_usage() {
+            ExitClass::Invalid
+        } else {
+            ExitClass::Failure
+        }
+    }
+}

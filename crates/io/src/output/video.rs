@@ -665,3 +665,13 @@ impl Drop for VideoWriter {
         }
     }
 }
+impl mecanum_core::exit::Classify for VideoError {
+    fn exit_class(&self) -> mecanum_core::exit::ExitClass {
+        use mecanum_core::exit::ExitClass;
+        match self {
+            Self::Output(o) => o.exit_class(),
+            e if e.is_usage() => ExitClass::Invalid,
+            _ => ExitClass::Failure,
+        }
+    }
+}

@@ -120,13 +120,13 @@ impl RobotSample {
 }
 
 /// Decoding, for reading recordings back. The derive writes the fields with tags 1..32 in declaration order
-/// (the schema test below checks that order), which is how [`mecanum_core::recorded::wire::decode_row`] reads them.
+/// (the schema test below checks that order), which is how [`mecanum_core::recording::wire::decode_row`] reads them.
 impl foxglove::Decode for RobotSample {
     type Error = prost::DecodeError;
 
     fn decode(buf: impl foxglove::bytes::Buf) -> Result<Self, Self::Error> {
         Ok(Self::from_values(
-            &mecanum_core::recorded::wire::decode_row(buf)?,
+            &mecanum_core::recording::wire::decode_row(buf)?,
         ))
     }
 }

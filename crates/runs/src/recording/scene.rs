@@ -50,7 +50,7 @@ pub fn timestamp(t_s: f64) -> Timestamp {
 }
 
 /// A simulated time in nanoseconds (what every message is logged at).
-pub use mecanum_core::recorded::time_ns;
+pub use mecanum_core::recording::time_ns;
 
 fn vector(x: f64, y: f64, z: f64) -> Vector3 {
     Vector3 { x, y, z }

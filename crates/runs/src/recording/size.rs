@@ -1,11 +1,11 @@
 //! How many bytes a recording of a run will hold, predicted before it runs: an upper bound on what its
-//! readers decompress and count (`recorded::limits`), so that `simulate --out run.mcap` refuses a run whose
+//! readers decompress and count (`recording::limits`), so that `simulate --out run.mcap` refuses a run whose
 //! recording no reader would open. Each message kind is encoded once at its largest (every number non-zero,
 //! every arrow and label present); the trail is bounded by the writer's budget for it.
 
 use super::sample::RobotSample;
 use super::scene::{self, RobotFrames};
-use super::writer::{TRAIL_MAX_POINTS, TRAIL_POINT_BYTES, TRAIL_POINT_BYTES_PER_S};
+use super::write::{TRAIL_MAX_POINTS, TRAIL_POINT_BYTES, TRAIL_POINT_BYTES_PER_S};
 use foxglove::Encode;
 use foxglove::schemas::{FrameTransforms, Log, SceneUpdate};
 use mecanum_core::run::Sampling;

@@ -6,6 +6,7 @@
 //! The file is locked (`flock`, exclusive) while a run appends to it, so that two runs of one shard refuse
 //! each other while runs of different shards share the directory.
 
+use mecanum_core::exit::{Classify, ExitClass};
 use mecanum_core::input::{self, InputError, Line};
 use mecanum_core::sweep::fnv1a64;
 use mecanum_core::sweep::table;
@@ -71,6 +72,17 @@ pub enum PartialError {
     /// It cannot be opened, read or written.
     #[error(transparent)]
     Output(#[from] OutputError),
+}
+
+impl Classify for PartialError {
+    /// What the user must resolve (another run, `--resume`, a file not this sweep's) is invalid input; a file
+    /// that cannot be written is the output's class.
+    fn exit_class(&self) -> ExitClass {
+        match self {
+            Self::Output(o) => o.exit_class(),
+            _ => ExitClass::Invalid,
+        }
+    }
 }
 
 /// An open, locked partial file.

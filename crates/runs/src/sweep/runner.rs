@@ -6,6 +6,7 @@
 use super::heatmap::{self, HeatmapInput};
 use super::partial::{Partial, PartialError};
 use crate::figures::FigureError;
+use mecanum_core::exit::{Classify, ExitClass};
 use mecanum_core::input::{self, InputError, Line};
 use mecanum_core::sweep::DEFAULT_METRIC;
 use mecanum_core::sweep::manifest::{ShardInfo, SweepManifest};
@@ -71,24 +72,15 @@ pub enum RunError {
     Merge(#[from] Refusal),
 }
 
-impl RunError {
-    /// The exit status: 2 for what the user can correct (found before any output is written), 128 + N for a
-    /// signal, 1 for a failed file operation.
-    pub fn exit_code(&self) -> i32 {
+impl Classify for RunError {
+    fn exit_class(&self) -> ExitClass {
         match self {
-            Self::Sweep(_) | Self::Merge(_) => 2,
-            Self::Output(e) | Self::Partial(PartialError::Output(e)) => {
-                if e.is_usage() {
-                    2
-                } else {
-                    1
-                }
-            }
-            Self::Partial(_) => 2,
-            Self::Paused { signal, .. } => signal.exit_code(),
-            Self::Stopped { .. } => 1,
-            Self::Interrupted(i) => i.exit_code(),
-            Self::Figure(_) => 1,
+            Self::Sweep(_) | Self::Merge(_) => ExitClass::Invalid,
+            Self::Output(o) => o.exit_class(),
+            Self::Partial(p) => p.exit_class(),
+            Self::Paused { signal, .. } | Self::Interrupted(signal) => signal.exit_class(),
+            Self::Figure(f) => f.exit_class(),
+            Self::Stopped { .. } => ExitClass::Failure,
         }
     }
 }

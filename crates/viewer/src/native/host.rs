@@ -115,7 +115,7 @@ pub fn open_run(state: &mut ViewerState, path: &std::path::Path, compare: bool) 
                 .to_string();
         return;
     }
-    match mecanum_core::recorded::file::open(path) {
+    match mecanum_core::recording::file::open(path) {
         Ok(run) => {
             let name = path.file_name().map_or_else(
                 || path.display().to_string(),

@@ -83,8 +83,8 @@ pub struct WebHost {
     run_link: Rc<RefCell<Option<(String, Option<String>)>>>,
 }
 
-/// Most bytes of a recording the page fetches: what every reader accepts (`recorded::limits`).
-const RUN_LIMIT_BYTES: u32 = mecanum_core::recorded::limits::FILE_LIMIT_BYTES as u32;
+/// Most bytes of a recording the page fetches: what every reader accepts (`recording::limits`).
+const RUN_LIMIT_BYTES: u32 = mecanum_core::recording::limits::FILE_LIMIT_BYTES as u32;
 
 /// The link query of a scenario's settings as they are (`None` where a link cannot name them).
 fn settings_query(
@@ -107,13 +107,13 @@ enum RunError {
         /// The file's name.
         name: String,
         /// Why.
-        reason: mecanum_core::recorded::mcap::McapError,
+        reason: mecanum_core::recording::read::McapError,
     },
 }
 
 /// A recording's bytes as the action that shows it, or why they cannot be shown.
 fn run_action(name: String, bytes: &[u8], compare: bool) -> Result<Action, RunError> {
-    match mecanum_core::recorded::mcap::parse(bytes) {
+    match mecanum_core::recording::read::parse(bytes) {
         Ok(run) => Ok(Action::ShowRun {
             run: Box::new(run),
             name,

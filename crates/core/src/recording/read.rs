@@ -97,7 +97,7 @@ impl From<CheckError> for McapError {
 /// # Errors
 /// [`McapError`]: what is wrong with the bytes.
 pub fn parse(bytes: &[u8]) -> Result<Recording, McapError> {
-    read(bytes)
+    from_reader(bytes)
 }
 
 /// Reads a recording written by `simulate --out run.mcap` from `source`, front to back, never more than
@@ -106,7 +106,7 @@ pub fn parse(bytes: &[u8]) -> Result<Recording, McapError> {
 /// # Errors
 /// [`McapError`]: what is wrong with the bytes; a read error is reported as damage (the caller checks the
 /// file before).
-pub fn read(source: impl Read) -> Result<Recording, McapError> {
+pub fn from_reader(source: impl Read) -> Result<Recording, McapError> {
     let mut input = Input {
         source: source.take(FILE_LIMIT_BYTES + 1),
         offset: 0,

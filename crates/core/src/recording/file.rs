@@ -5,17 +5,17 @@
 use super::topics;
 use crate::csv;
 use crate::input::{self, InputError};
-use crate::recorded::check::{self, CheckError};
-use crate::recorded::mcap::{self, McapError};
-use crate::recorded::rate_of;
-pub use crate::recorded::{RecordedRobot, Recording};
+use crate::recording::check::{self, CheckError};
+use crate::recording::rate_of;
+use crate::recording::read::{self, McapError};
+pub use crate::recording::{RecordedRobot, Recording};
 use crate::scenario::{Scenario, ScenarioError};
 use std::collections::BTreeMap;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
 /// Most bytes of a recording read (the limit every reader shares, docs/RECORDINGS.md).
-pub const RECORDING_LIMIT_BYTES: u64 = crate::recorded::limits::FILE_LIMIT_BYTES;
+pub const RECORDING_LIMIT_BYTES: u64 = crate::recording::limits::FILE_LIMIT_BYTES;
 
 /// Why a recording (or a CSV + metrics pair) could not be read. Every variant names the file.
 #[derive(Debug, thiserror::Error)]
@@ -194,7 +194,7 @@ fn read_bounded(path: &Path, limit_bytes: u64, what: &'static str) -> Result<Vec
 pub fn read_mcap(path: &Path) -> Result<Recording, ReadError> {
     let file = open_bounded(path, RECORDING_LIMIT_BYTES, "recording")?;
     let path = path.to_path_buf();
-    mcap::read(std::io::BufReader::with_capacity(1 << 20, file)).map_err(|e| match e {
+    read::from_reader(std::io::BufReader::with_capacity(1 << 20, file)).map_err(|e| match e {
         McapError::NotMcap => ReadError::NotMcap { path },
         McapError::Replay(source) => ReadError::Replay { path, source },
         McapError::TooLarge(what) => ReadError::TooLarge { path, what },

@@ -7,7 +7,7 @@ pub mod check;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod file;
 pub mod limits;
-pub mod mcap;
+pub mod read;
 pub mod topics;
 pub mod wire;
 

@@ -26,6 +26,13 @@ pub enum RecordingError {
     Io(std::io::Error),
 }
 
+impl mecanum_core::exit::Classify for RecordingError {
+    /// The writer's own failure (a write error reaches the command as the output's, with its path).
+    fn exit_class(&self) -> mecanum_core::exit::ExitClass {
+        mecanum_core::exit::ExitClass::Failure
+    }
+}
+
 /// The file under the MCAP writer: buffered, counting its position (the writer asks for nothing but that,
 /// since it buffers each chunk itself), and keeping the first write error, which the Foxglove SDK's logging
 /// calls do not return, for [`Recorder::finish`] to report.
