@@ -635,6 +635,27 @@ pub fn run_figures(
     })
 }
 
+impl mecanum_core::exit::Classify for FigureError {
+    fn exit_class(&self) -> mecanum_core::exit::ExitClass {
+        match self {
+            Self::Output(o) => o.exit_class(),
+            _ => mecanum_core::exit::ExitClass::Failure,
+        }
+    }
+}
+
+impl mecanum_core::exit::Classify for FiguresError {
+    fn exit_class(&self) -> mecanum_core::exit::ExitClass {
+        use mecanum_core::exit::ExitClass;
+        match self {
+            Self::Usage(_) | Self::Param(_) => ExitClass::Invalid,
+            Self::Output(o) => o.exit_class(),
+            Self::Figure(f) => f.exit_class(),
+            Self::Interrupted(i) => i.exit_class(),
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -686,26 +707,5 @@ mod tests {
             plain_right > theta_right + 4,
             "plotters now places marks: the substitution may go"
         );
-    }
-}
-
-impl mecanum_core::exit::Classify for FigureError {
-    fn exit_class(&self) -> mecanum_core::exit::ExitClass {
-        match self {
-            Self::Output(o) => o.exit_class(),
-            _ => mecanum_core::exit::ExitClass::Failure,
-        }
-    }
-}
-
-impl mecanum_core::exit::Classify for FiguresError {
-    fn exit_class(&self) -> mecanum_core::exit::ExitClass {
-        use mecanum_core::exit::ExitClass;
-        match self {
-            Self::Usage(_) | Self::Param(_) => ExitClass::Invalid,
-            Self::Output(o) => o.exit_class(),
-            Self::Figure(f) => f.exit_class(),
-            Self::Interrupted(i) => i.exit_class(),
-        }
     }
 }
