@@ -11,10 +11,12 @@ use std::process::ExitCode;
 fn init_logging() {
     env_logger::Builder::from_env(
         env_logger::Env::default()
-            // wgpu-hal logs every backend it probes and fails as an error; egui-wgpu warns that the HUD's
-            // frames are sRGB, which they are by design.
+            // This workspace's crates say what they do at Info; wgpu-hal logs every backend it probes and
+            // fails as an error; egui-wgpu warns that the HUD's frames are sRGB, which they are by design.
             .default_filter_or(
-                "warn,mecanum_mrac=info,wgpu_core=error,wgpu_hal=off,naga=error,egui_wgpu=error",
+                "warn,mecanum_mrac=info,mecanum_core=info,mecanum_scene=info,mecanum_io=info,\
+                 mecanum_render=info,mecanum_runs=info,mecanum_viewer=info,wgpu_core=error,wgpu_hal=off,\
+                 naga=error,egui_wgpu=error",
             ),
     )
     .format(|out, record| {
