@@ -69,10 +69,12 @@ fn a_recording_reads_back_to_the_csv_rows_metrics_and_events() {
             }
         }
     }
-    let json: serde_json::Value =
-        serde_json::from_slice(&std::fs::read(d.path().join("run.json")).expect("json"))
-            .expect("parses");
-    assert_eq!(run.metrics, json);
+    // The recording's metrics, read back typed and written again, are the `--metrics` file's bytes.
+    let json = std::fs::read(d.path().join("run.json")).expect("json");
+    assert!(
+        run.metrics.to_bytes().expect("writes") == json,
+        "the metrics differ"
+    );
     assert_eq!(run.scenario.slug, "payload-shift");
     assert_eq!(run.scenario.duration_s, 20.0);
     assert_eq!(run.sample_hz, 100.0);
@@ -258,7 +260,7 @@ fn a_divergence_is_recorded_up_to_the_last_finite_state() {
         String::from_utf8_lossy(&o.stderr)
     );
     let run = recording::open(&out).expect("reads back");
-    assert_eq!(run.metrics["completed"], false);
+    assert!(!run.metrics.run.completed);
     let (t_s, robot, message) = run.events.last().expect("the divergence is logged");
     assert_eq!(robot, "robot");
     assert!(message.contains("diverged at t = "), "{message}");

@@ -433,16 +433,18 @@ fn renders_are_byte_identical_from_run_to_run() {
             !a.path().join("frame_000004.png").exists(),
             "frames 1.0, 1.1, 1.2, 1.3 s only"
         );
-        let manifest: serde_json::Value = serde_json::from_str(
-            &std::fs::read_to_string(a.path().join("manifest.json")).expect("manifest"),
-        )
-        .expect("json");
-        assert_eq!(manifest["frame_count"], 4);
-        assert_eq!(manifest["backend"], backend.to_string());
-        assert_eq!(
-            manifest["parameters"]["terrain"]["slope"],
-            0.17453292519943295
+        // The manifest reads back typed, and written again is the same bytes.
+        let bytes = std::fs::read(a.path().join("manifest.json")).expect("manifest");
+        let manifest: mecanum_mrac::headless::RenderManifest =
+            serde_json::from_slice(&bytes).expect("a render manifest");
+        assert!(
+            manifest.to_bytes().expect("writes") == bytes,
+            "{backend}: it round-trips"
         );
+        assert_eq!(manifest.schema_version, 1);
+        assert_eq!(manifest.frame_count, 4);
+        assert_eq!(manifest.backend, backend.to_string());
+        assert_eq!(manifest.parameters.terrain.slope, 0.17453292519943295);
     }
 }
 

@@ -40,11 +40,7 @@ pub fn exec(args: &InspectArgs) -> Outcome {
         number(run.sample_hz),
     );
     if let Some(compare) = &run.compare {
-        let label = run
-            .metrics
-            .pointer("/compare/label")
-            .and_then(|l| l.as_str())
-            .unwrap_or("second robot");
+        let label = run.metrics.compare_label().unwrap_or("second robot");
         text.push_str(&format!(
             "  compare     {}: {} samples\n",
             shown(label),

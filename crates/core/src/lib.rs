@@ -17,6 +17,7 @@ pub mod csv;
 pub mod exit;
 pub mod failures;
 pub mod input;
+pub mod json;
 pub mod metrics;
 pub mod recording;
 pub mod run;

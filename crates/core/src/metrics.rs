@@ -4,7 +4,7 @@
 use crate::sim::information::WINDOW_S as INFORMATION_WINDOW_S;
 use crate::sim::params::WHEEL_NAMES;
 use crate::sim::{Event, Snapshot};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Error thresholds for the settling times: 5 cm and 1 cm for x and y, 0.01 rad for φ.
 pub const SETTLE_THRESHOLDS: [(&str, usize, f64); 5] = [
@@ -16,7 +16,7 @@ pub const SETTLE_THRESHOLDS: [(&str, usize, f64); 5] = [
 ];
 
 /// Settling times, s: the time after which |error| stays below the threshold to the end, or `None`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SettleTimes {
     /// x within 5 cm.
     pub x_5cm: Option<f64>,
@@ -32,55 +32,69 @@ pub struct SettleTimes {
 }
 
 /// Per-wheel summary.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct WheelMetrics {
     /// Wheel number 1..4.
     pub wheel: usize,
     /// Its position name (front-right, ...).
-    pub name: &'static str,
+    pub name: String,
     /// Peak |u_s,i| (applied), N.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub peak_abs_applied_n: f64,
     /// Time of that peak (first occurrence), s.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub peak_time_s: f64,
     /// Peak |u_i| (commanded, before saturation), N.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub peak_abs_command_n: f64,
     /// Seconds spent saturated: the steps that begin in a state with |u_i| > μ·N_i, times dt (the run's last
     /// state begins no step, so this is at most the run's length).
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub saturated_s: f64,
     /// Friction limit μ·N_i at the end of the run, N.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub limit_n: f64,
 }
 
 /// Tracking errors at the end of the run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FinalErrors {
     /// x − x_d, m.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub x_m: f64,
     /// y − y_d, m.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub y_m: f64,
     /// φ − φ_d, rad.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub phi_rad: f64,
 }
 
 /// How V = ½·sᵀHs + ½·θ̃ᵀΓ⁻¹θ̃ behaved.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LyapunovMetrics {
     /// V(0).
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub initial: f64,
     /// V at the end.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub r#final: f64,
     /// Largest rise of V over one step (≤ 0 up to integration error when no wheel saturates).
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub max_step_increase: f64,
     /// Time at the end of that step, s.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub max_step_increase_time_s: f64,
     /// Largest rise over one step among steps where no wheel was saturated at either end.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub max_step_increase_unsaturated: f64,
 }
 
 /// How the run recovered from one of its events.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EventMetrics {
     /// When it happened, s.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     #[serde(rename = "at")]
     pub at_s: f64,
     /// Its label (may be empty).
@@ -91,25 +105,30 @@ pub struct EventMetrics {
 }
 
 /// What friction allowed: ρ, the best wheel utilisation any allocation could reach for the commanded wrench.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FeasibilityMetrics {
     /// Largest ρ.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub peak_rho: f64,
     /// When it was reached (first occurrence), s.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub peak_rho_time_s: f64,
     /// Seconds with ρ > 1 (the steps that begin with ρ > 1, times dt; at most the run's length): no wheel
     /// forces within friction give the commanded wrench.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub infeasible_s: f64,
 }
 
 /// What the trajectory told the controller: λ_min of ∫ YᵀY dt over a sliding window.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct InformationMetrics {
     /// The window's length, s.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub window_s: f64,
     /// Smallest λ_min once the window spans its whole length (`None` for a run shorter than the window).
     pub min: Option<f64>,
     /// λ_min at the end.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub r#final: f64,
 }
 
@@ -117,25 +136,30 @@ pub struct InformationMetrics {
 pub const RECOVERY_THRESHOLD_M: f64 = 0.05;
 
 /// All metrics of a run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
     /// Time of the last computed state, s.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub end_time_s: f64,
     /// Number of states the metrics cover (steps + 1).
     pub states: u64,
     /// Settling times.
     pub settle_time_s: SettleTimes,
     /// Largest |φ − φ_d|, rad, and when.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub max_abs_phi_error_rad: f64,
     /// Time of that largest yaw error, s.
+    #[serde(deserialize_with = "crate::json::f64_or_nan")]
     pub max_abs_phi_error_time_s: f64,
     /// Wheels 1..4.
     pub wheels: Vec<WheelMetrics>,
     /// Errors at the end.
     pub final_errors: FinalErrors,
     /// θ̂ at the end.
+    #[serde(deserialize_with = "crate::json::f64s_or_nan")]
     pub theta_hat_final: [f64; 7],
     /// True θ at the end (the plant may have changed during a live run).
+    #[serde(deserialize_with = "crate::json::f64s_or_nan")]
     pub theta_true: [f64; 7],
     /// The Lyapunov function.
     pub lyapunov: LyapunovMetrics,
@@ -297,7 +321,7 @@ impl MetricsAccumulator {
         let wheels = (0..4)
             .map(|i| WheelMetrics {
                 wheel: i + 1,
-                name: WHEEL_NAMES[i],
+                name: WHEEL_NAMES[i].to_string(),
                 peak_abs_applied_n: self.peak_applied[i].0,
                 peak_time_s: self.peak_applied[i].1,
                 peak_abs_command_n: self.peak_command[i],

@@ -4,6 +4,7 @@
 use crate::metrics::MetricsAccumulator;
 use crate::scenario::Scenario;
 use crate::sim::{Divergence, ParamError, Simulation, Snapshot};
+use serde::{Deserialize, Serialize};
 
 /// The metrics of a finished (or diverged) run.
 pub use crate::metrics::Metrics;
@@ -213,18 +214,217 @@ impl<M: StepMetrics> Runner<M> {
     }
 }
 
-/// What `simulate --metrics` writes for one run: the scenario, its timing, whether it completed, the
+/// The version of the metrics JSON's schema, its first field: CHANGELOG.md names every change of it.
+pub const METRICS_SCHEMA_VERSION: u32 = 1;
+
+/// Why a run stopped early, as the metrics JSON says it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DivergenceReport {
+    /// Simulated time of the first bad state, s.
+    pub t_s: f64,
+    /// The first bad quantity, as in the CSV header.
+    pub quantity: String,
+    /// Its value, as text (it may be infinite or NaN).
+    pub value: String,
+    /// The bound it crossed.
+    pub limit: f64,
+}
+
+/// One robot's run as `simulate --metrics` writes it: the scenario, its timing, whether it completed, the
 /// divergence if any, and the metrics.
-pub fn summary_json(scenario: &Scenario, summary: &RunSummary) -> serde_json::Value {
-    serde_json::json!({
-        "scenario": scenario.slug,
-        "name": scenario.file.name,
-        "duration_s": scenario.duration_s,
-        "dt_s": scenario.config.dt_s,
-        "completed": summary.divergence.is_none(),
-        "divergence": summary.divergence.as_ref().map(|d| serde_json::json!({
-            "t_s": d.t_s, "quantity": d.quantity, "value": d.value.to_string(), "limit": d.limit,
-        })),
-        "metrics": summary.metrics,
-    })
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunReport {
+    /// The scenario's short name.
+    pub scenario: String,
+    /// Its title.
+    pub name: String,
+    /// Its duration, s.
+    pub duration_s: f64,
+    /// Its step, s.
+    pub dt_s: f64,
+    /// Whether the run reached its end.
+    pub completed: bool,
+    /// Why it stopped early.
+    pub divergence: Option<DivergenceReport>,
+    /// What it did.
+    pub metrics: crate::metrics::Metrics,
+}
+
+impl RunReport {
+    /// The report of `summary`, a run of `scenario`.
+    pub fn new(scenario: &Scenario, summary: &RunSummary) -> Self {
+        Self {
+            scenario: scenario.slug.clone(),
+            name: scenario.file.name.clone(),
+            duration_s: scenario.duration_s,
+            dt_s: scenario.config.dt_s,
+            completed: summary.divergence.is_none(),
+            divergence: summary.divergence.as_ref().map(|d| DivergenceReport {
+                t_s: d.t_s,
+                quantity: d.quantity.to_string(),
+                value: d.value.to_string(),
+                limit: d.limit,
+            }),
+            metrics: summary.metrics.clone(),
+        }
+    }
+}
+
+/// The second robot's report: its run and its label.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CompareReport {
+    /// Its run.
+    #[serde(flatten)]
+    pub run: RunReport,
+    /// What the second robot is ("adaptation off").
+    pub label: String,
+}
+
+/// The metrics JSON (`simulate --metrics`, and inside a recording): the schema's version, the robot's run
+/// and, with `--compare`, the second robot's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MetricsFile {
+    /// [`METRICS_SCHEMA_VERSION`] when written; 0 for a file written before the field existed.
+    #[serde(default)]
+    pub schema_version: u32,
+    /// The robot's run.
+    #[serde(flatten)]
+    pub run: RunReport,
+    /// The second robot's, with `--compare`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub compare: Option<Box<CompareReport>>,
+}
+
+/// Why bytes are not a metrics JSON this build reads.
+#[derive(Debug, thiserror::Error)]
+pub enum MetricsFileError {
+    /// Not JSON, or not this tool's fields.
+    #[error("is not a metrics JSON of `simulate --metrics`: {0}")]
+    Json(#[from] serde_json::Error),
+    /// Written by a newer version.
+    #[error(
+        "has schema_version {found}, newer than the {METRICS_SCHEMA_VERSION} this build reads: it was \
+         written by a newer mecanum-mrac"
+    )]
+    Newer {
+        /// The file's version.
+        found: u32,
+    },
+}
+
+impl MetricsFile {
+    /// Reads a metrics JSON of this or an earlier version.
+    ///
+    /// # Errors
+    /// [`MetricsFileError`]: not such a file, or a newer one.
+    pub fn from_slice(bytes: &[u8]) -> Result<Self, MetricsFileError> {
+        let file: Self = serde_json::from_slice(bytes)?;
+        if file.schema_version > METRICS_SCHEMA_VERSION {
+            return Err(MetricsFileError::Newer {
+                found: file.schema_version,
+            });
+        }
+        Ok(file)
+    }
+
+    /// The second robot's label, when there is one.
+    pub fn compare_label(&self) -> Option<&str> {
+        self.compare.as_ref().map(|c| c.label.as_str())
+    }
+
+    /// The file's bytes: pretty JSON and a line break.
+    ///
+    /// # Errors
+    /// Serialisation (not expected).
+    pub fn to_bytes(&self) -> Result<Vec<u8>, serde_json::Error> {
+        let mut bytes = serde_json::to_vec_pretty(self)?;
+        bytes.push(b'\n');
+        Ok(bytes)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The metrics file of `scenario` with `overrides`, and with a second robot of adaptation off.
+    fn file_of(scenario: &str, overrides: &[&str]) -> MetricsFile {
+        let overrides: Vec<String> = overrides.iter().map(|o| o.to_string()).collect();
+        let scenario = Scenario::load(scenario, &overrides).expect("loads");
+        let sampling = Sampling::from_hz(100.0, scenario.config.dt_s).expect("rate");
+        let summary = run(&scenario, sampling, |_| -> Result<(), ParamError> {
+            Ok(())
+        })
+        .expect("runs");
+        MetricsFile {
+            schema_version: METRICS_SCHEMA_VERSION,
+            run: RunReport::new(&scenario, &summary),
+            compare: Some(Box::new(CompareReport {
+                run: RunReport::new(&scenario, &summary),
+                label: "adaptation off".into(),
+            })),
+        }
+    }
+
+    #[test]
+    fn the_metrics_file_reads_back_typed_to_the_same_bytes() {
+        // A run with events, and one that diverges at once (NaN and infinite metrics, written as null).
+        for (name, overrides) in [
+            ("payload-shift", &["sim.duration=16"][..]),
+            (
+                "paper-slope",
+                &[
+                    "controller.k=[90000, 90000, 90000]",
+                    "terrain.friction=1e9",
+                    "sim.duration=1",
+                ][..],
+            ),
+        ] {
+            let file = file_of(name, overrides);
+            let bytes = file.to_bytes().expect("writes");
+            let text = String::from_utf8(bytes.clone()).expect("UTF-8");
+            assert!(
+                text.starts_with("{\n  \"schema_version\": 1,\n  \"scenario\""),
+                "{text}"
+            );
+            let back = MetricsFile::from_slice(&bytes).expect("reads");
+            assert!(
+                back.to_bytes().expect("writes") == bytes,
+                "{name}: the bytes differ"
+            );
+            assert_eq!(back.compare_label(), Some("adaptation off"));
+        }
+        let diverged = file_of(
+            "paper-slope",
+            &[
+                "controller.k=[90000, 90000, 90000]",
+                "terrain.friction=1e9",
+                "sim.duration=1",
+            ],
+        );
+        assert!(
+            diverged
+                .to_bytes()
+                .expect("writes")
+                .windows(4)
+                .any(|w| w == b"null")
+        );
+        // A newer file is refused by name, an older one (no version) read.
+        let newer = String::from_utf8(diverged.to_bytes().expect("writes"))
+            .expect("UTF-8")
+            .replacen("\"schema_version\": 1", "\"schema_version\": 7", 1);
+        let err = MetricsFile::from_slice(newer.as_bytes()).expect_err("newer");
+        assert!(
+            err.to_string()
+                .contains("schema_version 7, newer than the 1"),
+            "{err}"
+        );
+        let older = newer.replacen("\"schema_version\": 7,", "", 1);
+        assert_eq!(
+            MetricsFile::from_slice(older.as_bytes())
+                .expect("older")
+                .schema_version,
+            0
+        );
+    }
 }

@@ -111,6 +111,82 @@ impl Classify for RenderError {
     }
 }
 
+/// The version of `manifest.json`'s schema, its first field: CHANGELOG.md names every change of it.
+pub const MANIFEST_SCHEMA_VERSION: u32 = 1;
+
+/// What `render` writes beside its frames (`manifest.json`): the scenario as run, the frames' timing and look,
+/// and the adapter that drew them.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct RenderManifest {
+    /// [`MANIFEST_SCHEMA_VERSION`] when written; 0 for a manifest written before the field existed.
+    #[serde(default)]
+    pub schema_version: u32,
+    /// The scenario's short name.
+    pub scenario: String,
+    /// Its title.
+    pub name: String,
+    /// The scenario as run, every field.
+    pub parameters: mecanum_core::scenario::schema::ScenarioFile,
+    /// The projection box θ̂ is kept in.
+    pub projection_box: ProjectionBox,
+    /// Width and height, px.
+    pub size: [u32; 2],
+    /// Frames per simulated second.
+    pub fps: f64,
+    /// The first frame's time, s.
+    pub start_s: f64,
+    /// The last frame's time, s.
+    pub end_s: f64,
+    /// Frames written.
+    pub frame_count: u64,
+    /// Which simulated instant a frame shows.
+    pub frame_time_rule: String,
+    /// The camera preset.
+    pub camera: String,
+    /// Samples per pixel.
+    pub msaa: u32,
+    /// Whether the HUD is drawn.
+    pub hud: bool,
+    /// The second robot, when there is one.
+    pub compare: Option<CompareManifest>,
+    /// The adapter's name.
+    pub adapter: String,
+    /// The backend (Vulkan, GL).
+    pub backend: String,
+    /// This program's version.
+    pub crate_version: String,
+}
+
+/// The corners of the projection box, one entry per θ̂ᵢ.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct ProjectionBox {
+    /// Lower corner.
+    pub theta_min: Vec<f64>,
+    /// Upper corner.
+    pub theta_max: Vec<f64>,
+}
+
+/// The second robot of a render.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct CompareManifest {
+    /// What it is.
+    pub label: String,
+    /// Its scenario, every field.
+    pub parameters: mecanum_core::scenario::schema::ScenarioFile,
+}
+
+impl RenderManifest {
+    /// The file's bytes: pretty JSON and a line break.
+    ///
+    /// # Errors
+    /// Serialisation (not expected).
+    pub fn to_bytes(&self) -> Result<Vec<u8>, serde_json::Error> {
+        let mut bytes = serde_json::to_vec_pretty(self)?;
+        bytes.push(b'\n');
+        Ok(bytes)
+    }
+}
+
 /// The most frames one render writes.
 pub const MAX_FRAMES: u64 = 1_000_000;
 
@@ -585,34 +661,36 @@ pub fn render(
             wall_s: started.elapsed().as_secs_f64(),
         });
     };
-    let manifest = serde_json::json!({
-        "scenario": scenario.slug,
-        "name": scenario.file.name,
-        "parameters": scenario.file,
-        "projection_box": {
-            "theta_min": scenario.config.controller.theta_min.as_slice(),
-            "theta_max": scenario.config.controller.theta_max.as_slice(),
+    let manifest = RenderManifest {
+        schema_version: MANIFEST_SCHEMA_VERSION,
+        scenario: scenario.slug.clone(),
+        name: scenario.file.name.clone(),
+        parameters: scenario.file.clone(),
+        projection_box: ProjectionBox {
+            theta_min: scenario.config.controller.theta_min.as_slice().to_vec(),
+            theta_max: scenario.config.controller.theta_max.as_slice().to_vec(),
         },
-        "size": [options.size.0, options.size.1],
-        "fps": options.fps,
-        "start_s": options.start_s,
-        "end_s": end_s,
-        "frame_count": frames,
-        "frame_time_rule": "frame k shows the simulation at T0 + k/fps, rounded to the nearest step of sim.dt",
-        "camera": format!("{:?}", options.camera),
-        "msaa": options.msaa,
-        "hud": options.hud,
-        "compare": options.compare.as_ref().map(|c| serde_json::json!({
-            "label": c.label,
-            "parameters": c.scenario.file,
-        })),
-        "adapter": frame_renderer.gpu().adapter.get_info().name,
-        "backend": frame_renderer.gpu().backend_name(),
-        "crate_version": env!("CARGO_PKG_VERSION"),
-    });
+        size: [options.size.0, options.size.1],
+        fps: options.fps,
+        start_s: options.start_s,
+        end_s,
+        frame_count: frames,
+        frame_time_rule:
+            "frame k shows the simulation at T0 + k/fps, rounded to the nearest step of sim.dt"
+                .to_string(),
+        camera: format!("{:?}", options.camera),
+        msaa: options.msaa,
+        hud: options.hud,
+        compare: options.compare.as_ref().map(|c| CompareManifest {
+            label: c.label.clone(),
+            parameters: c.scenario.file.clone(),
+        }),
+        adapter: frame_renderer.gpu().adapter.get_info().name,
+        backend: frame_renderer.gpu().backend_name(),
+        crate_version: env!("CARGO_PKG_VERSION").to_string(),
+    };
     let manifest_path = dir.join("manifest.json");
-    let mut bytes = serde_json::to_vec_pretty(&manifest).map_err(RenderError::Manifest)?;
-    bytes.push(b'\n');
+    let bytes = manifest.to_bytes().map_err(RenderError::Manifest)?;
     atomic::write_bytes("--out", &manifest_path, &bytes)?;
     Ok(RenderSummary {
         frames,

@@ -105,17 +105,17 @@ pub fn metrics_json(
     summary: &RunSummary,
     compare: Option<(&Comparison, &RunSummary)>,
 ) -> Result<Vec<u8>, serde_json::Error> {
-    let mut value = run::summary_json(scenario, summary);
-    if let (Some((comparison, compare_summary)), Some(object)) = (compare, value.as_object_mut()) {
-        let mut second = run::summary_json(&comparison.scenario, compare_summary);
-        if let Some(o) = second.as_object_mut() {
-            o.insert("label".into(), comparison.label.clone().into());
-        }
-        object.insert("compare".into(), second);
+    run::MetricsFile {
+        schema_version: run::METRICS_SCHEMA_VERSION,
+        run: run::RunReport::new(scenario, summary),
+        compare: compare.map(|(comparison, compare_summary)| {
+            Box::new(run::CompareReport {
+                run: run::RunReport::new(&comparison.scenario, compare_summary),
+                label: comparison.label.clone(),
+            })
+        }),
     }
-    let mut bytes = serde_json::to_vec_pretty(&value)?;
-    bytes.push(b'\n');
-    Ok(bytes)
+    .to_bytes()
 }
 
 /// Removes what killed runs left beside an output file.
@@ -511,6 +511,10 @@ fn simulate_recording(
     metadata.insert("name".to_string(), scenario.file.name.clone());
     metadata.insert("sample_hz".to_string(), options.sample_hz.to_string());
     metadata.insert("version".to_string(), env!("CARGO_PKG_VERSION").to_string());
+    metadata.insert(
+        "schema_version".to_string(),
+        mecanum_core::recording::RECORDING_SCHEMA_VERSION.to_string(),
+    );
     if let Some((c, _)) = &compared {
         metadata.insert("compare".to_string(), c.label.clone());
     }

@@ -175,8 +175,7 @@ impl Session {
             Some(scenario) => {
                 let label = run
                     .metrics
-                    .pointer("/compare/label")
-                    .and_then(|l| l.as_str())
+                    .compare_label()
                     .map_or_else(|| "second robot".to_string(), clip);
                 Some(second_of(scenario, label).map_err(param)?)
             }

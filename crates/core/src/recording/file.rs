@@ -109,7 +109,7 @@ pub enum ReadError {
         #[source]
         source: Box<ScenarioError>,
     },
-    /// The metrics JSON does not parse, or does not name a scenario.
+    /// The metrics JSON is not this tool's (or a newer version's).
     #[error("{}: {reason}", path.display())]
     Metrics {
         /// The file.
@@ -200,6 +200,10 @@ pub fn read_mcap(path: &Path) -> Result<Recording, ReadError> {
         McapError::TooLarge(what) => ReadError::TooLarge { path, what },
         McapError::Compression(compression) => ReadError::Compression { path, compression },
         McapError::Inconsistent(reason) => ReadError::Inconsistent { path, reason },
+        e @ McapError::Newer { .. } => ReadError::Metrics {
+            path,
+            reason: e.to_string(),
+        },
         McapError::Damaged(reason) => ReadError::Damaged { path, reason },
         McapError::MissingAttachment(name) => ReadError::MissingAttachment { path, name },
         McapError::Message { topic, reason } => ReadError::Message {
@@ -211,10 +215,7 @@ pub fn read_mcap(path: &Path) -> Result<Recording, ReadError> {
         McapError::Scenario(source) => ReadError::Scenario { path, source },
         McapError::Metrics(e) => ReadError::Metrics {
             path,
-            reason: format!(
-                "its attachment `{}` is not JSON: {e}",
-                topics::METRICS_ATTACHMENT
-            ),
+            reason: format!("its attachment `{}` {e}", topics::METRICS_ATTACHMENT),
         },
     })
 }
@@ -240,12 +241,9 @@ pub fn read_csv_pair(csv_path: &Path, metrics_path: &Path) -> Result<Recording, 
         path: metrics_path.to_path_buf(),
         reason,
     };
-    let metrics: serde_json::Value =
-        serde_json::from_slice(&json).map_err(|e| metrics_error(format!("not JSON: {e}")))?;
-    let slug = metrics
-        .get("scenario")
-        .and_then(|s| s.as_str())
-        .ok_or_else(|| metrics_error("names no scenario (no \"scenario\" field)".into()))?;
+    let metrics = crate::run::MetricsFile::from_slice(&json)
+        .map_err(|e| metrics_error(crate::text::clip_message(&e.to_string())))?;
+    let slug = metrics.run.scenario.as_str();
     let beside = metrics_path
         .parent()
         .map(|d| d.join(format!("{slug}.toml")))
@@ -254,13 +252,10 @@ pub fn read_csv_pair(csv_path: &Path, metrics_path: &Path) -> Result<Recording, 
         .as_deref()
         .map_or_else(|| slug.to_string(), |p| p.display().to_string());
     // The JSON keeps the run's timing (a `--set sim.duration=…` run is that long), not its other settings.
-    let timing: Vec<String> = [("sim.duration", "duration_s"), ("sim.dt", "dt_s")]
-        .iter()
-        .filter_map(|(key, field)| {
-            let value = metrics.get(*field)?.as_f64()?;
-            Some(format!("{key}={value}"))
-        })
-        .collect();
+    let timing = vec![
+        format!("sim.duration={}", metrics.run.duration_s),
+        format!("sim.dt={}", metrics.run.dt_s),
+    ];
     let scenario = Scenario::load(&spec, &timing).map_err(|e| ReadError::Scenario {
         path: metrics_path.to_path_buf(),
         source: Box::new(e),

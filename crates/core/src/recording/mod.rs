@@ -30,7 +30,7 @@ pub struct Recording {
     /// The comparison robot's scenario, when the run had one.
     pub compare_scenario: Option<Scenario>,
     /// The metrics JSON.
-    pub metrics: serde_json::Value,
+    pub metrics: crate::run::MetricsFile,
     /// The first robot.
     pub robot: RecordedRobot,
     /// The second robot, when the run had one (recordings only).
@@ -47,6 +47,10 @@ pub struct Recording {
     /// What [`check::check`] found: every reader runs it, so a `Recording` read from a file replays here.
     pub checked: check::Checked,
 }
+
+/// The version of a recording's layout (its topics, messages, attachments and metadata), in its metadata
+/// record's `schema_version`: CHANGELOG.md names every change of it. A reader refuses a newer one.
+pub const RECORDING_SCHEMA_VERSION: u32 = 1;
 
 /// A simulated time in nanoseconds, as every message of a recording is logged at.
 pub fn time_ns(t_s: f64) -> u64 {

@@ -61,6 +61,16 @@ pub enum McapError {
         "it has no attachment `{0}`: it was not written by `mecanum-mrac simulate`, or was edited since"
     )]
     MissingAttachment(&'static str),
+    /// Written by a newer version of this program.
+    #[error(
+        "its metadata gives schema_version {found}, newer than the {} this build reads: it was written by a \
+         newer mecanum-mrac",
+        super::RECORDING_SCHEMA_VERSION
+    )]
+    Newer {
+        /// The version the file gives.
+        found: String,
+    },
     /// Samples of a second robot without its scenario, or the reverse.
     #[error("{0}: it was not written by `mecanum-mrac simulate`, or was edited since")]
     Inconsistent(String),
@@ -78,8 +88,8 @@ pub enum McapError {
     /// The attached scenario does not load.
     #[error("its scenario does not load")]
     Scenario(#[source] Box<ScenarioError>),
-    /// The attached metrics are not JSON.
-    #[error("its attachment `metrics.json` is not JSON: {0}")]
+    /// The attached metrics are not this tool's metrics JSON (or a newer version's).
+    #[error("its attachment `metrics.json` {0}")]
     Metrics(String),
     /// It does not replay here (the check every reader runs).
     #[error("it {0}")]
@@ -561,12 +571,9 @@ impl Contents {
             topics::SCENARIO_ATTACHMENT,
             attachment(topics::SCENARIO_ATTACHMENT)?,
         )?;
-        let metrics: serde_json::Value =
-            serde_json::from_slice(attachment(topics::METRICS_ATTACHMENT)?)
-                .map_err(|e| McapError::Metrics(e.to_string()))?;
-        if let Some(slug) = metrics.get("scenario").and_then(|s| s.as_str()) {
-            scenario.slug = crate::text::clip(slug);
-        }
+        let metrics = crate::run::MetricsFile::from_slice(attachment(topics::METRICS_ATTACHMENT)?)
+            .map_err(|e| McapError::Metrics(crate::text::clip_message(&e.to_string())))?;
+        scenario.slug = crate::text::clip(&metrics.run.scenario);
         let compare_scenario = attachments
             .get(topics::COMPARE_SCENARIO_ATTACHMENT)
             .map(|text| scenario_of(topics::COMPARE_SCENARIO_ATTACHMENT, text))
@@ -590,6 +597,19 @@ impl Contents {
                 )));
             }
             _ => {}
+        }
+        let version = metadata
+            .get(topics::METADATA)
+            .and_then(|m| m.get("schema_version"))
+            .map(|v| v.parse::<u32>().unwrap_or(u32::MAX));
+        if let Some(found) = version.filter(|v| *v > super::RECORDING_SCHEMA_VERSION) {
+            return Err(McapError::Newer {
+                found: if found == u32::MAX {
+                    "not a number".to_string()
+                } else {
+                    found.to_string()
+                },
+            });
         }
         events.sort_by(|a, b| a.0.total_cmp(&b.0));
         let sample_hz = match metadata

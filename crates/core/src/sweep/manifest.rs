@@ -50,10 +50,16 @@ pub struct ShardInfo {
     pub table_check: String,
 }
 
+/// The version of a sweep manifest's schema, its first field: CHANGELOG.md names every change of it.
+pub const MANIFEST_SCHEMA_VERSION: u32 = 1;
+
 /// A sweep's manifest.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SweepManifest {
+    /// [`MANIFEST_SCHEMA_VERSION`] when written; 0 for a manifest written before the field existed.
+    #[serde(default)]
+    pub schema_version: u32,
     /// What was swept.
     pub spec: SweepSpec,
     /// [`SweepSpec::hash`].

@@ -102,10 +102,9 @@ pub fn evaluate(scenario: &Scenario) -> (bool, Vec<(String, String)>) {
     let summary = run::run(scenario, sampling, |_| -> Result<(), ParamError> { Ok(()) });
     match summary {
         Ok(summary) => {
-            let json = run::summary_json(scenario, &summary);
             let mut out = Vec::new();
-            if let Some(metrics) = json.get("metrics") {
-                table::flatten("", metrics, &mut out);
+            if let Ok(metrics) = serde_json::to_value(&summary.metrics) {
+                table::flatten("", &metrics, &mut out);
             }
             (summary.divergence.is_some(), out)
         }

@@ -9,7 +9,7 @@ use crate::figures::FigureError;
 use mecanum_core::exit::{Classify, ExitClass};
 use mecanum_core::input::{self, InputError, Line};
 use mecanum_core::sweep::DEFAULT_METRIC;
-use mecanum_core::sweep::manifest::{ShardInfo, SweepManifest};
+use mecanum_core::sweep::manifest::{MANIFEST_SCHEMA_VERSION, ShardInfo, SweepManifest};
 use mecanum_core::sweep::plan::Plan;
 use mecanum_core::sweep::table::{self, Table};
 use mecanum_core::sweep::verify::RowCheck;
@@ -331,6 +331,7 @@ pub fn run_sweep(
     };
     let table_bytes = table_bytes(&table);
     let manifest = SweepManifest {
+        schema_version: MANIFEST_SCHEMA_VERSION,
         spec: plan.spec(),
         spec_hash: hash,
         keys: plan.varies.iter().map(|v| v.key.clone()).collect(),
@@ -434,6 +435,17 @@ fn read_manifest(path: &Path, i: u64, n: u64) -> Result<SweepManifest, RunError>
         .map_err(|e| OutputError::read(path, e))?;
     let manifest: SweepManifest = serde_json::from_str(&text)
         .map_err(|e| Refusal::file(path, format!("not a sweep manifest of this tool ({e})")))?;
+    if manifest.schema_version > MANIFEST_SCHEMA_VERSION {
+        return Err(Refusal::file(
+            path,
+            format!(
+                "has schema_version {}, newer than the {MANIFEST_SCHEMA_VERSION} this build reads: it was \
+                 written by a newer mecanum-mrac",
+                manifest.schema_version
+            ),
+        )
+        .into());
+    }
     match &manifest.shard {
         Some(s) if s.index == i && s.count == n => {}
         Some(s) => {
