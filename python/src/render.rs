@@ -37,7 +37,13 @@ fn look(
         )));
     }
     let compare = compare
-        .map(|sets| scenario.scenario.comparison(&sets))
+        .map(|sets| {
+            let settings = sets
+                .iter()
+                .map(|s| mecanum_core::scenario::Setting::parse("compare", s))
+                .collect::<Result<Vec<_>, _>>()?;
+            scenario.scenario.comparison(&settings)
+        })
         .transpose()
         .map_err(|e| errors::scenario(&e))?;
     Ok(Look {

@@ -68,7 +68,13 @@ pub fn simulate<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let scenario = &scenario.scenario;
     let comparison = compare
-        .map(|sets| scenario.comparison(&sets))
+        .map(|sets| {
+            let settings = sets
+                .iter()
+                .map(|s| mecanum_core::scenario::Setting::parse("compare", s))
+                .collect::<Result<Vec<_>, _>>()?;
+            scenario.comparison(&settings)
+        })
         .transpose()
         .map_err(|e| errors::scenario(&e))?;
     let sampling =

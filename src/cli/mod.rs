@@ -14,7 +14,7 @@ pub mod view;
 use clap::{Args, Parser, Subcommand};
 use mecanum_mrac::exit::UsageError;
 use mecanum_mrac::scenario::compare::Comparison;
-use mecanum_mrac::scenario::{Scenario, ScenarioError};
+use mecanum_mrac::scenario::{Scenario, ScenarioError, Setting};
 
 /// What every command returns: an error with the class it arose with (`mecanum_mrac::exit`).
 pub use mecanum_mrac::exit::Outcome;
@@ -137,7 +137,18 @@ impl CompareArgs {
         if !self.compare && self.compare_set.is_empty() {
             return Ok(None);
         }
-        scenario.comparison(&self.compare_set).map(Some)
+        scenario.comparison(&self.settings()?).map(Some)
+    }
+
+    /// `--compare-set`'s arguments as settings.
+    ///
+    /// # Errors
+    /// One that is not `KEY=VALUE` with a field path for a key.
+    pub fn settings(&self) -> Result<Vec<Setting>, ScenarioError> {
+        self.compare_set
+            .iter()
+            .map(|a| Setting::parse("--compare-set", a))
+            .collect()
     }
 }
 

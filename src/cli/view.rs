@@ -97,7 +97,7 @@ pub fn exec(args: &ViewArgs) -> Outcome {
     let compare = args.compare.resolve(&scenario)?.is_some();
     let mut state = ViewerState::new(scenario, !args.paused)?;
     if compare {
-        state.session.compare_overrides = args.compare.compare_set.clone();
+        state.session.compare_overrides = args.compare.settings()?;
         state.session.set_compare(true);
     }
     let recorded = args.run.is_some() || args.compare_run.is_some();

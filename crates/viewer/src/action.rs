@@ -36,8 +36,10 @@ pub enum Action {
     ToggleHelp,
     /// Add or remove the second robot.
     Compare(bool),
-    /// Set the second robot's overrides (`KEY=VALUE` lines) and start it again from now.
-    CompareOverrides(Vec<String>),
+    /// Set the second robot's settings and start it again from now.
+    CompareOverrides(Vec<mecanum_core::scenario::Setting>),
+    /// Say why what was typed was not taken (a setting that does not parse).
+    Refuse(String),
     /// Fire an event now, at both robots.
     Fire(Box<Event>),
     /// Show the recorded moment at this time, s (scrubbing); `None` returns to the present.

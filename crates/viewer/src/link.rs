@@ -2,7 +2,7 @@
 //! (`?scenario=circle-slope&set=terrain.slope=0.25&set=controller.k=[120,120,120]`), read into a scenario with
 //! the command line's messages for what is wrong, and written from the viewer's current settings.
 
-use mecanum_core::scenario::{Scenario, builtin};
+use mecanum_core::scenario::{Scenario, Setting, builtin};
 use percent_encoding::{AsciiSet, CONTROLS, percent_decode_str, utf8_percent_encode};
 
 /// The scenario a link without `scenario=` opens (the desktop viewer's default).
@@ -147,6 +147,20 @@ pub fn scenario_from_link(request: &LinkRequest) -> (Scenario, Vec<String>) {
         },
     };
     (scenario, errors)
+}
+
+/// The second robot's settings a link asks for (`compare-set=`), each that parses; the messages of those that
+/// do not.
+pub fn compare_settings(request: &LinkRequest) -> (Vec<Setting>, Vec<String>) {
+    let mut settings = Vec::new();
+    let mut errors = Vec::new();
+    for argument in &request.compare_overrides {
+        match Setting::parse("compare-set=", argument) {
+            Ok(s) => settings.push(s),
+            Err(e) => errors.push(mecanum_core::error_text(&e)),
+        }
+    }
+    (settings, errors)
 }
 
 /// The link query (`scenario=…&set=…`, no `?`) that reopens `edited`: `scenario`'s built-in with a `set=` for

@@ -4,7 +4,7 @@
 
 use super::plots::PlotBuffers;
 use super::timeline::Timeline;
-use mecanum_core::scenario::{Scenario, ScenarioError};
+use mecanum_core::scenario::{Scenario, ScenarioError, Setting};
 use mecanum_core::sim::{Divergence, Event, Gains, ParamError, PlantParams, Simulation, Snapshot};
 use mecanum_scene::camera::CameraRig;
 use mecanum_scene::scene::{FrameScene, SceneOptions};
@@ -40,7 +40,7 @@ pub struct Session {
     /// The second robot, when comparing.
     pub second: Option<Second>,
     /// The overrides of the second robot (`KEY=VALUE`, like `--compare-set`).
-    pub compare_overrides: Vec<String>,
+    pub compare_overrides: Vec<Setting>,
     /// The world drawn around the robots (it runs on past the scenario's duration).
     pub world: World,
     /// Rolling plot data.
@@ -372,42 +372,31 @@ impl Session {
         toml::to_string_pretty(&file)
     }
 
-    /// The `--set` overrides that give the running robot the values of row `row` of `sweep` (vector elements
-    /// set on top of the robot's current vectors).
+    /// The settings that give the running robot the values of row `row` of `sweep` (a vector's element set
+    /// within the robot's current vector).
     ///
     /// # Errors
     /// A message when the row or its values cannot be read.
-    pub fn sweep_point_overrides(
+    pub fn sweep_point_settings(
         &self,
         sweep: &super::sweep_panel::LoadedSweep,
         row: usize,
-    ) -> Result<Vec<String>, super::sweep_panel::SweepOpenError> {
+    ) -> Result<Vec<Setting>, super::sweep_panel::SweepOpenError> {
         use super::sweep_panel::SweepOpenError;
         let (varies, values) = sweep.point(row).ok_or_else(|| {
             SweepOpenError(format!("sweep row {row}: its values do not read as TOML"))
         })?;
-        let file = self
-            .scenario
-            .edited_file(self.sim.model().params(), self.sim.controller());
-        let table = toml::Table::try_from(&file).map_err(|e| SweepOpenError(e.to_string()))?;
-        let base = mecanum_core::sweep::plan::field_values(&table, &varies);
-        Ok(mecanum_core::sweep::plan::point_overrides(
-            &base, &varies, &values,
-        ))
+        Ok(mecanum_core::sweep::plan::point_settings(&varies, &values))
     }
 
-    /// Applies `overrides` to the running robot's plant and controller (the scenario's other fields, such as
+    /// Applies `settings` to the running robot's plant and controller (the scenario's other fields, such as
     /// the initial state or the duration, need a new run and are not applied); the status says what was done.
-    pub fn apply_overrides(&mut self, overrides: &[String], what: &str) {
+    pub fn apply_settings(&mut self, settings: &[Setting], what: &str) {
         let file = self
             .scenario
             .edited_file(self.sim.model().params(), self.sim.controller());
-        let applied = toml::to_string(&file)
+        let applied = Scenario::from_file_with(&self.scenario.slug, &file, settings)
             .map_err(|e| e.to_string())
-            .and_then(|text| {
-                Scenario::from_toml(&self.scenario.slug, "the sweep point", &text, overrides)
-                    .map_err(|e| e.to_string())
-            })
             .and_then(|point| {
                 self.sim
                     .set_plant(point.config.plant)

@@ -12,7 +12,7 @@ use super::plots::PlotBuffers;
 use super::scene_view::SceneView;
 use super::session::Session;
 use super::ui::{self, Controls, EventSettings, FileFields};
-use mecanum_core::scenario::Scenario;
+use mecanum_core::scenario::{Scenario, Setting};
 use mecanum_core::sim::{Divergence, ParamError, Simulation, Snapshot};
 use mecanum_scene::camera::{CameraPreset, CameraRig};
 use mecanum_scene::scene::FrameScene;
@@ -330,11 +330,12 @@ impl ViewerState {
                 self.leave_scrub();
                 self.session.set_compare(on);
             }
-            Action::CompareOverrides(overrides) => {
+            Action::CompareOverrides(settings) => {
                 self.leave_scrub();
-                self.session.compare_overrides = overrides;
+                self.session.compare_overrides = settings;
                 self.session.set_compare(true);
             }
+            Action::Refuse(message) => self.session.status = message,
             Action::Fire(event) => {
                 // An event fired at a shown moment happens there: the run continues from it.
                 self.apply(Action::ContinueHere);
@@ -370,15 +371,16 @@ impl ViewerState {
             Action::ApplySweepPoint { row, second } => {
                 self.leave_scrub();
                 if let Some(sweep) = &self.sweep {
-                    match self.session.sweep_point_overrides(sweep, row) {
-                        Ok(overrides) if second => {
-                            self.compare_text = overrides.join("\n");
-                            self.session.compare_overrides = overrides;
+                    match self.session.sweep_point_settings(sweep, row) {
+                        Ok(settings) if second => {
+                            let lines: Vec<&str> = settings.iter().map(Setting::text).collect();
+                            self.compare_text = lines.join("\n");
+                            self.session.compare_overrides = settings;
                             self.session.set_compare(true);
                         }
-                        Ok(overrides) => self
-                            .session
-                            .apply_overrides(&overrides, &sweep.describe(row)),
+                        Ok(settings) => {
+                            self.session.apply_settings(&settings, &sweep.describe(row))
+                        }
                         Err(e) => self.session.status = e.to_string(),
                     }
                 }

@@ -2,6 +2,7 @@
 //! none) and the command line's `--compare-set` on top. Both robots start from the same state on the same
 //! reference, and the scenario's events hit both.
 
+use super::path::FieldPath;
 use super::{Scenario, ScenarioError, Setting, apply_setting, build, set_path};
 use toml::{Table, Value};
 
@@ -15,11 +16,11 @@ pub struct Comparison {
 }
 
 impl Scenario {
-    /// The second robot, with `extra` overrides (`KEY=VALUE`, as `--compare-set`) after the file's own.
+    /// The second robot, with `extra` settings (`--compare-set`'s) after the file's own.
     ///
     /// # Errors
     /// [`ScenarioError::Compare`] when a setting is invalid or makes an invalid scenario.
-    pub fn comparison(&self, extra: &[String]) -> Result<Comparison, ScenarioError> {
+    pub fn comparison(&self, extra: &[Setting]) -> Result<Comparison, ScenarioError> {
         let mut table = match Value::try_from(&self.file) {
             Ok(Value::Table(table)) => table,
             _ => Table::new(),
@@ -44,14 +45,19 @@ impl Scenario {
         }
         let mut set_by_override = Vec::new();
         for (key, value) in set {
-            let key =
-                set_path(&mut table, "`compare.set`", &key, value).map_err(wrap("compare.set"))?;
-            set_by_override.push((key, "`compare.set`".to_string()));
+            let origin = "`compare.set`";
+            let path = FieldPath::parse(&key).map_err(|source| {
+                wrap("compare.set")(ScenarioError::Path {
+                    origin: origin.to_string(),
+                    source,
+                })
+            })?;
+            let key = set_path(&mut table, origin, &path, value).map_err(wrap("compare.set"))?;
+            set_by_override.push((key, origin.to_string()));
         }
-        for argument in extra {
-            let setting = Setting::from_option("--compare-set", argument);
-            let key = apply_setting(&mut table, &setting).map_err(wrap("--compare-set"))?;
-            set_by_override.push((key, setting.origin));
+        for setting in extra {
+            let key = apply_setting(&mut table, setting).map_err(wrap("--compare-set"))?;
+            set_by_override.push((key, setting.origin.clone()));
         }
         // A failure blames the last setting that touched the field; a failure of the file itself cannot
         // happen (it loaded), so it is the second robot's settings, however they reached it.
@@ -71,7 +77,8 @@ impl Scenario {
         let label = if extra.is_empty() {
             label
         } else {
-            format!("{label}, {}", extra.join(", "))
+            let texts: Vec<&str> = extra.iter().map(Setting::text).collect();
+            format!("{label}, {}", texts.join(", "))
         };
         Ok(Comparison {
             label,

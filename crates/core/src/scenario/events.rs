@@ -77,7 +77,14 @@ pub(super) fn resolve(file: &ScenarioFile, duration_s: f64) -> Result<Vec<Event>
                     .into(),
                 ));
             }
-            set_path(&mut table, "the event's `set`", key, value.clone()).map_err(&wrap)?;
+            let origin = "the event's `set`";
+            let path = super::path::FieldPath::parse(key).map_err(|source| {
+                wrap(ScenarioError::Path {
+                    origin: origin.to_string(),
+                    source,
+                })
+            })?;
+            set_path(&mut table, origin, &path, value.clone()).map_err(&wrap)?;
         }
         super::check_choices(&table).map_err(|e| wrap(e.into()))?;
         let after: ScenarioFile = serde_path_to_error::deserialize(Value::Table(table.clone()))

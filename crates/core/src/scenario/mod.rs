@@ -7,6 +7,7 @@ pub mod builtin;
 pub mod compare;
 pub mod edited;
 mod events;
+pub mod path;
 pub mod schema;
 
 use crate::sim::{
@@ -15,6 +16,7 @@ use crate::sim::{
 };
 use crate::text::{clip, clip_message, format_list, number};
 use nalgebra::{SVector, Vector3, Vector4};
+use path::{FieldPath, PathError};
 use schema::{
     AdaptationName, AllocationName, CoriolisName, FieldKind, RegressorName, ScenarioFile,
 };
@@ -68,6 +70,14 @@ pub enum ScenarioError {
     SetSyntax {
         /// The option and argument as given, quoted.
         origin: String,
+    },
+    /// A setting's key that is not a field path.
+    #[error("{origin}: {source}")]
+    Path {
+        /// The option and argument as given, quoted.
+        origin: String,
+        /// What is wrong with the path.
+        source: PathError,
     },
     /// A value out of range.
     #[error(transparent)]
@@ -151,27 +161,70 @@ impl Source {
     }
 }
 
-/// One `KEY=VALUE` override (a TOML value) and what messages call it: the option as the user wrote it.
-#[derive(Debug, Clone, PartialEq, Eq)]
+/// One setting of a field: its path (the one grammar of [`path`]), its value, and what messages call it (the
+/// option or place it came from, as the user wrote it). Parsed at the edge (`--set`, a link, a text box,
+/// Python) and applied as a value, never as text.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Setting {
-    /// `KEY=VALUE`.
-    pub text: String,
+    /// The field, or the elements of it, that is set.
+    pub path: FieldPath,
+    /// The value.
+    pub value: Value,
     /// Where it came from, quoted as messages show it: `` `--set terrain.slope=0.2` ``.
     pub origin: String,
+    /// `KEY=VALUE` as the user wrote it (labels and manifests repeat it so).
+    written: String,
 }
 
 impl Setting {
-    /// A `--set` argument.
-    pub fn set(argument: &str) -> Self {
-        Self::from_option("--set", argument)
+    /// A setting of `path` to `value` that messages call `origin`.
+    pub fn new(path: FieldPath, value: Value, origin: impl Into<String>) -> Self {
+        let written = format!("{path}={value}");
+        Self {
+            path,
+            value,
+            origin: origin.into(),
+            written,
+        }
     }
 
-    /// An argument of option `flag` (`--compare-set`, a link's `set=`).
-    pub fn from_option(flag: &str, argument: &str) -> Self {
-        Self {
-            text: argument.to_string(),
-            origin: format!("`{flag} {}`", clip(argument)),
+    /// A `--set KEY=VALUE` argument.
+    ///
+    /// # Errors
+    /// As [`Setting::parse`].
+    pub fn set(argument: &str) -> Result<Self, ScenarioError> {
+        Self::parse("--set", argument)
+    }
+
+    /// An argument `KEY=VALUE` of option `flag` (`--compare-set`, a link's `set=`): the key a field path, the
+    /// value TOML (a word that is not TOML is a string).
+    ///
+    /// # Errors
+    /// [`ScenarioError::SetSyntax`] without `=` or a key; [`ScenarioError::Path`] for a key that is not a
+    /// field path.
+    pub fn parse(flag: &str, argument: &str) -> Result<Self, ScenarioError> {
+        let origin = format!("`{flag} {}`", clip(argument));
+        let Some((key, value_text)) = argument.split_once('=') else {
+            return Err(ScenarioError::SetSyntax { origin });
+        };
+        if key.trim().is_empty() {
+            return Err(ScenarioError::SetSyntax { origin });
         }
+        let path = FieldPath::parse(key).map_err(|source| ScenarioError::Path {
+            origin: origin.clone(),
+            source,
+        })?;
+        Ok(Self {
+            path,
+            value: parse_override_value(value_text.trim()),
+            origin,
+            written: argument.to_string(),
+        })
+    }
+
+    /// The setting as `KEY=VALUE` text, as it was written (a manifest, a link, a label).
+    pub fn text(&self) -> &str {
+        &self.written
     }
 }
 
@@ -223,7 +276,10 @@ impl Scenario {
         text: &str,
         overrides: &[String],
     ) -> Result<Self, ScenarioError> {
-        let settings: Vec<Setting> = overrides.iter().map(|o| Setting::set(o)).collect();
+        let settings = overrides
+            .iter()
+            .map(|o| Setting::set(o))
+            .collect::<Result<Vec<_>, _>>()?;
         Self::from_toml_with(slug, origin, text, &settings)
     }
 
@@ -252,6 +308,29 @@ impl Scenario {
             set_by_override.push((key, setting.origin.clone()));
         }
         build(slug, &file_origin, merged, &set_in_file, &set_by_override)
+    }
+
+    /// `file` with `settings` applied in order, as values (no trip through TOML text), validated; `slug` names
+    /// it. A refusal blames the setting that changed the field.
+    ///
+    /// # Errors
+    /// As [`Scenario::load`], except reading.
+    pub fn from_file_with(
+        slug: &str,
+        file: &ScenarioFile,
+        settings: &[Setting],
+    ) -> Result<Self, ScenarioError> {
+        let origin = format!("scenario `{slug}`");
+        let mut table = match Value::try_from(file) {
+            Ok(Value::Table(table)) => table,
+            _ => Table::new(),
+        };
+        let mut set_by_override = Vec::new();
+        for setting in settings {
+            let key = apply_setting(&mut table, setting)?;
+            set_by_override.push((key, setting.origin.clone()));
+        }
+        build(slug, &origin, table, &[], &set_by_override)
     }
 
     /// Validates a typed scenario file.
@@ -458,66 +537,75 @@ fn parse_override_value(text: &str) -> Value {
     }
 }
 
-/// Applies one override; returns the key.
+/// Applies one setting; returns its path as text (what messages blame).
 fn apply_setting(merged: &mut Table, setting: &Setting) -> Result<String, ScenarioError> {
-    let Some((key, value_text)) = setting.text.split_once('=') else {
-        return Err(ScenarioError::SetSyntax {
-            origin: setting.origin.clone(),
-        });
-    };
-    let key = key.trim();
-    if key.is_empty() {
-        return Err(ScenarioError::SetSyntax {
-            origin: setting.origin.clone(),
-        });
-    }
-    let value = parse_override_value(value_text.trim());
-    set_path(merged, &setting.origin, key, value)
+    set_path(
+        merged,
+        &setting.origin,
+        &setting.path,
+        setting.value.clone(),
+    )
 }
 
-/// Sets the field at dotted path `key` of `merged` to `value`, checking the path against the schema; returns
-/// the path. `origin` names where the setting came from, for messages.
+/// Sets the field (or the elements of it) at `path` of `merged` to `value`, checking the keys against the
+/// schema and the indices against the field's value; returns the path as text. `origin` names where the
+/// setting came from, for messages.
 fn set_path(
     merged: &mut Table,
     origin: &str,
-    key: &str,
+    path: &FieldPath,
     value: Value,
 ) -> Result<String, ScenarioError> {
     let origin = origin.to_string();
     let mut table = merged;
     let mut prefix = String::new();
-    let segments: Vec<&str> = key.split('.').collect();
-    for (i, segment) in segments.iter().enumerate() {
-        let path = join(&prefix, segment);
-        let Some(kind) = schema::field_kind(&path) else {
-            return Err(unknown_field(&origin, &prefix, &path));
+    let keys = path.keys();
+    for (i, segment) in keys.iter().enumerate() {
+        let field = join(&prefix, segment);
+        let Some(kind) = schema::field_kind(&field) else {
+            return Err(unknown_field(&origin, &prefix, &field));
         };
-        if i + 1 == segments.len() {
-            if let (FieldKind::Table | FieldKind::Axis, Value::Table(inner)) = (kind, &value) {
-                check_fields(&origin, &path, inner)?;
+        if i + 1 == keys.len() {
+            if path.is_whole() {
+                if let (FieldKind::Table | FieldKind::Axis, Value::Table(inner)) = (kind, &value) {
+                    check_fields(&origin, &field, inner)?;
+                }
+                table.insert(segment.clone(), value);
+                return Ok(path.to_string());
             }
-            table.insert((*segment).to_string(), value);
-            return Ok(path);
+            let index_error = |message: String| ScenarioError::Type {
+                origin: origin.clone(),
+                field: field.clone(),
+                message,
+            };
+            if kind != FieldKind::Value {
+                return Err(index_error("is a table, so it takes no index".to_string()));
+            }
+            let target = table
+                .get_mut(segment.as_str())
+                .ok_or_else(|| index_error("has no value to take an index of".to_string()))?;
+            path.assign(target, &value).map_err(index_error)?;
+            return Ok(path.to_string());
         }
         if kind == FieldKind::Value {
             return Err(ScenarioError::Type {
                 origin,
-                field: path,
+                field,
                 message: "is a value, not a table, so it has no fields".to_string(),
             });
         }
         let entry = table
-            .entry((*segment).to_string())
+            .entry(segment.clone())
             .or_insert_with(|| Value::Table(Table::new()));
         let Value::Table(inner) = entry else {
             return Err(ScenarioError::Type {
                 origin,
-                field: path,
+                field,
                 message: "must be a table".to_string(),
             });
         };
         table = inner;
-        prefix = path;
+        prefix = field;
     }
     Ok(prefix)
 }

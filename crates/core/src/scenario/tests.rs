@@ -313,3 +313,51 @@ fn a_table_given_for_a_value_is_a_type_error_not_an_unknown_field() {
     let err = load("[robot]\nmass = 2.0", &[]).expect_err("no name");
     assert!(err.to_string().starts_with("missing field `name`"), "{err}");
 }
+
+#[test]
+fn a_setting_names_elements_by_the_same_path_grammar_as_a_sweep() {
+    let s = Scenario::load("paper-flat", &["controller.k[1]=99".into()]).expect("one element");
+    assert_eq!(s.file.controller.k, [80.0, 99.0, 80.0]);
+    let s = Scenario::load("paper-flat", &["controller.k[*]=50".into()]).expect("every element");
+    assert_eq!(s.file.controller.k, [50.0, 50.0, 50.0]);
+    let s = Scenario::load(
+        "paper-flat",
+        &[
+            "reference.x.sin=[[0.1, 0.5, 0.0]]".into(),
+            "reference.x.sin[0][1]=0.25".into(),
+        ],
+    )
+    .expect("a list of lists");
+    assert_eq!(s.file.reference.x.sin, [[0.1, 0.25, 0.0]]);
+    // Later settings compose on earlier ones, element by element.
+    let s = Scenario::load(
+        "paper-flat",
+        &["controller.k[0]=10".into(), "controller.k[2]=30".into()],
+    )
+    .expect("two elements");
+    assert_eq!(s.file.controller.k, [10.0, 80.0, 30.0]);
+    for (setting, says) in [
+        (
+            "controller.k[3]=1",
+            "controller.k: has 3 elements; index 3 is beyond them",
+        ),
+        (
+            "robot.mass[0]=1",
+            "robot.mass: is not a list, so it takes no index",
+        ),
+        ("robot[0]=1", "robot: is a table, so it takes no index"),
+        ("controller.k[x]=1", "index `x` is not a whole number or *"),
+        ("controller..k=1", "a key is empty"),
+    ] {
+        let err = Scenario::load("paper-flat", &[setting.into()]).expect_err(setting);
+        let text = crate::error_text(&err);
+        assert!(
+            text.contains(says) && text.contains(setting),
+            "{setting}: {text}"
+        );
+    }
+    // A setting keeps the words it was written in (labels and manifests repeat them).
+    let setting = Setting::set("controller.k=[20,20,20]").expect("parses");
+    assert_eq!(setting.text(), "controller.k=[20,20,20]");
+    assert_eq!(setting.path.to_string(), "controller.k");
+}

@@ -4,9 +4,9 @@
 
 use super::SweepError;
 use super::manifest::{RandomSpec, SweepManifest, SweepSpec};
-use super::spec::{Element, Vary};
+use super::spec::Vary;
+use crate::scenario::path::Index;
 use crate::scenario::{Scenario, ScenarioError, Setting, Source, schema};
-use std::collections::BTreeMap;
 use toml::Value;
 
 /// Points a sweep may have without `--yes`.
@@ -28,8 +28,6 @@ pub struct Plan {
     slug: String,
     origin: String,
     text: String,
-    /// The base scenario's values of the varied fields.
-    base: BTreeMap<String, Value>,
     /// Number of points.
     pub points: u64,
 }
@@ -55,32 +53,36 @@ fn lookup(table: &toml::Table, path: &str) -> Option<Value> {
     Some(value.clone())
 }
 
+/// Whether two index lists on one field may name one element: they do unless, at some place, both name
+/// different elements.
+fn may_overlap(a: &[Index], b: &[Index]) -> bool {
+    !a.iter()
+        .zip(b)
+        .any(|(x, y)| matches!((x, y), (Index::One(i), Index::One(j)) if i != j))
+}
+
 /// Refuses two `--vary` that set the same value: the same key twice, or a whole vector beside one of its
 /// elements, or `[*]` beside any other key on that field.
 fn check_overlaps(varies: &[Vary]) -> Result<(), SweepError> {
     for (j, later) in varies.iter().enumerate() {
         for earlier in &varies[..j] {
-            if earlier.field != later.field {
+            if earlier.path.field() != later.path.field()
+                || !may_overlap(earlier.path.indices(), later.path.indices())
+            {
                 continue;
             }
-            let overlap = match (earlier.element, later.element) {
-                (Element::One(a), Element::One(b)) => a == b,
-                _ => true,
+            let why = if earlier.key == later.key {
+                "is given twice; give each key once".to_string()
+            } else {
+                format!(
+                    "sets a value that --vary {} also sets; give each element once",
+                    earlier.key
+                )
             };
-            if overlap {
-                let why = if earlier.key == later.key {
-                    "is given twice; give each key once".to_string()
-                } else {
-                    format!(
-                        "sets a value that --vary {} also sets; give each element once",
-                        earlier.key
-                    )
-                };
-                return Err(SweepError::Key {
-                    key: later.key.clone(),
-                    why,
-                });
-            }
+            return Err(SweepError::Key {
+                key: later.key.clone(),
+                why,
+            });
         }
     }
     Ok(())
@@ -131,10 +133,10 @@ impl Plan {
         }
         let table = toml::Table::try_from(&base_scenario.file)
             .map_err(|e| SweepError::Usage(format!("the scenario does not serialise: {e}")))?;
-        let mut base = BTreeMap::new();
         for v in &varies {
-            let why = match schema::field_kind(&v.field) {
-                None => Some(format!("no such field; {}", nearest_field(&v.field))),
+            let field = v.path.field();
+            let why = match schema::field_kind(&field) {
+                None => Some(format!("no such field; {}", nearest_field(&field))),
                 Some(schema::FieldKind::Value)
                     if ![
                         "name",
@@ -143,7 +145,7 @@ impl Plan {
                         "compare.label",
                         "compare.set",
                     ]
-                    .contains(&v.field.as_str()) =>
+                    .contains(&field.as_str()) =>
                 {
                     None
                 }
@@ -158,30 +160,28 @@ impl Plan {
                     why,
                 });
             }
-            let value = lookup(&table, &v.field);
-            match (v.element, &value) {
-                (Element::Whole, _) => {}
-                (Element::One(i), Some(Value::Array(a))) if i < a.len() => {}
-                (Element::All, Some(Value::Array(_))) => {}
-                (Element::One(i), Some(Value::Array(a))) => {
+            // An index must name elements the base scenario's value has.
+            if !v.path.is_whole() {
+                let value = lookup(&table, &field);
+                let selected = match &value {
+                    Some(value) => v.path.select(value).map(drop),
+                    None => Err("has no value".to_string()),
+                };
+                if let Err(why) = selected {
+                    let why = match value {
+                        Some(Value::Array(a)) => match v.path.indices().first() {
+                            Some(Index::One(i)) if *i >= a.len() => {
+                                format!("index {i} is beyond the {} elements of {field}", a.len())
+                            }
+                            _ => format!("{field} {why}"),
+                        },
+                        _ => format!("{field} is not a vector, so it has no elements"),
+                    };
                     return Err(SweepError::Key {
                         key: v.key.clone(),
-                        why: format!(
-                            "index {i} is beyond the {} elements of {}",
-                            a.len(),
-                            v.field
-                        ),
+                        why,
                     });
                 }
-                _ => {
-                    return Err(SweepError::Key {
-                        key: v.key.clone(),
-                        why: format!("{} is not a vector, so it has no elements", v.field),
-                    });
-                }
-            }
-            if let Some(value) = value {
-                base.insert(v.field.clone(), value);
             }
         }
         check_overlaps(&varies)?;
@@ -228,7 +228,6 @@ impl Plan {
             slug,
             origin,
             text,
-            base,
             points,
         })
     }
@@ -263,11 +262,19 @@ impl Plan {
         }
     }
 
-    /// The `--set` overrides of a point with `values` (several keys on one vector compose).
-    pub fn overrides(&self, values: &[Value]) -> Vec<String> {
-        let mut out = self.sets.clone();
-        out.extend(point_overrides(&self.base, &self.varies, values));
-        out
+    /// The settings that make point `values` of the base scenario: the `--set`s, then each key's value
+    /// (several keys on one vector compose, each setting its elements).
+    ///
+    /// # Errors
+    /// A `--set` that does not parse (the plan's were parsed when it was made).
+    pub fn settings(&self, values: &[Value]) -> Result<Vec<Setting>, ScenarioError> {
+        let mut out = self
+            .sets
+            .iter()
+            .map(|s| Setting::set(s))
+            .collect::<Result<Vec<_>, _>>()?;
+        out.extend(point_settings(&self.varies, values));
+        Ok(out)
     }
 
     /// The scenario of point `index`.
@@ -275,21 +282,7 @@ impl Plan {
     /// # Errors
     /// The point is not a valid scenario (its message names the field).
     pub fn scenario(&self, index: u64) -> Result<Scenario, ScenarioError> {
-        let mut settings: Vec<Setting> = self.sets.iter().map(|s| Setting::set(s)).collect();
-        for text in point_overrides(&self.base, &self.varies, &self.values(index)) {
-            // Messages quote the --vary the user typed for this field, not the override it became.
-            let field = text.split_once('=').map_or(text.as_str(), |(k, _)| k);
-            let typed: Vec<String> = self
-                .varies
-                .iter()
-                .filter(|v| v.field == field)
-                .map(|v| format!("--vary {}={}", v.key, v.spec))
-                .collect();
-            settings.push(Setting {
-                origin: format!("`{}`", typed.join("`, `")),
-                text,
-            });
-        }
+        let settings = self.settings(&self.values(index))?;
         Scenario::from_toml_with(&self.slug, &self.origin, &self.text, &settings)
     }
 
@@ -354,45 +347,17 @@ impl Plan {
     }
 }
 
-/// The `--set` overrides that give `values` to the keys of `varies`, starting from the `base` values of the
-/// vector fields they address element-wise (several keys on one vector compose).
-pub fn point_overrides(
-    base: &BTreeMap<String, Value>,
-    varies: &[Vary],
-    values: &[Value],
-) -> Vec<String> {
-    let mut fields: BTreeMap<&str, Value> = BTreeMap::new();
-    for (v, value) in varies.iter().zip(values) {
-        match v.element {
-            Element::Whole => {
-                fields.insert(&v.field, value.clone());
-            }
-            Element::One(_) | Element::All => {
-                let entry = fields.entry(&v.field).or_insert_with(|| {
-                    base.get(&v.field)
-                        .cloned()
-                        .unwrap_or(Value::Array(Vec::new()))
-                });
-                if let Value::Array(items) = entry {
-                    match v.element {
-                        Element::One(i) => {
-                            if let Some(slot) = items.get_mut(i) {
-                                *slot = value.clone();
-                            }
-                        }
-                        _ => items.iter_mut().for_each(|slot| *slot = value.clone()),
-                    }
-                }
-            }
-        }
-    }
-    fields.iter().map(|(k, v)| format!("{k}={v}")).collect()
-}
-
-/// The values of the fields `varies` address in the scenario file `file` (as a TOML table).
-pub fn field_values(file: &toml::Table, varies: &[Vary]) -> BTreeMap<String, Value> {
+/// The settings that give `values` to the keys of `varies`, each quoting its `--vary` in messages.
+pub fn point_settings(varies: &[Vary], values: &[Value]) -> Vec<Setting> {
     varies
         .iter()
-        .filter_map(|v| lookup(file, &v.field).map(|value| (v.field.clone(), value)))
+        .zip(values)
+        .map(|(v, value)| {
+            Setting::new(
+                v.path.clone(),
+                value.clone(),
+                format!("`--vary {}={}`", v.key, v.spec),
+            )
+        })
         .collect()
 }

@@ -2,19 +2,9 @@
 //! `list:`.
 
 use super::SweepError;
+use crate::scenario::path::FieldPath;
 use crate::text::number;
 use toml::Value;
-
-/// Which part of the field a varied key addresses.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Element {
-    /// The whole field.
-    Whole,
-    /// One element of a vector field (`controller.k[0]`).
-    One(usize),
-    /// Every element set to the same value (`controller.k[*]`).
-    All,
-}
 
 /// The values a key takes.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,10 +36,8 @@ pub enum Values {
 pub struct Vary {
     /// The key as the user wrote it (`controller.k[0]`): the CSV column's name.
     pub key: String,
-    /// The scenario field (`controller.k`).
-    pub field: String,
-    /// Which part of it.
-    pub element: Element,
+    /// The field, or the elements of it, the key names (the one path grammar of `scenario::path`).
+    pub path: FieldPath,
     /// The values.
     pub values: Values,
     /// The SPEC as written, for the manifest.
@@ -130,33 +118,14 @@ impl Vary {
             )
         })?;
         let key = key.trim();
-        let (field, element) = match key.split_once('[') {
-            None => (key.to_string(), Element::Whole),
-            Some((field, rest)) => {
-                let inner = rest
-                    .strip_suffix(']')
-                    .ok_or_else(|| bad(argument, "an index is written [0], [1], … or [*]"))?;
-                let element = if inner == "*" {
-                    Element::All
-                } else {
-                    Element::One(inner.parse().map_err(|_| {
-                        bad(
-                            argument,
-                            format!("index `{inner}` is not a whole number or *"),
-                        )
-                    })?)
-                };
-                (field.to_string(), element)
-            }
-        };
-        if field.is_empty() {
+        if key.is_empty() {
             return Err(bad(argument, "the key is empty"));
         }
+        let path = FieldPath::parse(key).map_err(|e| bad(argument, e.why))?;
         let values = parse_values(argument, spec.trim())?;
         Ok(Self {
             key: key.to_string(),
-            field,
-            element,
+            path,
             values,
             spec: spec.trim().to_string(),
         })
@@ -239,14 +208,14 @@ mod tests {
     #[test]
     fn specs_parse_and_both_ends_are_exact() {
         let v = Vary::parse("controller.k[*]=lin:20:200:10").expect("parses");
-        assert_eq!(v.field, "controller.k");
-        assert_eq!(v.element, Element::All);
+        assert_eq!(v.path.field(), "controller.k");
+        assert_eq!(v.path.indices(), [crate::scenario::path::Index::All]);
         assert_eq!(v.values.len(), 10);
         assert_eq!(v.values.at(0), Value::Float(20.0));
         assert_eq!(v.values.at(9), Value::Float(200.0));
         assert_eq!(v.values.at(1), Value::Float(40.0));
         let g = Vary::parse("controller.gamma[0]=log:0.1:10:3").expect("parses");
-        assert_eq!(g.element, Element::One(0));
+        assert_eq!(g.path.indices(), [crate::scenario::path::Index::One(0)]);
         let Value::Float(mid) = g.values.at(1) else {
             panic!("float")
         };

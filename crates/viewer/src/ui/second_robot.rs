@@ -63,14 +63,17 @@ impl Controls<'_> {
         )
         .labelled_by(field.id);
         if ui.button("Apply overrides").clicked() {
-            let overrides = self
+            let settings: Result<Vec<_>, _> = self
                 .compare_text
                 .lines()
                 .map(str::trim)
                 .filter(|l| !l.is_empty())
-                .map(str::to_string)
+                .map(|l| mecanum_core::scenario::Setting::parse("the second robot's overrides:", l))
                 .collect();
-            actions.push(Action::CompareOverrides(overrides));
+            actions.push(match settings {
+                Ok(settings) => Action::CompareOverrides(settings),
+                Err(e) => Action::Refuse(mecanum_core::error_text(&e)),
+            });
         }
     }
 

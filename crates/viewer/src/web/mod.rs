@@ -84,7 +84,9 @@ pub fn start() {
         }
     };
     if request.compare || !request.compare_overrides.is_empty() {
-        state.session.compare_overrides = request.compare_overrides.clone();
+        let (settings, refused) = crate::link::compare_settings(&request);
+        errors.extend(refused);
+        state.session.compare_overrides = settings;
         state.session.set_compare(true);
     }
     if let Some(first) = errors.first() {
