@@ -584,7 +584,8 @@ fn set_path(
             let target = table
                 .get_mut(segment.as_str())
                 .ok_or_else(|| index_error("has no value to take an index of".to_string()))?;
-            path.assign(target, &value).map_err(index_error)?;
+            path.assign(target, &value)
+                .map_err(|e| index_error(e.to_string()))?;
             return Ok(path.to_string());
         }
         if kind == FieldKind::Value {

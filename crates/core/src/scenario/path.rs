@@ -131,20 +131,21 @@ impl FieldPath {
     /// each element of an `[*]`.
     ///
     /// # Errors
-    /// What is wrong with an index, in words (the caller names the field).
-    pub fn select<'a>(&self, value: &'a toml::Value) -> Result<Vec<&'a toml::Value>, String> {
+    /// [`IndexError`]: what is wrong with an index (the caller names the field).
+    pub fn select<'a>(&self, value: &'a toml::Value) -> Result<Vec<&'a toml::Value>, IndexError> {
         let mut at = vec![value];
         for index in &self.indices {
             let mut next = Vec::new();
             for v in at {
                 let toml::Value::Array(items) = v else {
-                    return Err("is not a list, so it takes no index".to_string());
+                    return Err(IndexError::NotAList);
                 };
                 match index {
                     Index::All => next.extend(items.iter()),
-                    Index::One(i) => {
-                        next.push(items.get(*i).ok_or_else(|| beyond(*i, items.len()))?)
-                    }
+                    Index::One(i) => next.push(items.get(*i).ok_or(IndexError::Beyond {
+                        index: *i,
+                        len: items.len(),
+                    })?),
                 }
             }
             at = next;
@@ -155,26 +156,39 @@ impl FieldPath {
     /// Sets what this path addresses inside `target` (the field's own value) to `value`.
     ///
     /// # Errors
-    /// What is wrong with an index, in words (the caller names the field).
-    pub fn assign(&self, target: &mut toml::Value, value: &toml::Value) -> Result<(), String> {
+    /// [`IndexError`]: what is wrong with an index (the caller names the field).
+    pub fn assign(&self, target: &mut toml::Value, value: &toml::Value) -> Result<(), IndexError> {
         assign(target, &self.indices, value)
     }
 }
 
-fn beyond(i: usize, len: usize) -> String {
-    format!(
-        "has {len} element{}; index {i} is beyond them (indices count from 0)",
-        if len == 1 { "" } else { "s" }
-    )
+/// Why an index does not name an element of a field's value.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum IndexError {
+    /// An index on a value that is not a list.
+    #[error("is not a list, so it takes no index")]
+    NotAList,
+    /// An index past the list's end.
+    #[error("has {len} element{}; index {index} is beyond them (indices count from 0)", if *len == 1 { "" } else { "s" })]
+    Beyond {
+        /// The index.
+        index: usize,
+        /// The list's length.
+        len: usize,
+    },
 }
 
-fn assign(target: &mut toml::Value, indices: &[Index], value: &toml::Value) -> Result<(), String> {
+fn assign(
+    target: &mut toml::Value,
+    indices: &[Index],
+    value: &toml::Value,
+) -> Result<(), IndexError> {
     let Some((first, rest)) = indices.split_first() else {
         *target = value.clone();
         return Ok(());
     };
     let toml::Value::Array(items) = target else {
-        return Err("is not a list, so it takes no index".to_string());
+        return Err(IndexError::NotAList);
     };
     match first {
         Index::All => {
@@ -185,7 +199,9 @@ fn assign(target: &mut toml::Value, indices: &[Index], value: &toml::Value) -> R
         }
         Index::One(i) => {
             let len = items.len();
-            let item = items.get_mut(*i).ok_or_else(|| beyond(*i, len))?;
+            let item = items
+                .get_mut(*i)
+                .ok_or(IndexError::Beyond { index: *i, len })?;
             assign(item, rest, value)
         }
     }
@@ -264,13 +280,13 @@ mod tests {
             .select(&value)
             .expect_err("beyond");
         assert_eq!(
-            err,
+            err.to_string(),
             "has 2 elements; index 2 is beyond them (indices count from 0)"
         );
         let err = FieldPath::parse("a[0][0][0]")
             .expect("parses")
             .assign(&mut value, &toml::Value::Float(1.0))
             .expect_err("a number");
-        assert!(err.contains("not a list"), "{err}");
+        assert_eq!(err, IndexError::NotAList);
     }
 }

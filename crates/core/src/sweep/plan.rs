@@ -164,7 +164,7 @@ impl Plan {
             if !v.path.is_whole() {
                 let value = lookup(&table, &field);
                 let selected = match &value {
-                    Some(value) => v.path.select(value).map(drop),
+                    Some(value) => v.path.select(value).map(drop).map_err(|e| e.to_string()),
                     None => Err("has no value".to_string()),
                 };
                 if let Err(why) = selected {
