@@ -1,11 +1,11 @@
 //! The live plots' lines stay continuous and thin through a step, a spike and a steep ramp: drawn by egui_plot
-//! through this project's thinning (`plot_ui::line`) and rendered by egui-wgpu, the line's pixels must form one
+//! through this project's thinning (`ui::plots::line`) and rendered by egui-wgpu, the line's pixels must form one
 //! connected stroke with no filled area wider than the line (egui_plot's band aggregation drew a solid wedge at
 //! every jump and broke steep stretches into dashes).
 
 use egui_kittest::Harness;
 use egui_plot::Plot;
-use mecanum_mrac::viewer::plot_ui::{Resolution, line};
+use mecanum_mrac::viewer::ui::plots::{Resolution, line};
 
 const BLUE: egui::Color32 = egui::Color32::from_rgb(0, 0, 255);
 

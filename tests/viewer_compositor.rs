@@ -28,7 +28,7 @@ const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 fn script(frame: usize, state: &mut ViewerState, size_points: egui::Vec2) -> Vec<Event> {
     match frame {
         HELP_OPENS => {
-            state.show_help = true;
+            state.panes.show_help = true;
             Vec::new()
         }
         // Over the first plot (bottom left of the central area): a hover crosshair and its label.
@@ -37,14 +37,14 @@ fn script(frame: usize, state: &mut ViewerState, size_points: egui::Vec2) -> Vec
             size_points.y * 0.85,
         ))],
         16 => {
-            state.show_help = false;
+            state.panes.show_help = false;
             vec![Event::PointerMoved(pos2(
                 size_points.x * 0.38,
                 size_points.y * 0.83,
             ))]
         }
         20 => {
-            state.panels.forces = false;
+            state.features.view.panels.forces = false;
             vec![Event::PointerGone]
         }
         _ => Vec::new(),
@@ -104,7 +104,7 @@ fn compare_here(
     let mut whole = Compositor::new(&gpu.device, &gpu.queue, FORMAT, 1, background);
     whole.set_damage_tracking(false);
     let mut state = ViewerState::new(common::scenario("paper-slope", &[]), play).expect("state");
-    state.legend = legend;
+    state.panes.legend = legend;
     let size_points = vec2(size_px[0] as f32, size_px[1] as f32) / pixels_per_point;
     let mut stats = Vec::new();
     for frame in 0..FRAMES {

@@ -42,12 +42,12 @@ fn lecture_mode_is_large_and_leaves_the_room_to_the_scene() {
         "the scene takes {:.0} % of the window",
         100.0 * share
     );
-    assert!(h.state().legend && h.state().panel_collapsed);
+    assert!(h.state().panes.legend && h.state().panes.panel_collapsed);
     // The strip opens the panel again, with lecture mode still on.
     h.get_by_label("▶").click();
     h.run();
     h.get_by_label("◀ hide panel");
-    assert!(h.state().lecture);
+    assert!(h.state().features.lecture.on);
 }
 
 #[test]

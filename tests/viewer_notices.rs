@@ -17,7 +17,7 @@ fn playing(
 ) -> Harness<'static, ViewerState> {
     let mut state = ViewerState::new(common::scenario(scenario, overrides), true).expect("state");
     state.playback.as_fast_as_possible = true;
-    state.pause_at_end = pause_at_end;
+    state.playback.pause_at_end = pause_at_end;
     Harness::builder()
         .with_size(egui::vec2(1280.0, 800.0))
         .build_ui_state(
@@ -174,9 +174,19 @@ fn a_thousand_events_show_as_their_latest_few_in_the_bar_the_corner_and_the_scen
     );
     assert!(h.query_by_label("497 earlier,").is_some());
     // The corner: the newest three of the 500 that fired while opening.
-    let said = &h.state().toasts;
-    assert_eq!(said.len(), 3, "{said:?}");
-    assert_eq!(said[2].0, "push 499");
+    let said: Vec<String> = h
+        .query_all(egui_kittest::kittest::by().label_contains("event: push"))
+        .filter_map(|n| {
+            n.accesskit_node()
+                .label()
+                .or_else(|| n.accesskit_node().value())
+        })
+        .collect();
+    assert_eq!(
+        said,
+        ["event: push 497", "event: push 498", "event: push 499"],
+        "{said:?}"
+    );
     // The scene: four named pins (and the push's own arrow label), the pins of the last 50 fired.
     let scene = h.state_mut().frame_scene();
     let named = scene

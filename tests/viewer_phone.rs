@@ -72,7 +72,11 @@ fn the_open_drawer_covers_the_timeline_down_to_the_bottom_edge() {
     let screen = h.ctx.content_rect();
     let drawer = h
         .ctx
-        .memory(|m| m.area_rect(egui::Id::unique(mecanum_mrac::viewer::state::DRAWER_ID)))
+        .memory(|m| {
+            m.area_rect(egui::Id::unique(
+                mecanum_mrac::viewer::ui::layout::DRAWER_ID,
+            ))
+        })
         .expect("the drawer's area");
     assert!(
         drawer.bottom() >= screen.bottom() - 0.5,
@@ -108,7 +112,7 @@ fn the_open_drawer_covers_the_timeline_down_to_the_bottom_edge() {
         let top = h.ctx.layer_id_at(point).expect("a layer");
         assert_eq!(
             top.id,
-            egui::Id::unique(mecanum_mrac::viewer::state::DRAWER_ID),
+            egui::Id::unique(mecanum_mrac::viewer::ui::layout::DRAWER_ID),
             "at {point:?} the top layer is {top:?}, not the drawer"
         );
     }
@@ -122,7 +126,7 @@ fn one_plot_shows_at_a_time_under_tabs() {
     tab.click();
     h.run();
     assert_eq!(
-        h.state().first_plot,
+        h.state().features.view.first_plot,
         1,
         "the heading tab shows the heading plot"
     );

@@ -9,7 +9,7 @@ use common::{bin, ok, read_csv};
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use mecanum_mrac::output::csv;
-use mecanum_mrac::viewer::action::Action;
+use mecanum_mrac::viewer::features::Action;
 use mecanum_mrac::viewer::state::ViewerState;
 use std::path::Path;
 use std::time::Duration;
@@ -106,10 +106,11 @@ fn an_opened_recording_shows_its_samples_at_every_scrubbed_instant_and_plays() {
     assert!(
         state
             .session
-            .status
+            .notices
+            .text()
             .starts_with("opened shift.mcap: 4002 samples at 100 Hz to t = 20 s"),
         "{}",
-        state.session.status
+        state.session.notices.text()
     );
     assert_eq!(state.session.scenario.slug, "payload-shift");
     assert_eq!(state.shown_time_s(), 0.0, "opens at its first moment");
@@ -165,10 +166,11 @@ fn compare_with_run_equals_compare_of_the_same_two_settings() {
     assert!(
         state
             .session
-            .status
+            .notices
+            .text()
             .starts_with("comparing with off.mcap: 2001 samples to t = 20 s"),
         "{}",
-        state.session.status
+        state.session.notices.text()
     );
     assert_eq!(
         state.session.second.as_ref().expect("second").label,
@@ -206,7 +208,7 @@ fn runs_that_cannot_be_shown_say_why_and_change_nothing() {
     ]);
     let mut h = harness("payload-shift");
     open(&mut h, &refx, "Compare with run…");
-    let status = h.state().session.status.clone();
+    let status = h.state().session.notices.text().to_string();
     assert!(
         status.contains(
             "refx.mcap is a run of `payload-shift` whose reference.x is { poly = [0.0, 0.5] }"
@@ -248,7 +250,7 @@ fn runs_that_cannot_be_shown_say_why_and_change_nothing() {
     lines[8] = fields.join(",");
     std::fs::write(&csv_path, lines.join("\n") + "\n").expect("write");
     open(&mut h, &csv_path, "Open run…");
-    let status = h.state().session.status.clone();
+    let status = h.state().session.notices.text().to_string();
     assert!(
         status.contains("run.csv does not replay here: at t = 0.7 s its robot's `y` was recorded as 0.5 and simulates to"),
         "{status}"
@@ -260,7 +262,7 @@ fn runs_that_cannot_be_shown_say_why_and_change_nothing() {
     let cut = d.path().join("cut.mcap");
     std::fs::write(&cut, &bytes[..bytes.len() / 2]).expect("write");
     open(&mut h, &cut, "Open run…");
-    let status = h.state().session.status.clone();
+    let status = h.state().session.notices.text().to_string();
     assert!(
         status.contains("cut.mcap is damaged or cut short"),
         "{status}"

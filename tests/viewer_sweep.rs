@@ -1,6 +1,6 @@
 //! "Open sweep…" in the viewer through egui_kittest, by accessible labels: a sweep written by the command line
 //! opens as a heat map, its metric said in words; a click on a cell applies its values to the running robot, a Shift+click to the second
-//! robot; a file that is not a sweep is refused in the status line, and an empty field asks for a path.
+//! robot; a file that is not a sweep is refused in the corner's message, and an empty field asks for a path.
 
 mod common;
 
@@ -39,7 +39,11 @@ fn a_clicked_cell_applies_its_point_and_shift_sends_it_to_the_second_robot() {
     let mut h = harness();
     h.run();
     open(&mut h, &d.path().display().to_string());
-    assert!(h.state().sweep.is_some(), "{}", h.state().session.status);
+    assert!(
+        h.state().features.sweep.loaded.is_some(),
+        "{}",
+        h.state().session.notices.text()
+    );
     // The metric in words, with its unit; each axis's key in words and as `--vary` took it, with its range.
     common::label_rect(
         &h,
@@ -72,7 +76,7 @@ fn a_clicked_cell_applies_its_point_and_shift_sends_it_to_the_second_robot() {
     let gains = h.state().session.sim.controller().gains.clone();
     assert_eq!(gains.k.as_slice(), &[110.0, 110.0, 110.0]);
     assert_eq!(gains.lambda.as_slice(), &[0.4, 2.0, 0.4]);
-    let status = &h.state().session.status;
+    let status = h.state().session.notices.text();
     assert!(status.contains("applied"), "{status}");
     let (applied, value) = status
         .split_once(", settling time of y to 5 cm (s) = ")
@@ -111,11 +115,15 @@ fn a_file_that_is_not_a_sweep_is_refused_in_the_status() {
     let mut h = harness();
     h.run();
     open(&mut h, &path.display().to_string());
-    assert!(h.state().sweep.is_none());
+    assert!(h.state().features.sweep.loaded.is_none());
     assert!(
-        h.state().session.status.contains("not a sweep table"),
+        h.state()
+            .session
+            .notices
+            .text()
+            .contains("not a sweep table"),
         "{}",
-        h.state().session.status
+        h.state().session.notices.text()
     );
 }
 
@@ -125,9 +133,9 @@ fn an_empty_sweep_field_asks_for_a_path() {
     h.run();
     h.get_by_label("Open sweep…").click();
     h.run();
-    assert!(h.state().sweep.is_none());
+    assert!(h.state().features.sweep.loaded.is_none());
     assert_eq!(
-        h.state().session.status,
+        h.state().session.notices.text(),
         "sweep: type the directory `mecanum-mrac sweep --out` wrote, or its sweep.csv, first"
     );
 }

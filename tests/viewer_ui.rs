@@ -320,7 +320,7 @@ fn past_the_scenario_duration_the_plane_and_path_stay_with_the_robot() {
     }
     // Reset brings back the scenario's own plane.
     let first = drawn_plane(&state.frame_scene());
-    state.apply(mecanum_mrac::viewer::action::Action::Reset);
+    state.apply(mecanum_mrac::viewer::features::Action::Reset);
     let reset = drawn_plane(&state.frame_scene());
     assert_ne!(first, reset);
     let mut fresh = ViewerState::new(common::scenario("paper-slope", &[]), false).expect("state");
@@ -389,7 +389,7 @@ fn an_out_of_range_typed_value_is_refused_with_the_range_shown() {
 /// hid θ̂₅ to θ̂₇ and "θ true" under the estimates).
 #[test]
 fn every_plot_title_and_key_entry_is_whole() {
-    let specs = mecanum_mrac::viewer::plot_ui::shown_specs(&Default::default());
+    let specs = mecanum_mrac::viewer::ui::plots::shown_specs(&Default::default());
     for size in [egui::vec2(1024.0, 700.0), egui::vec2(1280.0, 800.0)] {
         let mut h = common::viewer_harness("paper-slope", size, common::ViewerPart::Whole);
         h.state_mut().run_to(3.0).expect("runs");
@@ -487,7 +487,7 @@ fn text_shapes(
 #[test]
 fn every_plot_text_keeps_its_ink_and_each_axis_label_its_plot() {
     use egui::accesskit::Role;
-    let specs = mecanum_mrac::viewer::plot_ui::shown_specs(&Default::default());
+    let specs = mecanum_mrac::viewer::ui::plots::shown_specs(&Default::default());
     let estimates = mecanum_mrac::plot_spec::estimates().title;
     for (size, lecture) in [
         (egui::vec2(1280.0, 800.0), false),

@@ -6,8 +6,8 @@ use mecanum_mrac::exit::{Diverged, UsageError};
 use mecanum_mrac::native::{self, NativeOptions};
 use mecanum_mrac::recording;
 use mecanum_mrac::render::context::BackendChoice;
-use mecanum_mrac::viewer::action::Action;
 use mecanum_mrac::viewer::app::ViewerOptions;
+use mecanum_mrac::viewer::features::Action;
 use mecanum_mrac::viewer::state::ViewerState;
 use std::path::PathBuf;
 

@@ -153,7 +153,7 @@ pub fn viewer_harness(
                     ViewerPart::Whole => state.ui(ui),
                 };
                 for action in actions {
-                    use mecanum_mrac::viewer::action::HostAction;
+                    use mecanum_mrac::viewer::features::HostAction;
                     match state.apply(action) {
                         Some(HostAction::Save(path)) => {
                             mecanum_mrac::native::host::save_settings(state, &path);

@@ -3,8 +3,8 @@
 //! only a host can carry out (files, downloads, links, screenshots, recording), what it publishes, and when it
 //! wants the viewer to stop. The core never names the platform.
 
-use super::action::{Action, HostAction};
 use super::error::ViewerError;
+use super::features::{Action, HostAction};
 use super::gpu::{Gpu, SceneFormat};
 use super::state::ViewerState;
 use mecanum_render::context::GpuContext;

@@ -23,6 +23,8 @@ pub struct Playback {
     pub stop_at_s: Option<f64>,
     /// Set when playing stopped at [`Self::stop_at_s`].
     pub stopped_at_end: bool,
+    /// Playing pauses when the run reaches the scenario's duration (on by default).
+    pub pause_at_end: bool,
     /// Simulated time owed to the wall clock, s.
     debt_s: f64,
 }
@@ -45,6 +47,7 @@ impl Playback {
             falling_behind: false,
             stop_at_s: None,
             stopped_at_end: false,
+            pause_at_end: true,
             debt_s: 0.0,
         }
     }

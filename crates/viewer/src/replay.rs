@@ -124,7 +124,7 @@ fn replay(
     Ok(None)
 }
 
-/// The status's note when the second robot was stopped with the first.
+/// The opening message's note when the second robot was stopped with the first.
 fn stopped_note(stopped_s: Option<f64>) -> String {
     stopped_s.map_or_else(String::new, |t| {
         format!(
@@ -162,7 +162,7 @@ fn path_difference(theirs: &Scenario, ours: &Scenario) -> Option<(&'static str, 
 
 impl Session {
     /// A session showing `run` (named `name`), which its reader has checked: its scenario (and second robot)
-    /// simulated to its last sample, the status saying so.
+    /// simulated to its last sample, saying so.
     ///
     /// # Errors
     /// [`ReplayError`]: the scenario does not start.
@@ -184,12 +184,12 @@ impl Session {
         let mut session = Self::with_second(run.scenario.clone(), second).map_err(param)?;
         let stopped = replay(&mut session, name, Some(&run.robot), run.compare.as_ref())?;
         let samples = run.robot.rows.len() + run.compare.as_ref().map_or(0, |c| c.rows.len());
-        session.status = format!(
+        session.done(format!(
             "opened {name}: {samples} samples at {} Hz to t = {} s, each equal to its scenario simulated here{}",
             mecanum_core::text::number(run.sample_hz),
             seconds(run.checked.end_s),
             stopped_note(stopped)
-        );
+        ));
         Ok(session)
     }
 
@@ -234,12 +234,12 @@ impl Session {
         let second = second_of(&run.scenario, name.to_string()).map_err(param)?;
         let mut session = Self::with_second(live, Some(second)).map_err(param)?;
         let stopped = replay(&mut session, name, None, Some(&run.robot))?;
-        session.status = format!(
+        session.done(format!(
             "comparing with {name}: {} samples to t = {} s, each equal to its scenario simulated here{}",
             run.robot.rows.len(),
             seconds(run.checked.end_s),
             stopped_note(stopped)
-        );
+        ));
         Ok(session)
     }
 }

@@ -2,8 +2,9 @@
 //! mouse moves the camera: drag to orbit, right-drag or shift-drag to pan, scroll to zoom, double-click to
 //! re-frame; on a touch screen one finger orbits, a pinch zooms and two fingers pan.
 
-use super::action::Action;
 use super::compositor::SceneCallback;
+use crate::features::Action;
+use crate::features::view::ViewAction;
 use glam::Vec3;
 use mecanum_scene::camera::CameraRig;
 
@@ -59,7 +60,9 @@ impl SceneView {
                 camera.zoom((-scroll * 0.002).exp());
             }
         }
-        response.double_clicked().then_some(Action::Reframe)
+        response
+            .double_clicked()
+            .then(|| ViewAction::Reframe.into())
     }
 }
 

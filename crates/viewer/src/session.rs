@@ -2,6 +2,7 @@
 //! against), the world drawn around them, the plot buffers, the events so far and the timeline; and what can
 //! be done to them as a whole (step, reset, restore, load, save, fire an event, continue from a moment).
 
+use super::notices::{Kind, Notices};
 use super::plots::PlotBuffers;
 use super::timeline::Timeline;
 use mecanum_core::scenario::{Scenario, ScenarioError, Setting};
@@ -47,12 +48,10 @@ pub struct Session {
     pub plots: PlotBuffers,
     /// Events that have happened: time (s) and name, in order.
     pub events: Vec<(f64, String)>,
-    /// Events that happened since the UI last looked (for its toasts).
-    pub fired: Vec<String>,
     /// Every state recorded, for scrubbing.
     pub timeline: Timeline,
-    /// The last message for the user (a refused value, a saved file), empty when there is none.
-    pub status: String,
+    /// What the viewer said: what was done, what was refused and why, the events that fired.
+    pub notices: Notices,
     /// The future abandoned by the last "continue from here", drawn faint until dismissed.
     pub branch: Option<Branch>,
 }
@@ -92,8 +91,7 @@ impl Session {
             world,
             plots: PlotBuffers::default(),
             events: Vec::new(),
-            fired: Vec::new(),
-            status: String::new(),
+            notices: Notices::default(),
             branch: None,
         };
         session.record();
@@ -115,7 +113,7 @@ impl Session {
             .record(&self.sim, self.second.as_ref().map(|s| &s.sim));
     }
 
-    /// Takes one step of dt (both robots), recording it; `Err` (also shown as the status) once the
+    /// Takes one step of dt (both robots), recording it; `Err` (also said as refused) once the
     /// simulation diverged. A second robot that diverges stops where it is.
     ///
     /// # Errors
@@ -123,14 +121,16 @@ impl Session {
     pub fn step(&mut self) -> Result<(), Divergence> {
         let before = self.sim.last_event();
         if let Err(d) = self.sim.step() {
-            self.status = d.to_string();
+            self.refused(d.to_string());
             return Err(d);
         }
+        // A second robot that diverged stays where it is, said once.
         if let Some(second) = &mut self.second
+            && second.sim.divergence().is_none()
             && let Err(d) = second.sim.step()
-            && self.status.is_empty()
         {
-            self.status = format!("{}: {d}", second.label);
+            let said = format!("{}: {d}", second.label);
+            self.refused(said);
         }
         if let Some(i) = self.sim.last_event()
             && before != Some(i)
@@ -140,7 +140,7 @@ impl Session {
             self.world
                 .mark_event(&self.sim.snapshot(), event, name.clone());
             self.events.push((self.sim.time_s(), name.clone()));
-            self.fired.push(name);
+            self.say(Kind::Event, name);
         }
         self.record();
         Ok(())
@@ -170,7 +170,7 @@ impl Session {
         self.plots.clear();
         self.events.clear();
         self.timeline.clear();
-        self.status.clear();
+        self.notices.clear();
         self.record();
     }
 
@@ -185,14 +185,13 @@ impl Session {
                 if compare {
                     self.set_compare(true);
                 }
-                self.status = "restored the scenario's values".to_string();
+                self.done("restored the scenario's values");
             }
-            Err(e) => self.status = e.to_string(),
+            Err(e) => self.refused(e.to_string()),
         }
     }
 
-    /// Opens another scenario (a built-in name or a path); on failure the status says why and nothing
-    /// changes.
+    /// Opens another scenario (a built-in name or a path); on failure it says why and nothing changes.
     pub fn load(&mut self, spec: &str) {
         let opened = Scenario::load(spec, &[])
             .map_err(LoadError::from)
@@ -200,14 +199,14 @@ impl Session {
         match opened {
             Ok(session) => {
                 *self = session;
-                self.status = format!("loaded {spec}");
+                self.done(format!("loaded {spec}"));
             }
-            Err(e) => self.status = e.to_string(),
+            Err(e) => self.refused(e.to_string()),
         }
     }
 
-    /// Opens a scenario from TOML `text` (a file named `name`, for messages and the slug); on failure the
-    /// status says why and nothing changes.
+    /// Opens a scenario from TOML `text` (a file named `name`, for messages and the slug); on failure  it
+    /// says why and nothing changes.
     pub fn load_text(&mut self, name: &str, text: &str) {
         let slug = std::path::Path::new(name).file_stem().map_or_else(
             || "scenario".to_string(),
@@ -219,9 +218,9 @@ impl Session {
         match opened {
             Ok(session) => {
                 *self = session;
-                self.status = format!("loaded {name}");
+                self.done(format!("loaded {name}"));
             }
-            Err(e) => self.status = mecanum_core::error_text(&e),
+            Err(e) => self.refused(mecanum_core::error_text(&e)),
         }
     }
 
@@ -251,14 +250,14 @@ impl Session {
                                 plots: PlotBuffers::default(),
                             });
                             self.record();
-                            self.status.clear();
+                            self.notices.hush();
                         }
-                        Err(e) => self.status = e.to_string(),
+                        Err(e) => self.refused(e.to_string()),
                     }
                 }
-                Err(e) => self.status = e.to_string(),
+                Err(e) => self.refused(e.to_string()),
             },
-            Err(e) => self.status = e.to_string(),
+            Err(e) => self.refused(e.to_string()),
         }
     }
 
@@ -266,17 +265,18 @@ impl Session {
     pub fn fire(&mut self, event: &Event) {
         let name = event.name(self.events.len());
         if let Err(e) = self.sim.apply_event(event) {
-            self.status = e.to_string();
+            self.refused(e.to_string());
         }
         if let Some(second) = &mut self.second
             && let Err(e) = second.sim.apply_event(event)
         {
-            self.status = format!("{}: {e}", second.label);
+            let said = format!("{}: {e}", second.label);
+            self.refused(said);
         }
         self.world
             .mark_event(&self.sim.snapshot(), event, name.clone());
         self.events.push((self.sim.time_s(), name.clone()));
-        self.fired.push(name);
+        self.say(Kind::Event, name);
     }
 
     /// The snapshots of both robots at timeline moment `index` (the present when out of range).
@@ -311,6 +311,7 @@ impl Session {
         self.timeline.truncate_after(index);
         self.world.truncate_after(t);
         self.events.retain(|(at, _)| *at <= t);
+        self.notices.forget_after(t);
         let had_second = self
             .timeline
             .moment(index)
@@ -325,7 +326,7 @@ impl Session {
         if let (Some(second), Some(plots)) = (&mut self.second, second_plots) {
             second.plots = plots;
         }
-        self.status = format!("continued from t = {t:.2} s");
+        self.done(format!("continued from t = {t:.2} s"));
     }
 
     /// Forgets the abandoned branch.
@@ -372,25 +373,8 @@ impl Session {
         toml::to_string_pretty(&file)
     }
 
-    /// The settings that give the running robot the values of row `row` of `sweep` (a vector's element set
-    /// within the robot's current vector).
-    ///
-    /// # Errors
-    /// A message when the row or its values cannot be read.
-    pub fn sweep_point_settings(
-        &self,
-        sweep: &super::sweep_panel::LoadedSweep,
-        row: usize,
-    ) -> Result<Vec<Setting>, super::sweep_panel::SweepOpenError> {
-        use super::sweep_panel::SweepOpenError;
-        let (varies, values) = sweep.point(row).ok_or_else(|| {
-            SweepOpenError(format!("sweep row {row}: its values do not read as TOML"))
-        })?;
-        Ok(mecanum_core::sweep::plan::point_settings(&varies, &values))
-    }
-
     /// Applies `settings` to the running robot's plant and controller (the scenario's other fields, such as
-    /// the initial state or the duration, need a new run and are not applied); the status says what was done.
+    /// the initial state or the duration, need a new run and are not applied); it says what was done.
     pub fn apply_settings(&mut self, settings: &[Setting], what: &str) {
         let file = self
             .scenario
@@ -403,24 +387,44 @@ impl Session {
                     .and_then(|()| self.sim.set_controller(point.config.controller))
                     .map_err(|e| e.to_string())
             });
-        self.status = match applied {
-            Ok(()) => format!("applied {what} (plant and controller; other fields need a new run)"),
-            Err(e) => e,
-        };
+        match applied {
+            Ok(()) => {
+                self.done(format!(
+                    "applied {what} (plant and controller; other fields need a new run)"
+                ));
+            }
+            Err(e) => self.refused(e),
+        }
     }
 
-    /// Changes the plant (the controller is not told); a refused value shows as the status.
+    /// Changes the plant (the controller is not told); a refused value is said.
     pub fn set_plant(&mut self, plant: PlantParams) {
         if let Err(e) = self.sim.set_plant(plant) {
-            self.status = e.to_string();
+            self.refused(e.to_string());
         }
     }
 
-    /// Changes the gains; a refused value shows as the status.
+    /// Changes the gains; a refused value is said.
     pub fn set_gains(&mut self, gains: Gains) {
         if let Err(e) = self.sim.set_gains(gains) {
-            self.status = e.to_string();
+            self.refused(e.to_string());
         }
+    }
+
+    /// Says `text` of `kind` now (at the simulated time shown).
+    pub fn say(&mut self, kind: Kind, text: impl Into<String>) {
+        let t_s = self.sim.time_s();
+        self.notices.say(kind, text, t_s);
+    }
+
+    /// Says what was done.
+    pub fn done(&mut self, text: impl Into<String>) {
+        self.say(Kind::Done, text);
+    }
+
+    /// Says what was refused, and why.
+    pub fn refused(&mut self, text: impl Into<String>) {
+        self.say(Kind::Refused, text);
     }
 
     /// The scene of `robot` (and `second`), seen by `camera` advanced by `dt_s` of simulated time (∞ snaps).

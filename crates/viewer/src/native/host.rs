@@ -4,9 +4,11 @@
 
 use super::NativeOptions;
 use super::recording::Recording;
-use crate::action::HostAction;
 use crate::error::ViewerError;
+use crate::features::HostAction;
+use crate::features::files::FilesAction;
 use crate::host::{GpuAnswer, Host, Presented};
+use crate::notices::Kind;
 use crate::state::ViewerState;
 use mecanum_render::context::{BackendChoice, GpuContext};
 use std::path::PathBuf;
@@ -57,15 +59,18 @@ impl NativeHost {
         )?)
     }
 
-    /// Starts, stops or feeds the recording as the UI asked; the status line says what happened.
+    /// Starts, stops or feeds the recording as the UI asked, and says what happened.
     fn record(&mut self, gpu: &crate::gpu::Gpu, state: &mut ViewerState) {
         if let Some(request) = self.record_to.take() {
-            let status = match (request, self.recording.take()) {
+            let said = match (request, self.recording.take()) {
                 (None, Some(recording)) => {
-                    let path = full_path(recording.path());
+                    let path = recording.path().to_path_buf();
                     match recording.finish() {
-                        Ok(frames) => format!("recorded {frames} frames to {path}"),
-                        Err(e) => e.to_string(),
+                        Ok(frames) => Some(Ok((
+                            format!("recorded {frames} frames to {}", full_path(&path)),
+                            path,
+                        ))),
+                        Err(e) => Some(Err(e.to_string())),
                     }
                 }
                 (Some(path), previous) => {
@@ -74,45 +79,62 @@ impl NativeHost {
                     match Recording::start(&path, (w, h)) {
                         Ok(recording) => {
                             self.recording = Some(recording);
-                            format!("recording to {}", full_path(&path))
+                            Some(Ok((format!("recording to {}", full_path(&path)), path)))
                         }
-                        Err(e) => e.to_string(),
+                        Err(e) => Some(Err(e.to_string())),
                     }
                 }
-                (None, None) => String::new(),
+                (None, None) => None,
             };
-            state.session.status = status;
+            match said {
+                Some(Ok((text, path))) => say_about(state, Kind::Done, text, path),
+                Some(Err(text)) => state.session.refused(text),
+                None => {}
+            }
         }
         if let Some(recording) = &mut self.recording
             && let Err(e) = recording.add(gpu)
         {
             self.recording = None;
-            state.session.status = e.to_string();
+            state.session.refused(e.to_string());
         }
-        state.recording = self.recording.is_some();
+        state.features.capture.recording = self.recording.is_some();
     }
 }
 
-/// Writes the current settings as a scenario file at `path` (atomically); the status line says what happened.
-pub fn save_settings(state: &mut ViewerState, path: &std::path::Path) {
-    state.session.status = match state.session.current_toml() {
-        Ok(text) => {
-            match mecanum_io::output::atomic::write_bytes_held("save", path, text.as_bytes()) {
-                Ok(()) => format!("saved {}", full_path(path)),
-                Err(e) => e.to_string(),
-            }
-        }
-        Err(e) => format!("cannot write the settings as TOML: {e}"),
-    };
+/// Says `text` of `kind` about the file at `path`.
+fn say_about(state: &mut ViewerState, kind: Kind, text: String, path: PathBuf) {
+    let t_s = state.session.sim.time_s();
+    state.session.notices.say_about(kind, text, Some(path), t_s);
 }
 
-/// Reads the recording (or CSV + JSON) at `path` and shows it (`compare`: as the second robot), or says in
-/// the status why it cannot be.
+/// Writes the current settings as a scenario file at `path` (atomically), and says what happened.
+pub fn save_settings(state: &mut ViewerState, path: &std::path::Path) {
+    match state.session.current_toml() {
+        Ok(text) => {
+            match mecanum_io::output::atomic::write_bytes_held("save", path, text.as_bytes()) {
+                Ok(()) => say_about(
+                    state,
+                    Kind::Done,
+                    format!("saved {}", full_path(path)),
+                    path.to_path_buf(),
+                ),
+                Err(e) => state.session.refused(e.to_string()),
+            }
+        }
+        Err(e) => state
+            .session
+            .refused(format!("cannot write the settings as TOML: {e}")),
+    }
+}
+
+/// Reads the recording (or CSV + JSON) at `path` and shows it (`compare`: as the second robot), or says
+/// why it cannot be.
 pub fn open_run(state: &mut ViewerState, path: &std::path::Path, compare: bool) {
     if path.as_os_str().is_empty() {
-        state.session.status =
-            "run: type the path of a recording (run.mcap), or of a CSV with its JSON beside it, first"
-                .to_string();
+        state.session.refused(
+            "run: type the path of a recording (run.mcap), or of a CSV with its JSON beside it, first",
+        );
         return;
     }
     match mecanum_core::recording::file::open(path) {
@@ -121,13 +143,16 @@ pub fn open_run(state: &mut ViewerState, path: &std::path::Path, compare: bool) 
                 || path.display().to_string(),
                 |n| n.to_string_lossy().into_owned(),
             );
-            state.apply(crate::action::Action::ShowRun {
-                run: Box::new(run),
-                name,
-                compare,
-            });
+            state.apply(
+                FilesAction::ShowRun {
+                    run: Box::new(run),
+                    name,
+                    compare,
+                }
+                .into(),
+            );
         }
-        Err(e) => state.session.status = mecanum_core::error_text(&e),
+        Err(e) => state.session.refused(mecanum_core::error_text(&e)),
     }
 }
 
@@ -186,9 +211,12 @@ impl Host for NativeHost {
         };
         if let Some(path) = shot_path {
             match Self::screenshot(gpu, &path) {
-                Ok(()) => state.session.status = format!("saved {}", full_path(&path)),
+                Ok(()) => {
+                    let text = format!("saved {}", full_path(&path));
+                    say_about(state, Kind::Done, text, path);
+                }
                 Err(e) if last => return Err(e),
-                Err(e) => state.session.status = e.to_string(),
+                Err(e) => state.session.refused(e.to_string()),
             }
         }
         self.record(gpu, state);
@@ -208,9 +236,9 @@ impl Host for NativeHost {
         if let Some(recording) = self.recording.take()
             && let Err(e) = recording.finish()
         {
-            state.session.status = e.to_string();
+            state.session.refused(e.to_string());
         }
-        state.recording = false;
+        state.features.capture.recording = false;
     }
 }
 

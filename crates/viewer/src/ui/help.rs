@@ -1,7 +1,7 @@
 //! The shortcut help window.
 
-use super::super::action::Action;
 use super::super::platform::Platform;
+use crate::features::Action;
 
 /// The shortcut help window; `Some(ToggleHelp)` when it is closed.
 pub fn help(ctx: &egui::Context, platform: Platform) -> Option<Action> {

@@ -1,25 +1,16 @@
-//! The viewer's UI pieces, one job each: the control panel ([`controls`] and its sections), the keyboard
-//! [`shortcuts`], the [`timeline_bar`], [`toasts`], the [`help`] window and the [`cog_pad`]. Each edits
-//! parameters through the session and returns every other request as an action.
+//! The viewer's UI: the [`layout`] of the window (desktop, phone drawer, the scene and its overlays, the
+//! control panel that holds the features' sections), the [`plots`], the keyboard [`shortcuts`], the
+//! [`timeline_bar`], the scene's corner messages ([`toasts`]), the [`legend`], the [`help`] window, and the
+//! widgets the sections share ([`number`], [`cog_pad`]). Each draws what it is given and returns requests as
+//! actions; which panes are open is [`panes`].
 
 pub mod cog_pad;
-pub mod controller;
-pub mod controls;
-pub mod files;
 pub mod help;
+pub mod layout;
 pub mod legend;
 pub mod number;
-pub mod second_robot;
+pub mod panes;
+pub mod plots;
 pub mod shortcuts;
 pub mod timeline_bar;
 pub mod toasts;
-pub mod view;
-
-pub use controls::Controls;
-pub use files::FileFields;
-pub use second_robot::EventSettings;
-
-/// A slider's description: symbol, meaning, unit.
-fn tip(symbol: &str, meaning: &str, unit: &str) -> String {
-    format!("{symbol}: {meaning} [{unit}]")
-}

@@ -6,6 +6,11 @@ use std::cell::RefCell;
 use std::ops::RangeInclusive;
 use std::rc::Rc;
 
+/// A slider's description: symbol, meaning, unit.
+pub fn tip(symbol: &str, meaning: &str, unit: &str) -> String {
+    format!("{symbol}: {meaning} [{unit}]")
+}
+
 /// How a slider maps its track.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Track {

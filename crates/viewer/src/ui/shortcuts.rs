@@ -1,7 +1,9 @@
 //! The keyboard shortcuts, as actions.
 
-use super::super::action::{Action, HostAction};
 use super::super::platform::Platform;
+use crate::features::lecture::LectureAction;
+use crate::features::view::ViewAction;
+use crate::features::{Action, HostAction};
 
 /// The keyboard shortcuts, as actions (none while a text field has focus).
 pub fn shortcuts(ctx: &egui::Context, scrubbing: bool, platform: Platform) -> Vec<Action> {
@@ -12,8 +14,8 @@ pub fn shortcuts(ctx: &egui::Context, scrubbing: bool, platform: Platform) -> Ve
         (egui::Key::Space, Action::TogglePlay),
         (egui::Key::ArrowRight, Action::Step),
         (egui::Key::R, Action::Reset),
-        (egui::Key::F, Action::Reframe),
-        (egui::Key::L, Action::ToggleLecture),
+        (egui::Key::F, ViewAction::Reframe.into()),
+        (egui::Key::L, LectureAction::Toggle.into()),
         (platform.help_key().0, Action::ToggleHelp),
         (
             platform.screenshot_key().0,

@@ -1,7 +1,7 @@
 //! The timeline bar under the plots.
 
-use super::super::action::Action;
 use super::super::timeline::Timeline;
+use crate::features::Action;
 
 /// The narrowest bar that keeps the step buttons and a usable rail on one row, points.
 const ONE_ROW_MIN_WIDTH_PT: f32 = 560.0;

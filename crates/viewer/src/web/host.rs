@@ -3,10 +3,12 @@
 
 use super::dom;
 use super::status;
-use crate::action::{Action, HostAction};
 use crate::error::ViewerError;
+use crate::features::files::FilesAction;
+use crate::features::{Action, HostAction};
 use crate::gpu::{Gpu, SceneFormat};
 use crate::host::{GpuAnswer, Host, Presented};
+use crate::notices::Kind;
 use crate::session::Session;
 use crate::state::ViewerState;
 use mecanum_render::context::GpuContext;
@@ -71,7 +73,7 @@ pub struct WebHost {
     screenshot_requested: bool,
     inbox: Rc<RefCell<Vec<Action>>>,
     // Shared with wgpu's map callback, which must be Send.
-    note: Arc<Mutex<Option<String>>>,
+    note: Arc<Mutex<Note>>,
     screenshot_in_flight: Arc<AtomicBool>,
     presented: u64,
     /// The link's `run=`, fetched once the viewer runs.
@@ -114,11 +116,12 @@ enum RunError {
 /// A recording's bytes as the action that shows it, or why they cannot be shown.
 fn run_action(name: String, bytes: &[u8], compare: bool) -> Result<Action, RunError> {
     match mecanum_core::recording::read::parse(bytes) {
-        Ok(run) => Ok(Action::ShowRun {
+        Ok(run) => Ok(FilesAction::ShowRun {
             run: Box::new(run),
             name,
             compare,
-        }),
+        }
+        .into()),
         Err(reason) => Err(RunError::Read { name, reason }),
     }
 }
@@ -141,7 +144,7 @@ impl WebHost {
         let (inbox, note, run_link) =
             (self.inbox.clone(), self.note.clone(), self.run_link.clone());
         let window = self.window.clone();
-        *note_slot(&note) = Some(format!("fetching {url}…"));
+        *note_slot(&note) = Some((Kind::Done, format!("fetching {url}…")));
         wasm_bindgen_futures::spawn_local(async move {
             let name = url.rsplit('/').next().unwrap_or(&url).to_string();
             let opened = dom::fetch_bytes(&url, RUN_LIMIT_BYTES)
@@ -150,7 +153,10 @@ impl WebHost {
                 .and_then(|bytes| run_action(name, &bytes, false));
             match opened {
                 Ok(action) => {
-                    if let Action::ShowRun { run, .. } = &action {
+                    if let Action::Feature(crate::features::FeatureAction::Files(
+                        FilesAction::ShowRun { run, .. },
+                    )) = &action
+                    {
                         let query = settings_query(
                             &run.scenario,
                             &run.scenario.config.plant,
@@ -163,7 +169,7 @@ impl WebHost {
                 Err(e) => {
                     let text = e.to_string();
                     super::show_error(&text, false);
-                    *note_slot(&note) = Some(text);
+                    *note_slot(&note) = Some((Kind::Refused, text));
                 }
             }
             wake(window.as_ref());
@@ -185,11 +191,11 @@ impl WebHost {
                     *run_link.borrow_mut() = None;
                     inbox.borrow_mut().push(action);
                 }
-                Err(e) => *note_slot(&note) = Some(e.to_string()),
+                Err(e) => *note_slot(&note) = Some((Kind::Refused, e.to_string())),
             }
             wake(window.as_ref());
         }) {
-            *note_slot(&self.note) = Some(e.to_string());
+            *note_slot(&self.note) = Some((Kind::Refused, e.to_string()));
         }
     }
 
@@ -236,12 +242,14 @@ impl WebHost {
         let window = self.window.clone();
         if let Err(e) = dom::pick_text_file(".toml,text/plain", move |picked| {
             match picked {
-                Ok((name, text)) => inbox.borrow_mut().push(Action::LoadText { name, text }),
-                Err(e) => *note_slot(&note) = Some(e.to_string()),
+                Ok((name, text)) => inbox
+                    .borrow_mut()
+                    .push(FilesAction::LoadText { name, text }.into()),
+                Err(e) => *note_slot(&note) = Some((Kind::Refused, e.to_string())),
             }
             wake(window.as_ref());
         }) {
-            *note_slot(&self.note) = Some(e.to_string());
+            *note_slot(&self.note) = Some((Kind::Refused, e.to_string()));
         }
     }
 
@@ -251,17 +259,17 @@ impl WebHost {
             || "scenario.toml".to_string(),
             |n| n.to_string_lossy().into_owned(),
         );
-        session.status = match session.current_toml() {
+        match session.current_toml() {
             Ok(text) => match dom::download(&name, "application/toml", text.as_bytes()) {
-                Ok(()) => format!("downloaded {name}"),
-                Err(e) => e.to_string(),
+                Ok(()) => session.done(format!("downloaded {name}")),
+                Err(e) => session.refused(e.to_string()),
             },
-            Err(e) => format!("cannot write the settings as TOML: {e}"),
-        };
+            Err(e) => session.refused(format!("cannot write the settings as TOML: {e}")),
+        }
     }
 
     /// A link to the current settings (to the recording opened from a URL, while its settings are shown):
-    /// put on the clipboard, into the address bar and the status line.
+    /// put on the clipboard and into the address bar, and said.
     fn copy_link(&mut self, session: &mut Session) {
         let edited = session
             .scenario
@@ -276,13 +284,13 @@ impl WebHost {
             Some((url, _)) => Ok(crate::link::run_query(&url)),
             None => query,
         };
-        session.status = match query {
+        match query {
             Ok(query) => match dom::share_link(&query) {
-                Ok(url) => format!("link copied: {url}"),
-                Err(e) => e.to_string(),
+                Ok(url) => session.done(format!("link copied: {url}")),
+                Err(e) => session.refused(e.to_string()),
             },
-            Err(e) => e.to_string(),
-        };
+            Err(e) => session.refused(e.to_string()),
+        }
     }
 
     /// Reads the window image back and downloads it as a PNG named `name` (one at a time: the readback
@@ -292,7 +300,7 @@ impl WebHost {
             return;
         }
         let Some(image) = gpu.compositor.window_image() else {
-            *note_slot(&self.note) = Some(ViewerError::NothingDrawn.to_string());
+            *note_slot(&self.note) = Some((Kind::Refused, ViewerError::NothingDrawn.to_string()));
             return;
         };
         let (w, h) = image.size();
@@ -310,8 +318,8 @@ impl WebHost {
                     dom::download(&name, "image/png", &png).map_err(|e| e.to_string())
                 });
             *note_slot(&note) = Some(match saved {
-                Ok(()) => format!("downloaded {name}"),
-                Err(e) => e,
+                Ok(()) => (Kind::Done, format!("downloaded {name}")),
+                Err(e) => (Kind::Refused, e),
             });
         });
     }
@@ -325,7 +333,7 @@ impl WebHost {
             s.slope_rad = sim.model().params().slope_rad;
             s.theta_hat = snapshot.theta_hat.iter().copied().collect();
             s.scenario = state.session.scenario.slug.clone();
-            s.status_line = state.session.status.clone();
+            s.status_line = state.session.notices.text().to_string();
             s.playing = state.running();
             s.robot_px = state.robot_point().map(|p| [p.x, p.y]);
             s.scene_px = state
@@ -333,7 +341,7 @@ impl WebHost {
                 .rect
                 .map(|r| [r.min.x, r.min.y, r.max.x, r.max.y]);
             s.camera_azimuth_rad = state.camera.azimuth_rad();
-            s.drawer_open = state.drawer_open;
+            s.drawer_open = state.panes.drawer_open;
         });
     }
 
@@ -364,7 +372,10 @@ fn wake(window: Option<&Arc<Window>>) {
     }
 }
 
-fn note_slot(note: &Mutex<Option<String>>) -> std::sync::MutexGuard<'_, Option<String>> {
+/// What a callback left to say: its kind and text.
+type Note = Option<(Kind, String)>;
+
+fn note_slot(note: &Mutex<Note>) -> std::sync::MutexGuard<'_, Note> {
     note.lock()
         .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
@@ -512,25 +523,25 @@ impl Host for WebHost {
             HostAction::Save(path) => self.download_scenario(&mut state.session, &path),
             HostAction::Screenshot => self.screenshot_requested = true,
             HostAction::Record(_) => {
-                state.session.status =
-                    "recording a video needs the desktop viewer (it pipes frames to \
-                                        ffmpeg); Screenshot works here"
-                        .to_string();
+                state.session.refused(
+                    "recording a video needs the desktop viewer (it pipes frames to ffmpeg); \
+                     Screenshot works here",
+                );
             }
             HostAction::PickRunFile { compare } => self.pick_run_file(compare),
             // A page opens files through its picker, not by path.
             HostAction::OpenRun { .. } => {
-                state.session.status =
-                    "a page opens a recording with Open run… or a run= link, not by path"
-                        .to_string();
+                state
+                    .session
+                    .refused("a page opens a recording with Open run… or a run= link, not by path");
             }
         }
     }
 
-    /// A picked scenario file, and a callback's message for the status line.
+    /// A picked scenario file, and what a callback left to say.
     fn take_actions(&mut self, state: &mut ViewerState) -> Vec<Action> {
-        if let Some(note) = note_slot(&self.note).take() {
-            state.session.status = note;
+        if let Some((kind, text)) = note_slot(&self.note).take() {
+            state.session.say(kind, text);
         }
         std::mem::take(&mut *self.inbox.borrow_mut())
     }

@@ -86,11 +86,10 @@ pub fn start() {
     if request.compare || !request.compare_overrides.is_empty() {
         let (settings, refused) = crate::link::compare_settings(&request);
         errors.extend(refused);
-        state.session.compare_overrides = settings;
-        state.session.set_compare(true);
+        state.apply(crate::features::second_robot::SecondAction::Overrides(settings).into());
     }
     if let Some(first) = errors.first() {
-        state.session.status = first.clone();
+        state.session.refused(first.clone());
     }
     state.platform = Platform::Browser;
     status::update(|s| s.scenario = state.session.scenario.slug.clone());

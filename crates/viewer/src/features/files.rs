@@ -1,20 +1,53 @@
-//! The control panel's files: a built-in or a file to open, the settings to save, a sweep to show.
+//! Scenario files and recorded runs: a built-in or a file to open, the settings to save (or, in a browser,
+//! download and link), and a recording to replay on the timeline or to compare with.
 
-use super::super::action::{Action, HostAction};
-use super::Controls;
+use super::{Cx, Feature, Place};
+use crate::features::{Action, HostAction};
+use crate::replay::ReplayError;
+use crate::session::Session;
+use mecanum_core::recording::Recording;
 use mecanum_core::scenario::builtin;
 
-/// The text fields for opening and saving a scenario.
+/// The text fields for opening and saving a scenario, and opening a run.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct FileFields {
     /// Path typed into "open".
     pub open_path: String,
     /// Path typed into "save".
     pub save_path: String,
-    /// Path typed into "sweep".
-    pub sweep_path: String,
     /// Path typed into "run".
     pub run_path: String,
+}
+
+/// The files section's fields.
+#[derive(Debug)]
+pub struct Files {
+    /// What was typed.
+    pub fields: FileFields,
+}
+
+/// What the files section (or the host, with a file read) asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FilesAction {
+    /// Open a scenario (built-in name or path).
+    Load(String),
+    /// Open a scenario from TOML text (a file picked in the browser): its name for messages, and the text.
+    LoadText {
+        /// The file's name (`robot.toml`).
+        name: String,
+        /// Its contents.
+        text: String,
+    },
+    /// Show a recorded run read by the host (`name`: its file name) from its first moment, paused: on its
+    /// own, or (`compare`) as the second robot beside the settings shown, both from t = 0 on one timeline.
+    ShowRun {
+        /// The run.
+        run: Box<Recording>,
+        /// Its file name, for messages.
+        name: String,
+        /// As the second robot.
+        compare: bool,
+    },
 }
 
 /// "Open run…" (`what`, replayed on the timeline) and "Compare with run…"; `request(compare)` is what the
@@ -43,21 +76,38 @@ fn run_buttons(
     }
 }
 
-impl Controls<'_> {
-    pub(super) fn scenario(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        let scenario = &self.session.scenario;
+/// The file a scenario's edited settings are saved to by default.
+fn save_path(session: &Session) -> String {
+    format!("{}-edited.toml", session.scenario.slug)
+}
+
+impl Feature for Files {
+    type Action = FilesAction;
+    const PLACE: Place = Place::Own;
+
+    fn new(session: &Session) -> Self {
+        Self {
+            fields: FileFields {
+                save_path: save_path(session),
+                ..FileFields::default()
+            },
+        }
+    }
+
+    fn section(&mut self, cx: &mut Cx<'_>, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+        let scenario = &cx.session.scenario;
         ui.label(format!("Scenario: {}", scenario.file.name));
         egui::ComboBox::from_label("built-in scenario")
             .selected_text(scenario.slug.clone())
             .show_ui(ui, |ui| {
                 for b in builtin::BUILTIN {
                     if ui.selectable_label(scenario.slug == b.key, b.key).clicked() {
-                        actions.push(Action::Load(b.key.to_string()));
+                        actions.push(FilesAction::Load(b.key.to_string()).into());
                     }
                 }
             });
-        let files = &mut *self.files;
-        if self.platform.is_browser() {
+        let files = &mut self.fields;
+        if cx.platform.is_browser() {
             ui.horizontal(|ui| {
                 if ui
                     .button("Open TOML…")
@@ -86,7 +136,7 @@ impl Controls<'_> {
             });
         }
         ui.horizontal(|ui| {
-            if self.platform.is_browser() {
+            if cx.platform.is_browser() {
                 return;
             }
             let label = ui.label("open");
@@ -97,10 +147,10 @@ impl Controls<'_> {
             )
             .labelled_by(label.id);
             if ui.button("Open TOML").clicked() {
-                actions.push(Action::Load(files.open_path.trim().to_string()));
+                actions.push(FilesAction::Load(files.open_path.trim().to_string()).into());
             }
         });
-        if !self.platform.is_browser() {
+        if !cx.platform.is_browser() {
             ui.horizontal(|ui| {
                 let label = ui.label("run");
                 ui.add(
@@ -127,7 +177,7 @@ impl Controls<'_> {
             let label = ui.label("save");
             ui.add(egui::TextEdit::singleline(&mut files.save_path).desired_width(150.0))
                 .labelled_by(label.id);
-            let save = if self.platform.is_browser() {
+            let save = if cx.platform.is_browser() {
                 "Save as TOML (download)"
             } else {
                 "Save as TOML"
@@ -140,29 +190,52 @@ impl Controls<'_> {
         });
     }
 
-    /// "Open sweep…" and, once one is open, its heat map.
-    pub(super) fn sweep(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        let files = &mut *self.files;
-        ui.horizontal(|ui| {
-            let label = ui.label("sweep");
-            ui.add(
-                egui::TextEdit::singleline(&mut files.sweep_path)
-                    .hint_text("dir/sweep.csv")
-                    .desired_width(150.0),
-            )
-            .labelled_by(label.id);
-            if ui
-                .button("Open sweep…")
-                .on_hover_text(
-                    "a sweep.csv written by `mecanum-mrac sweep` (its manifest.json beside it)",
-                )
-                .clicked()
-            {
-                actions.push(Action::OpenSweep(files.sweep_path.trim().into()));
+    fn apply(&mut self, cx: &mut Cx<'_>, action: FilesAction) -> Vec<Action> {
+        match action {
+            FilesAction::Load(spec) => cx.session.load(&spec),
+            FilesAction::LoadText { name, text } => cx.session.load_text(&name, &text),
+            FilesAction::ShowRun { run, name, compare } => {
+                match self.show_run(cx, &run, &name, compare) {
+                    Ok(shown) => return shown,
+                    Err(e) => {
+                        cx.session.refused(e.to_string());
+                        return Vec::new();
+                    }
+                }
             }
-        });
-        if let Some(sweep) = self.sweep {
-            crate::sweep_panel::sweep_ui(ui, sweep, actions);
         }
+        self.opened(cx);
+        Vec::new()
+    }
+}
+
+impl Files {
+    /// Shows the recorded run `run` (`name`: its file name) in place of the session: on its own, or
+    /// (`compare`) as the second robot beside the settings shown. Returns what shows its first moment,
+    /// paused (Play replays it); nothing changes on failure.
+    ///
+    /// # Errors
+    /// [`ReplayError`]: the run is of another path (to compare), or does not replay here.
+    pub fn show_run(
+        &mut self,
+        cx: &mut Cx<'_>,
+        run: &Recording,
+        name: &str,
+        compare: bool,
+    ) -> Result<Vec<Action>, ReplayError> {
+        let opened = if compare {
+            cx.session.compare_run(run, name)
+        } else {
+            Session::open_run(run, name)
+        }?;
+        *cx.session = opened;
+        self.opened(cx);
+        Ok(vec![Action::ScrubTo(Some(0.0))])
+    }
+
+    /// A session was opened: its file name to save to, and no time owed.
+    fn opened(&mut self, cx: &mut Cx<'_>) {
+        self.fields.save_path = save_path(cx.session);
+        cx.playback.clear_debt();
     }
 }

@@ -1,8 +1,9 @@
-//! The control panel's second robot and live events: the comparison toggle and its overrides, and the buttons
-//! that fire a payload shift, a push or ice at both robots.
+//! Live events: the buttons that fire a payload shift, a push or ice at both robots now (the controller is
+//! not told).
 
-use super::super::action::Action;
-use super::Controls;
+use super::{AtMoment, Cx, Feature, Place};
+use crate::features::Action;
+use crate::session::Session;
 use mecanum_core::sim::{Event, PlantChange, payload_moved};
 use nalgebra::Vector3;
 
@@ -33,58 +34,36 @@ impl Default for EventSettings {
     }
 }
 
-impl Controls<'_> {
-    pub(super) fn compare(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
-        let mut on = self.session.second.is_some();
-        let label = self
-            .session
-            .second
-            .as_ref()
-            .map_or("compare with a second robot".to_string(), |s| {
-                format!("compare with: {}", s.label)
-            });
-        if ui
-            .checkbox(&mut on, label)
-            .on_hover_text(
-                "a second robot from the same state on the same path: the scenario's [compare], or \
-                 adaptation off; the overrides below apply on top",
-            )
-            .changed()
-        {
-            actions.push(Action::Compare(on));
-        }
-        let hint = "controller.adapt=false\ncontroller.k=[20,20,20]";
-        let field = ui.label("second robot's overrides (KEY=VALUE per line)");
-        ui.add(
-            egui::TextEdit::multiline(self.compare_text)
-                .hint_text(hint)
-                .desired_rows(2)
-                .desired_width(260.0),
-        )
-        .labelled_by(field.id);
-        if ui.button("Apply overrides").clicked() {
-            let settings: Result<Vec<_>, _> = self
-                .compare_text
-                .lines()
-                .map(str::trim)
-                .filter(|l| !l.is_empty())
-                .map(|l| mecanum_core::scenario::Setting::parse("the second robot's overrides:", l))
-                .collect();
-            actions.push(match settings {
-                Ok(settings) => Action::CompareOverrides(settings),
-                Err(e) => Action::Refuse(mecanum_core::error_text(&e)),
-            });
-        }
+/// The live-event buttons' settings.
+#[derive(Debug, Default)]
+pub struct LiveEvents {
+    /// Payload shift (kg, m), push (N·s, direction in degrees), ice (μ).
+    pub settings: EventSettings,
+}
+
+/// What the live-event section asks for.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EventAction {
+    /// Fire an event now, at both robots (at a moment shown, the run continues from there first).
+    Fire(Box<Event>),
+}
+
+impl Feature for LiveEvents {
+    type Action = EventAction;
+    const PLACE: Place = Place::Own;
+
+    fn new(_session: &Session) -> Self {
+        Self::default()
     }
 
-    pub(super) fn live_events(&mut self, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
+    fn section(&mut self, cx: &mut Cx<'_>, ui: &mut egui::Ui, actions: &mut Vec<Action>) {
         ui.label("Events now (both robots; the controller is not told)");
-        let settings = &mut *self.events;
-        let plant = self.session.sim.model().params();
+        let settings = &mut self.settings;
+        let plant = cx.session.sim.model().params();
         ui.horizontal(|ui| {
             if ui.button("shift payload").clicked() {
                 // The payload sits at c while the CoG is the scenario's; where it is now follows from the CoG.
-                let loaded = self.session.scenario.config.plant.cog_m;
+                let loaded = cx.session.scenario.config.plant.cog_m;
                 let share = plant.mass_kg / settings.payload_kg;
                 let from = [
                     share * (plant.cog_m[0] - loaded[0]),
@@ -94,11 +73,12 @@ impl Controls<'_> {
                     from[0] + settings.payload_move_m[0],
                     from[1] + settings.payload_move_m[1],
                 ];
-                actions.push(Action::Fire(Box::new(Event {
+                actions.push(EventAction::Fire(Box::new(Event {
                     label: "payload shift".into(),
                     plant: payload_moved(plant, settings.payload_kg, from, to),
                     ..Event::default()
-                })));
+                }))
+                .into());
             }
             ui.add(
                 egui::DragValue::new(&mut settings.payload_kg)
@@ -129,11 +109,14 @@ impl Controls<'_> {
             if ui.button("push").clicked() {
                 let a = settings.push_direction_deg.to_radians();
                 let j = settings.push_n_s;
-                actions.push(Action::Fire(Box::new(Event {
-                    label: "push".into(),
-                    impulse_body: Some(Vector3::new(j * a.cos(), j * a.sin(), 0.0)),
-                    ..Event::default()
-                })));
+                actions.push(
+                    EventAction::Fire(Box::new(Event {
+                        label: "push".into(),
+                        impulse_body: Some(Vector3::new(j * a.cos(), j * a.sin(), 0.0)),
+                        ..Event::default()
+                    }))
+                    .into(),
+                );
             }
             ui.add(
                 egui::DragValue::new(&mut settings.push_n_s)
@@ -150,14 +133,17 @@ impl Controls<'_> {
         });
         ui.horizontal(|ui| {
             if ui.button("ice").clicked() {
-                actions.push(Action::Fire(Box::new(Event {
-                    label: format!("ice (μ = {})", settings.ice_friction),
-                    plant: PlantChange {
-                        friction: Some(settings.ice_friction),
-                        ..PlantChange::default()
-                    },
-                    ..Event::default()
-                })));
+                actions.push(
+                    EventAction::Fire(Box::new(Event {
+                        label: format!("ice (μ = {})", settings.ice_friction),
+                        plant: PlantChange {
+                            friction: Some(settings.ice_friction),
+                            ..PlantChange::default()
+                        },
+                        ..Event::default()
+                    }))
+                    .into(),
+                );
             }
             ui.add(
                 egui::DragValue::new(&mut settings.ice_friction)
@@ -166,5 +152,16 @@ impl Controls<'_> {
                     .prefix("μ "),
             );
         });
+    }
+
+    fn at_moment(_action: &EventAction) -> AtMoment {
+        AtMoment::Continue
+    }
+
+    fn apply(&mut self, cx: &mut Cx<'_>, action: EventAction) -> Vec<Action> {
+        match action {
+            EventAction::Fire(event) => cx.session.fire(&event),
+        }
+        Vec::new()
     }
 }
