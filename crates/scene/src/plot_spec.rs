@@ -1,4 +1,4 @@
-//! What each plot shows, defined once for the live plots (`viewer::plot_ui`) and the figures (`figures`):
+//! What each plot shows, defined once for the live plots (`viewer::ui::plots`) and the figures (`figures`):
 //! its title, its value axis with the unit, its series (the quantity each draws, its name, colour and role)
 //! and guide lines, and its key. Each front end lays the plots out and draws them its own way (egui_plot
 //! live, plotters in the figures); what is drawn, and what it is called, comes from here.

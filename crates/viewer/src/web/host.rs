@@ -176,7 +176,7 @@ impl WebHost {
         });
     }
 
-    /// Opens the browser's file picker for a recording; it comes back as [`Action::ShowRun`].
+    /// Opens the browser's file picker for a recording; it comes back as [`FilesAction::ShowRun`].
     fn pick_run_file(&mut self, compare: bool) {
         let (inbox, note, run_link) =
             (self.inbox.clone(), self.note.clone(), self.run_link.clone());
