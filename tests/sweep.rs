@@ -6,7 +6,7 @@
 mod common;
 
 use common::{bin, ok};
-use mecanum_mrac::sweep::table::{Table, flatten};
+use mecanum_mrac::sweep::table::split;
 use std::path::Path;
 
 fn sweep(dir: &Path, extra: &[&str]) -> std::process::Output {
@@ -29,8 +29,52 @@ fn read(path: &Path) -> Vec<u8> {
     std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
+/// `sweep.csv` as its text: the header and each row's cells (read here as a spreadsheet would, not through
+/// the rows the tool keeps).
+#[derive(Debug, PartialEq)]
+struct Table {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    fn column(&self, name: &str) -> Option<usize> {
+        self.header.iter().position(|h| h == name)
+    }
+}
+
 fn table(dir: &Path) -> Table {
-    Table::parse(&String::from_utf8(read(&dir.join("sweep.csv"))).expect("utf-8"))
+    let text = String::from_utf8(read(&dir.join("sweep.csv"))).expect("utf-8");
+    let mut lines = text.lines();
+    let header = lines.next().map(split).unwrap_or_default();
+    Table {
+        header,
+        rows: lines.map(split).collect(),
+    }
+}
+
+/// Every scalar of the metrics JSON as (dotted key, its text as JSON writes it): objects by key, arrays by
+/// `[i]`, null as an empty cell, strings left out.
+fn flatten(prefix: &str, value: &serde_json::Value, out: &mut Vec<(String, String)>) {
+    use serde_json::Value;
+    let key = |k: &str| {
+        if prefix.is_empty() {
+            k.to_string()
+        } else {
+            format!("{prefix}.{k}")
+        }
+    };
+    match value {
+        Value::Object(map) => map.iter().for_each(|(k, v)| flatten(&key(k), v, out)),
+        Value::Array(items) => {
+            for (i, v) in items.iter().enumerate() {
+                flatten(&format!("{prefix}[{i}]"), v, out);
+            }
+        }
+        Value::Null => out.push((prefix.to_string(), String::new())),
+        Value::String(_) => {}
+        scalar => out.push((prefix.to_string(), scalar.to_string())),
+    }
 }
 
 #[test]

@@ -97,12 +97,13 @@ fn plan(sets: &[&str]) -> Plan {
 /// A partial file as the sweep writes it, through the library's own writer: rows `points` computed for real.
 fn write_partial(path: &Path, sets: &[&str], points: &[u64]) {
     let plan = plan(sets);
-    let header = mecanum_mrac::sweep::header(&plan).expect("header");
-    let check = RowCheck::new(&plan, &header, (0, 1));
-    let partial = Partial::open(path, &plan.spec_hash(), &header, &check, true).expect("open");
+    let columns = mecanum_mrac::sweep::columns(&plan).expect("columns");
+    let check = RowCheck::new(&plan, &columns, (0, 1));
+    let partial =
+        Partial::open(path, &plan.spec_hash(), &columns.header(), &check, true).expect("open");
     for &i in points {
-        let cells = mecanum_mrac::sweep::row(&plan, &header, i, false).expect("row");
-        partial.append(&cells).expect("append");
+        let row = mecanum_mrac::sweep::row(&plan, &columns, i, false).expect("row");
+        partial.append(&row).expect("append");
     }
 }
 
@@ -253,14 +254,14 @@ fn resume_trusts_intact_rows_and_refuses_without_the_flag() {
     // A row with a valid check but a changed value: kept by --resume, so it shows that rows are resumed, not
     // recomputed.
     let plan = plan(&SETS);
-    let header = mecanum_mrac::sweep::header(&plan).expect("header");
-    let states = header.iter().position(|h| h == "states").expect("column");
-    let mut cells = mecanum_mrac::sweep::row(&plan, &header, 7, false).expect("row");
-    cells[states] = "123456".to_string();
-    let check = RowCheck::new(&plan, &header, (0, 1));
-    Partial::open(&partial, &plan.spec_hash(), &header, &check, true)
+    let columns = mecanum_mrac::sweep::columns(&plan).expect("columns");
+    let states = columns.metric("states").expect("column");
+    let mut row = mecanum_mrac::sweep::row(&plan, &columns, 7, false).expect("row");
+    row.metrics[states] = Some(mecanum_mrac::sweep::rows::Scalar::Number(123_456.into()));
+    let check = RowCheck::new(&plan, &columns, (0, 1));
+    Partial::open(&partial, &plan.spec_hash(), &columns.header(), &check, true)
         .expect("reopen")
-        .append(&cells)
+        .append(&row)
         .expect("append");
     let refused = sweep(d.path(), &[]);
     assert_eq!(refused.status.code(), Some(2), "{}", stderr(&refused));

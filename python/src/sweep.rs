@@ -1,12 +1,12 @@
-//! `sweep`: the command line's sweep (the same plan, runner and table), run into a temporary directory and
-//! read back, so that its rows are the command line's rows.
+//! `sweep`: the command line's sweep (the same plan, runner and rows), run into a temporary directory; its
+//! typed rows become the columns Python gets.
 
 use crate::detach::detached;
 use crate::errors;
 use crate::scenario::PyScenario;
 use mecanum_core::sweep::plan::Plan;
+use mecanum_core::sweep::rows::Cell;
 use mecanum_core::sweep::spec::Vary;
-use mecanum_core::sweep::table::Table;
 use mecanum_runs::sweep::runner::{SweepOptions, run_sweep};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyOSError, PyValueError};
@@ -14,7 +14,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 /// Runs a sweep of `scenario` over `vary` (`key → spec`, the `--vary KEY=SPEC` grammar, in order), on `jobs`
-/// threads (None: one per core), the grid or `random` samples with `seed`. Returns the `sweep.csv` table as
+/// threads (None: one per core), the grid or `random` samples with `seed`. Returns the sweep's rows as
 /// a dict: column name → float64 array where every cell is a number or empty (NaN: a metric never reached),
 /// a bool array where every cell is true or false, else a list of str.
 #[pyfunction]
@@ -63,39 +63,39 @@ pub fn sweep<'py>(
     };
     let summary =
         detached(py, || run_sweep(&options, |_, _| {}))?.map_err(|e| errors::sweep(&e))?;
-    let text = std::fs::read_to_string(&summary.table)
-        .map_err(|e| PyOSError::new_err(format!("{}: {e}", summary.table.display())))?;
-    let table = Table::parse(&text);
+    // The rows in memory, typed, as the command line's table holds them.
+    let table = summary.rows;
+    let texts: Vec<Vec<String>> = table.rows.iter().map(|r| r.cells()).collect();
     let out = PyDict::new(py);
-    for (i, name) in table.header.iter().enumerate() {
-        let cells: Vec<&str> = table
+    for (i, name) in table.columns.header().iter().enumerate() {
+        let cells: Vec<Cell> = table
             .rows
             .iter()
-            .map(|row| row.get(i).map_or("", String::as_str))
+            .map(|r| r.cell(&table.columns, i))
             .collect();
         // An empty cell is a metric with no value (a settling time never reached): NaN.
         let numbers: Option<Vec<f64>> = cells
             .iter()
-            .map(|c| {
-                if c.is_empty() {
-                    Some(f64::NAN)
-                } else {
-                    c.parse::<f64>().ok()
-                }
+            .map(|c| match c {
+                Cell::Empty => Some(f64::NAN),
+                Cell::Number(v) => Some(*v),
+                Cell::Flag(_) | Cell::Text(_) => None,
             })
             .collect();
         let flags: Option<Vec<bool>> = cells
             .iter()
-            .map(|c| match *c {
-                "true" => Some(true),
-                "false" => Some(false),
+            .map(|c| match c {
+                Cell::Flag(b) => Some(*b),
                 _ => None,
             })
             .collect();
         match (numbers, flags) {
             (Some(values), _) => out.set_item(name, PyArray1::from_vec(py, values))?,
             (None, Some(values)) => out.set_item(name, PyArray1::from_vec(py, values))?,
-            (None, None) => out.set_item(name, cells)?,
+            (None, None) => {
+                let column: Vec<&str> = texts.iter().map(|r| r[i].as_str()).collect();
+                out.set_item(name, column)?;
+            }
         }
     }
     Ok(out)

@@ -172,12 +172,13 @@ pub fn parse_size(text: &str) -> Result<(u32, u32), UsageError> {
 /// # Errors
 /// [`UsageError`] naming the flag and the valid values.
 pub fn parse_msaa(text: &str, auto_allowed: bool) -> Result<Option<u32>, UsageError> {
-    match text {
-        "1" => Ok(Some(1)),
-        "4" => Ok(Some(4)),
-        "auto" if auto_allowed => Ok(None),
-        other if auto_allowed => Err(UsageError(format!("--msaa {other}: must be 1, 4 or auto"))),
-        other => Err(UsageError(format!("--msaa = {other}: must be 1 or 4"))),
+    if auto_allowed && text == "auto" {
+        return Ok(None);
+    }
+    match text.parse::<u32>() {
+        Ok(count) if mecanum_mrac::render::limits::MSAA_COUNTS.contains(&count) => Ok(Some(count)),
+        _ if auto_allowed => Err(UsageError(format!("--msaa {text}: must be 1, 4 or auto"))),
+        _ => Err(UsageError(format!("--msaa = {text}: must be 1 or 4"))),
     }
 }
 

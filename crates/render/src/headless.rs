@@ -506,9 +506,7 @@ pub fn render(
     let started = std::time::Instant::now();
     let end_s = options.end_s.unwrap_or(scenario.duration_s);
     let frames = frame_count(options.fps, options.start_s, end_s, scenario.duration_s)?;
-    if options.msaa != 1 && options.msaa != 4 {
-        return Err(ParamError::new("--msaa", options.msaa, "must be 1 or 4").into());
-    }
+    crate::limits::check_msaa(options.msaa)?;
     if options.size.0 == 0 || options.size.1 == 0 {
         return Err(ParamError::new(
             "--size",

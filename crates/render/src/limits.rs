@@ -3,6 +3,31 @@
 
 use mecanum_core::sim::ParamError;
 
+/// The multisample counts a scene may be drawn with.
+pub const MSAA_COUNTS: [u32; 2] = [1, 4];
+
+/// Checks that `msaa` is one of [`MSAA_COUNTS`], before any device is asked.
+///
+/// # Errors
+/// A [`ParamError`] naming `--msaa` and the counts allowed.
+pub fn check_msaa(msaa: u32) -> Result<(), ParamError> {
+    if MSAA_COUNTS.contains(&msaa) {
+        Ok(())
+    } else {
+        Err(ParamError::new("--msaa", msaa, "must be 1 or 4"))
+    }
+}
+
+/// The count the window uses when none is asked for: 4, or 1 on a software rasteriser, where 4x
+/// multisampling costs several times the frame time for an edge few people look at on such a machine.
+pub fn automatic_msaa(device_type: wgpu::DeviceType) -> u32 {
+    if device_type == wgpu::DeviceType::Cpu {
+        1
+    } else {
+        4
+    }
+}
+
 /// What a device allows a frame, read from its limits and format features.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct FrameLimits {
@@ -77,16 +102,15 @@ impl FrameLimits {
                 ),
             ));
         }
-        match msaa {
-            1 => Ok(()),
-            4 if self.msaa4 => Ok(()),
-            4 => Err(ParamError::new(
+        check_msaa(msaa)?;
+        if msaa > 1 && !self.msaa4 {
+            return Err(ParamError::new(
                 "--msaa",
                 msaa,
                 "this adapter cannot multisample the scene's formats; the largest allowed is 1",
-            )),
-            _ => Err(ParamError::new("--msaa", msaa, "must be 1 or 4")),
+            ));
         }
+        Ok(())
     }
 }
 

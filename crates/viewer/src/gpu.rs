@@ -4,6 +4,7 @@
 use super::compositor::Compositor;
 use super::error::ViewerError;
 use mecanum_render::context::GpuContext;
+use mecanum_render::limits::automatic_msaa;
 use winit::window::Window;
 
 /// How the window image reaches the surface.
@@ -107,13 +108,9 @@ impl Gpu {
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
         surface.configure(&ctx.device, &config);
-        let msaa = setup.msaa.unwrap_or(
-            if ctx.adapter.get_info().device_type == wgpu::DeviceType::Cpu {
-                1
-            } else {
-                4
-            },
-        );
+        let msaa = setup
+            .msaa
+            .unwrap_or_else(|| automatic_msaa(ctx.adapter.get_info().device_type));
         let scene_format = match setup.scene_format {
             SceneFormat::SrgbTwin => format.add_srgb_suffix(),
             SceneFormat::SurfaceFormat => format,

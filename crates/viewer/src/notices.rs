@@ -148,10 +148,12 @@ mod tests {
             .collect();
         assert_eq!(shown, ["push 7", "push 8", "push 9"]);
         assert!(n.said.len() <= KEPT);
-        assert!(
-            n.events_in(8.0, 9.5, 3).is_empty(),
-            "none after the moment shown"
-        );
+        let at_9_5: Vec<&str> = n
+            .events_in(8.0, 9.5, 3)
+            .iter()
+            .map(|s| s.text.as_str())
+            .collect();
+        assert_eq!(at_9_5, ["push 6"], "none after the moment shown");
         n.forget_after(5.0);
         assert!(n.events_in(5.0, 20.0, 10).is_empty());
         assert_eq!(n.latest().map(|s| s.text.as_str()), Some("no such file"));

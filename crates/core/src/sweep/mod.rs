@@ -3,13 +3,14 @@
 //!
 //! - [`spec`]: one `--vary KEY=SPEC`.
 //! - [`plan`]: the points and the overrides that make each one a scenario.
-//! - [`table`]: rows as CSV, and back; [`manifest`]: what a sweep was.
+//! - [`rows`]: the rows in memory, typed; [`table`]: CSV cells and lines; [`manifest`]: what a sweep was.
 //! - [`verify`]: what a row read back must be.
 //!
 //! Running one (`mecanum_runs::sweep`), its heat map's words (`mecanum_scene::labels`) are above this crate.
 
 pub mod manifest;
 pub mod plan;
+pub mod rows;
 pub mod spec;
 pub mod table;
 pub mod verify;
@@ -18,6 +19,7 @@ use crate::run::{self, Sampling};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::sim::ParamError;
 use plan::Plan;
+use rows::{Columns, Outcome, Scalar, SweepRow};
 
 /// 64-bit FNV-1a: the spec hash, and the checks that tell a row or a table is as this tool wrote it (against
 /// cuts, edits and mix-ups, not against forgery).
@@ -79,23 +81,22 @@ impl From<ScenarioError> for SweepError {
     }
 }
 
-/// The sweep's columns: `point`, the varied keys, `diverged`, `invalid`, then the metrics' scalars in the order
-/// `simulate --metrics` writes them, taken from a run of the base scenario itself.
+/// The sweep's columns: the varied keys, then the metrics' scalars in the order `simulate --metrics` writes
+/// them, taken from a run of the base scenario itself.
 ///
 /// # Errors
 /// The base scenario is invalid.
-pub fn header(plan: &Plan) -> Result<Vec<String>, SweepError> {
+pub fn columns(plan: &Plan) -> Result<Columns, SweepError> {
     let base = Scenario::load(&plan.scenario, &plan.sets)?;
     let (_, metrics) = evaluate(&base);
-    let mut header = vec![table::LEAD[0].to_string()];
-    header.extend(plan.varies.iter().map(|v| v.key.clone()));
-    header.extend(table::LEAD[1..].iter().map(|s| s.to_string()));
-    header.extend(metrics.into_iter().map(|(k, _)| k));
-    Ok(header)
+    Ok(Columns {
+        keys: plan.varies.iter().map(|v| v.key.clone()).collect(),
+        metrics: metrics.into_iter().map(|(k, _)| k).collect(),
+    })
 }
 
 /// Runs `scenario` to its end and returns whether it diverged and every scalar of its metrics.
-pub fn evaluate(scenario: &Scenario) -> (bool, Vec<(String, String)>) {
+pub fn evaluate(scenario: &Scenario) -> (bool, Vec<(String, Option<Scalar>)>) {
     let sampling = Sampling {
         steps_per_sample: u64::MAX,
     };
@@ -104,7 +105,7 @@ pub fn evaluate(scenario: &Scenario) -> (bool, Vec<(String, String)>) {
         Ok(summary) => {
             let mut out = Vec::new();
             if let Ok(metrics) = serde_json::to_value(&summary.metrics) {
-                table::flatten("", &metrics, &mut out);
+                rows::scalars("", &metrics, &mut out);
             }
             (summary.divergence.is_some(), out)
         }
@@ -118,31 +119,23 @@ pub fn evaluate(scenario: &Scenario) -> (bool, Vec<(String, String)>) {
 /// The point is not a valid scenario and `skip_invalid` is off.
 pub fn row(
     plan: &Plan,
-    header: &[String],
+    columns: &Columns,
     index: u64,
     skip_invalid: bool,
-) -> Result<Vec<String>, SweepError> {
+) -> Result<SweepRow, SweepError> {
     let values = plan.values(index);
-    let mut cells = vec![index.to_string()];
-    cells.extend(values.iter().map(ToString::to_string));
-    match plan.scenario(index) {
+    let mut metrics = vec![None; columns.metrics.len()];
+    let outcome = match plan.scenario(index) {
         Ok(scenario) => {
-            let (diverged, metrics) = evaluate(&scenario);
-            cells.push(diverged.to_string());
-            cells.push(String::new());
-            let lead = cells.len();
-            cells.resize(header.len(), String::new());
-            for (key, value) in metrics {
-                if let Some(c) = header[lead..].iter().position(|h| *h == key) {
-                    cells[lead + c] = value;
+            let (diverged, computed) = evaluate(&scenario);
+            for (key, value) in computed {
+                if let Some(c) = columns.metric(&key) {
+                    metrics[c] = value;
                 }
             }
+            Outcome::Computed { diverged }
         }
-        Err(source) if skip_invalid => {
-            cells.push(String::new());
-            cells.push(source.to_string());
-            cells.resize(header.len(), String::new());
-        }
+        Err(source) if skip_invalid => Outcome::Invalid(source.to_string()),
         Err(source) => {
             return Err(SweepError::Invalid {
                 index,
@@ -150,6 +143,11 @@ pub fn row(
                 source: Box::new(source),
             });
         }
-    }
-    Ok(cells)
+    };
+    Ok(SweepRow {
+        point: index,
+        values,
+        outcome,
+        metrics,
+    })
 }

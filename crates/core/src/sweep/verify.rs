@@ -4,6 +4,7 @@
 //! checks in the partial file and the shard manifest: see [`super::partial`] and [`super::runner`].)
 
 use super::plan::Plan;
+use super::rows::{Columns, SweepRow};
 use super::table::LEAD;
 
 /// Why a row is not kept.
@@ -63,26 +64,41 @@ pub enum RowProblem {
     /// `diverged` and `invalid` disagree with each other or with the metrics.
     #[error("{0}")]
     Inconsistent(String),
+    /// The cells pass every check and still do not read as a row.
+    #[error("{0}")]
+    Unreadable(String),
 }
 
 /// Checks rows of one sweep (or one shard of it) against its plan.
 #[derive(Debug)]
 pub struct RowCheck<'a> {
     plan: &'a Plan,
+    table: &'a Columns,
     columns: usize,
-    header: &'a [String],
+    header: Vec<String>,
     shard: (u64, u64),
 }
 
 impl<'a> RowCheck<'a> {
-    /// For the rows of `plan` with columns `header` in shard `shard` (`(0, 1)`: the whole grid).
-    pub fn new(plan: &'a Plan, header: &'a [String], shard: (u64, u64)) -> Self {
+    /// For the rows of `plan` with `columns` in shard `shard` (`(0, 1)`: the whole grid).
+    pub fn new(plan: &'a Plan, columns: &'a Columns, shard: (u64, u64)) -> Self {
+        let header = columns.header();
         Self {
             plan,
+            table: columns,
             columns: header.len(),
             header,
             shard,
         }
+    }
+
+    /// The row `cells` hold, when it may be kept.
+    ///
+    /// # Errors
+    /// The first [`RowProblem`] found.
+    pub fn row(&self, cells: &[String]) -> Result<SweepRow, RowProblem> {
+        self.check(cells)?;
+        SweepRow::from_cells(self.table, cells).map_err(RowProblem::Unreadable)
     }
 
     /// The point index of a row that may be kept.

@@ -5,7 +5,7 @@
 //! is circled.
 
 use crate::figures::{FONT, FigureError, register_font};
-use mecanum_core::sweep::table::Table;
+use mecanum_core::sweep::rows::{SweepRow, SweepTable};
 use mecanum_scene::labels::{key_label, metric_label, value_text};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -17,8 +17,8 @@ pub const SIZE_PX: (u32, u32) = (1100, 850);
 /// What to draw.
 #[derive(Debug, Clone)]
 pub struct HeatmapInput<'a> {
-    /// The sweep's table.
-    pub table: &'a Table,
+    /// The sweep's rows.
+    pub table: &'a SweepTable,
     /// The varied keys, in order.
     pub keys: &'a [String],
     /// The metric column coloured.
@@ -38,15 +38,14 @@ enum Cell {
     Invalid,
 }
 
-fn cell(table: &Table, row: &[String], metric: usize) -> Cell {
-    let get = |name: &str| table.column(name).and_then(|c| row.get(c)).cloned();
-    if get("invalid").is_some_and(|s| !s.is_empty()) {
+fn cell(row: &SweepRow, metric: usize) -> Cell {
+    if row.invalid() {
         return Cell::Invalid;
     }
-    if get("diverged").as_deref() == Some("true") {
+    if row.diverged() {
         return Cell::Diverged;
     }
-    match row.get(metric).and_then(|s| s.parse::<f64>().ok()) {
+    match row.metrics.get(metric).and_then(|m| m.as_ref()?.as_f64()) {
         Some(v) if v.is_finite() => Cell::Value(v),
         _ => Cell::Unsettled,
     }
@@ -58,8 +57,12 @@ fn cell(table: &Table, row: &[String], metric: usize) -> Cell {
 /// The font or the drawing backend fails; a table with rows of the wrong length or no keys.
 pub fn draw(input: &HeatmapInput<'_>) -> Result<(Vec<u8>, String), FigureError> {
     // The callers check their tables row by row; a ragged one or one without keys is refused, not indexed.
-    let columns = input.table.header.len();
-    if input.keys.is_empty() || input.table.rows.iter().any(|r| r.len() != columns) {
+    let columns = &input.table.columns;
+    let ragged =
+        input.table.rows.iter().any(|r| {
+            r.values.len() != columns.keys.len() || r.metrics.len() != columns.metrics.len()
+        });
+    if input.keys.is_empty() || ragged || input.keys.iter().any(|k| columns.key(k).is_none()) {
         return Err(FigureError::Empty);
     }
     register_font()?;
@@ -82,8 +85,8 @@ pub fn draw(input: &HeatmapInput<'_>) -> Result<(Vec<u8>, String), FigureError> 
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
-/// Distinct texts of a column in order of first appearance, with a numeric position for each.
-fn axis_values(table: &Table, rows: &[&Vec<String>], column: usize) -> Vec<String> {
+/// Distinct texts of a key's values in order of first appearance.
+fn axis_values(rows: &[&Vec<String>], column: usize) -> Vec<String> {
     let mut out: Vec<String> = Vec::new();
     for r in rows {
         if let Some(v) = r.get(column)
@@ -92,7 +95,6 @@ fn axis_values(table: &Table, rows: &[&Vec<String>], column: usize) -> Vec<Strin
             out.push(v.clone());
         }
     }
-    let _ = table;
     out
 }
 
@@ -102,10 +104,16 @@ fn paint<DB: DrawingBackend>(
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let t = input.table;
-    let Some(metric) = t.column(input.metric) else {
+    let Some(metric) = t.columns.metric(input.metric) else {
         return Ok(());
     };
-    let cells: Vec<Cell> = t.rows.iter().map(|r| cell(t, r, metric)).collect();
+    let cells: Vec<Cell> = t.rows.iter().map(|r| cell(r, metric)).collect();
+    // Each point's key values as the picture writes them (as `--vary` and the table do).
+    let keys: Vec<Vec<String>> = t
+        .rows
+        .iter()
+        .map(|r| r.values.iter().map(ToString::to_string).collect())
+        .collect();
     let best = cells
         .iter()
         .enumerate()
@@ -129,7 +137,7 @@ fn paint<DB: DrawingBackend>(
         (0.0, 1.0)
     };
     let colour = |v: f64| ViridisRGB::get_color(((v - lo) / (hi - lo)) as f32);
-    let key_col = |k: &str| t.column(k).unwrap_or(0);
+    let key_col = |k: &str| t.columns.key(k).unwrap_or(0);
     // The rows drawn: all, or for more than two keys those at the best point's values of the rest.
     let mut rows: Vec<usize> = (0..t.rows.len()).collect();
     let mut held = Vec::new();
@@ -140,8 +148,8 @@ fn paint<DB: DrawingBackend>(
         {
             for k in &input.keys[2..] {
                 let c = key_col(k);
-                let v = t.rows[b][c].clone();
-                rows.retain(|&r| t.rows[r][c] == v);
+                let v = keys[b][c].clone();
+                rows.retain(|&r| keys[r][c] == v);
                 held.push(format!("{k} = {}", value_text(&v)));
             }
         }
@@ -164,7 +172,7 @@ fn paint<DB: DrawingBackend>(
             let at: Vec<String> = input
                 .keys
                 .iter()
-                .filter_map(|k| Some(format!("{k} = {}", value_text(&t.rows[b][t.column(k)?]))))
+                .filter_map(|k| Some(format!("{k} = {}", value_text(&keys[b][t.columns.key(k)?]))))
                 .collect();
             let value = value_text(&format!("{v}"));
             let value = match metric_words.unit {
@@ -188,9 +196,9 @@ fn paint<DB: DrawingBackend>(
         (FONT, 20).into_font().color(&BLACK),
     ))?;
     draw_bar(&bar_area, lo, hi, &metric_words.short)?;
-    let row_refs: Vec<&Vec<String>> = rows.iter().map(|&r| &t.rows[r]).collect();
+    let row_refs: Vec<&Vec<String>> = rows.iter().map(|&r| &keys[r]).collect();
     let x_col = key_col(&input.keys[0]);
-    let xs = axis_values(t, &row_refs, x_col);
+    let xs = axis_values(&row_refs, x_col);
     let numeric = |v: &[String]| v.iter().all(|s| s.parse::<f64>().is_ok());
     let mark =
         |chart_point: (i32, i32), c: Cell, area: &DrawingArea<DB, Shift>| -> DrawResult<DB> {
@@ -236,7 +244,7 @@ fn paint<DB: DrawingBackend>(
         let (x0, x1) = range(&x_num);
         let (y_label, ys_num): (String, Vec<f64>) = match second {
             Some(c) => {
-                let ys = axis_values(t, &row_refs, c);
+                let ys = axis_values(&row_refs, c);
                 (
                     key_label(&input.keys[1]),
                     row_refs.iter().map(|r| pos(r, c, &ys)).collect(),
@@ -281,7 +289,7 @@ fn paint<DB: DrawingBackend>(
         return Ok(());
     }
     let y_col = key_col(&input.keys[1]);
-    let ys = axis_values(t, &row_refs, y_col);
+    let ys = axis_values(&row_refs, y_col);
     let (nx, ny) = (xs.len() as f64, ys.len() as f64);
     let mut chart = ChartBuilder::on(&plot_area)
         .margin(16)
@@ -304,7 +312,7 @@ fn paint<DB: DrawingBackend>(
         .y_label_formatter(&|v| index_label(*v, &y_names))
         .draw()?;
     for &r in &rows {
-        let row = &t.rows[r];
+        let row = &keys[r];
         let (Some(i), Some(j)) = (
             xs.iter().position(|v| *v == row[x_col]),
             ys.iter().position(|v| *v == row[y_col]),

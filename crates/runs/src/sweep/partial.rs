@@ -9,6 +9,7 @@
 use mecanum_core::exit::{Classify, ExitClass};
 use mecanum_core::input::{self, InputError, Line};
 use mecanum_core::sweep::fnv1a64;
+use mecanum_core::sweep::rows::SweepRow;
 use mecanum_core::sweep::table;
 use mecanum_core::sweep::verify::RowCheck;
 use mecanum_io::output::OutputError;
@@ -92,7 +93,7 @@ pub struct Partial {
     file: Mutex<File>,
     spec_hash: String,
     /// Rows an earlier run finished that passed every check, by point.
-    pub done: BTreeMap<u64, Vec<String>>,
+    pub done: BTreeMap<u64, SweepRow>,
     /// Lines that did not, with why (their points are computed again unless another line has them).
     pub distrusted: Vec<(usize, String)>,
 }
@@ -158,7 +159,7 @@ struct Reading {
     has_header: bool,
     /// Whether the last byte is a line break (or the file is empty).
     ends_with_newline: bool,
-    done: BTreeMap<u64, Vec<String>>,
+    done: BTreeMap<u64, SweepRow>,
     first_line_of: BTreeMap<u64, usize>,
     distrusted: Vec<(usize, String)>,
 }
@@ -251,8 +252,8 @@ impl Partial {
     ///
     /// # Errors
     /// The write fails (a full disk: the row is then cut, and computed again by `--resume`).
-    pub fn append(&self, cells: &[String]) -> Result<(), OutputError> {
-        let body = table::line(cells);
+    pub fn append(&self, row: &SweepRow) -> Result<(), OutputError> {
+        let body = table::line(&row.cells());
         let line = format!("{body},{}\n", check_of(&self.spec_hash, &body));
         let mut file = self
             .file
@@ -304,7 +305,8 @@ fn read(
                 .push((number, "not UTF-8 text".to_string())),
             // A file that went through a CRLF conversion keeps its rows: the line end is not the row.
             (_, Some(text)) => match trusted(spec_hash, text.trim_end_matches('\r'), rows) {
-                Ok((index, cells)) => {
+                Ok(row) => {
+                    let index = row.point;
                     if let Some(first) = reading.first_line_of.get(&index) {
                         reading.distrusted.push((
                             number,
@@ -316,7 +318,7 @@ fn read(
                             .push((number, "the last line, cut before its end".to_string()));
                     } else {
                         reading.first_line_of.insert(index, number);
-                        reading.done.insert(index, cells);
+                        reading.done.insert(index, row);
                     }
                 }
                 Err(why) => reading.distrusted.push((number, why.to_string())),
@@ -346,19 +348,13 @@ enum Distrust {
     Row(#[from] mecanum_core::sweep::verify::RowProblem),
 }
 
-/// A row line's point and cells, when its check and the row checks pass.
-fn trusted(
-    spec_hash: &str,
-    text: &str,
-    rows: &RowCheck<'_>,
-) -> Result<(u64, Vec<String>), Distrust> {
+/// A row line's row, when its check and the row checks pass.
+fn trusted(spec_hash: &str, text: &str, rows: &RowCheck<'_>) -> Result<SweepRow, Distrust> {
     let Some((body, check)) = text.rsplit_once(',') else {
         return Err(Distrust::NoCheck);
     };
     if check != check_of(spec_hash, body) {
         return Err(Distrust::Check);
     }
-    let cells = table::split(body);
-    let index = rows.check(&cells)?;
-    Ok((index, cells))
+    Ok(rows.row(&table::split(body))?)
 }

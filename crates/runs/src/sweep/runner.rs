@@ -11,9 +11,10 @@ use mecanum_core::input::{self, InputError, Line};
 use mecanum_core::sweep::DEFAULT_METRIC;
 use mecanum_core::sweep::manifest::{MANIFEST_SCHEMA_VERSION, ShardInfo, SweepManifest};
 use mecanum_core::sweep::plan::Plan;
-use mecanum_core::sweep::table::{self, Table};
+use mecanum_core::sweep::rows::{SweepRow, SweepTable};
+use mecanum_core::sweep::table;
 use mecanum_core::sweep::verify::RowCheck;
-use mecanum_core::sweep::{SweepError, fnv1a64, header, row};
+use mecanum_core::sweep::{SweepError, columns, fnv1a64, row};
 use mecanum_io::interrupt::{self, Interrupted};
 use mecanum_io::output::OutputError;
 use mecanum_io::output::atomic::{self, AtomicFile};
@@ -147,6 +148,8 @@ pub struct SweepSummary {
     pub wall_s: f64,
     /// The table written.
     pub table: PathBuf,
+    /// Its rows (this shard's, for a shard).
+    pub rows: SweepTable,
 }
 
 fn usage(text: String) -> RunError {
@@ -228,16 +231,16 @@ pub fn run_sweep(
             plan.points
         )));
     }
-    let header = header(plan)?;
-    let lead = 3 + plan.varies.len();
+    let columns = columns(plan)?;
     let metrics = if options.metrics.is_empty() {
         vec![DEFAULT_METRIC.to_string()]
     } else {
         options.metrics.clone()
     };
     for m in &metrics {
-        if !header[lead..].contains(m) {
-            let nearest = header[lead..]
+        if !columns.metrics.contains(m) {
+            let nearest = columns
+                .metrics
                 .iter()
                 .min_by_key(|h| strsim::levenshtein(h, m))
                 .cloned()
@@ -270,8 +273,14 @@ pub fn run_sweep(
     check_outputs(&dir, &names)?;
     let partial_path = dir.join(&format!("{}.inprogress", names[0]));
     let hash = plan.spec_hash();
-    let rows_check = RowCheck::new(plan, &header, (shard_i, shard_n));
-    let partial = Partial::open(&partial_path, &hash, &header, &rows_check, options.resume)?;
+    let rows_check = RowCheck::new(plan, &columns, (shard_i, shard_n));
+    let partial = Partial::open(
+        &partial_path,
+        &hash,
+        &columns.header(),
+        &rows_check,
+        options.resume,
+    )?;
     if options.shard.is_some() {
         // Only this run may write this shard's files now: any temporary of them is a killed run's.
         let own: Vec<&str> = names.iter().map(String::as_str).collect();
@@ -291,13 +300,13 @@ pub fn run_sweep(
         .map_err(|e| usage(format!("--jobs {}: {e}", options.jobs)))?;
     let computed = pool.install(|| {
         todo.par_iter()
-            .map(|&i| -> Result<Vec<String>, RunError> {
+            .map(|&i| -> Result<SweepRow, RunError> {
                 interrupt::check()?;
-                let cells = row(plan, &header, i, options.skip_invalid)?;
-                partial.append(&cells)?;
+                let row = row(plan, &columns, i, options.skip_invalid)?;
+                partial.append(&row)?;
                 let n = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
                 progress(n, total);
-                Ok(cells)
+                Ok(row)
             })
             .collect::<Result<Vec<_>, RunError>>()
     });
@@ -319,17 +328,15 @@ pub fn run_sweep(
     interrupt::check().map_err(paused)?;
     let resumed = partial.done.len() as u64;
     let distrusted = partial.distrusted.len() as u64;
-    let mut rows: BTreeMap<u64, Vec<String>> = partial.done.clone();
-    for cells in computed {
-        if let Ok(i) = cells[0].parse::<u64>() {
-            rows.insert(i, cells);
-        }
+    let mut rows: BTreeMap<u64, SweepRow> = partial.done.clone();
+    for row in computed {
+        rows.insert(row.point, row);
     }
-    let table = Table {
-        header,
+    let table = SweepTable {
+        columns,
         rows: rows.into_values().collect(),
     };
-    let table_bytes = table_bytes(&table);
+    let table_bytes = table.to_csv();
     let manifest = SweepManifest {
         schema_version: MANIFEST_SCHEMA_VERSION,
         spec: plan.spec(),
@@ -358,6 +365,7 @@ pub fn run_sweep(
         distrusted,
         wall_s: started.elapsed().as_secs_f64(),
         table: dir.join(&names[0]),
+        rows: table,
     })
 }
 
@@ -381,16 +389,6 @@ fn report_distrusted(partial: &Partial) {
     }
 }
 
-fn table_bytes(table: &Table) -> Vec<u8> {
-    let mut text = table::line(&table.header);
-    text.push('\n');
-    for r in &table.rows {
-        text.push_str(&table::line(r));
-        text.push('\n');
-    }
-    text.into_bytes()
-}
-
 fn bytes_file(path: &Path, bytes: &[u8]) -> Result<AtomicFile, OutputError> {
     let mut file = AtomicFile::create("--out", path)?;
     file.write_all(bytes)?;
@@ -399,7 +397,7 @@ fn bytes_file(path: &Path, bytes: &[u8]) -> Result<AtomicFile, OutputError> {
 
 fn heatmap_files(
     dir: &OutputDir,
-    table: &Table,
+    table: &SweepTable,
     manifest: &SweepManifest,
 ) -> Result<Vec<AtomicFile>, RunError> {
     let metric = manifest
@@ -551,13 +549,13 @@ pub fn merge(dir_path: &Path) -> Result<(u64, usize), RunError> {
         )
         .into());
     }
-    let header = header(&plan)?;
-    let header_line = table::line(&header);
-    let mut rows: BTreeMap<u64, (Vec<String>, PathBuf, usize)> = BTreeMap::new();
+    let columns = columns(&plan)?;
+    let header_line = table::line(&columns.header());
+    let mut rows: BTreeMap<u64, (SweepRow, PathBuf, usize)> = BTreeMap::new();
     for (i, _, manifest) in &manifests {
         interrupt::check()?;
         let path = dir.join(&format!("sweep.shard-{i}-of-{count}.csv"));
-        let check = RowCheck::new(&plan, &header, (*i, count));
+        let check = RowCheck::new(&plan, &columns, (*i, count));
         let mut bytes_check = Fnv::default();
         let mut lines = 0_u64;
         input::for_each_line(&path, |line: Line| -> Result<(), Stop> {
@@ -587,10 +585,10 @@ pub fn merge(dir_path: &Path) -> Result<(u64, usize), RunError> {
                 }
                 return Ok(());
             }
-            let cells = table::split(&text);
-            let index = check
-                .check(&cells)
+            let row = check
+                .row(&table::split(&text))
                 .map_err(|e| Refusal::line(&path, number, e.to_string()))?;
+            let index = row.point;
             if let Some((_, other, at)) = rows.get(&index) {
                 return Err(Refusal::line(
                     &path,
@@ -599,7 +597,7 @@ pub fn merge(dir_path: &Path) -> Result<(u64, usize), RunError> {
                 )
                 .into());
             }
-            rows.insert(index, (cells, path.clone(), number));
+            rows.insert(index, (row, path.clone(), number));
             lines += 1;
             Ok(())
         })
@@ -636,15 +634,15 @@ pub fn merge(dir_path: &Path) -> Result<(u64, usize), RunError> {
         )
         .into());
     }
-    let table = Table {
-        header,
-        rows: rows.into_values().map(|(cells, _, _)| cells).collect(),
+    let table = SweepTable {
+        columns,
+        rows: rows.into_values().map(|(row, _, _)| row).collect(),
     };
     let mut manifest = first.clone();
     manifest.shard = None;
     let names = output_names(None);
     check_outputs(&dir, &names)?;
-    let mut files = vec![bytes_file(&dir.join(&names[0]), &table_bytes(&table))?];
+    let mut files = vec![bytes_file(&dir.join(&names[0]), &table.to_csv())?];
     files.push(bytes_file(&dir.join(&names[1]), &manifest.to_bytes())?);
     files.extend(heatmap_files(&dir, &table, &manifest)?);
     interrupt::check()?;

@@ -24,12 +24,18 @@ fn viridis(f: f64) -> egui::Color32 {
 /// The heat map; a click on a cell pushes [`SweepAction::ApplyPoint`].
 pub fn sweep_ui(ui: &mut egui::Ui, sweep: &LoadedSweep, actions: &mut Vec<Action>) {
     let t = &sweep.table;
-    let x_col = t.column(&sweep.keys[0]).unwrap_or(0);
-    let y_col = sweep.keys.get(1).and_then(|k| t.column(k));
-    let metric = t.column(&sweep.metric);
+    let keys = sweep.keys();
+    let (x_col, y_col) = (0, (keys.len() > 1).then_some(1));
+    let metric = t.columns.metric(&sweep.metric);
+    // Each point's key values as the table writes them.
+    let texts: Vec<Vec<String>> = t
+        .rows
+        .iter()
+        .map(|r| r.values.iter().map(ToString::to_string).collect())
+        .collect();
     let distinct = |col: usize| -> Vec<&String> {
         let mut out: Vec<&String> = Vec::new();
-        for r in &t.rows {
+        for r in &texts {
             if let Some(v) = r.get(col)
                 && !out.contains(&v)
             {
@@ -40,10 +46,10 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &LoadedSweep, actions: &mut Vec<Action
     };
     let xs = distinct(x_col);
     let ys = y_col.map_or_else(Vec::new, distinct);
-    let value = |r: &Vec<String>| {
+    let value = |r: &mecanum_core::sweep::rows::SweepRow| {
         metric
-            .and_then(|c| r.get(c))
-            .and_then(|s| s.parse::<f64>().ok())
+            .and_then(|c| r.metrics.get(c))
+            .and_then(|m| m.as_ref()?.as_f64())
     };
     let (lo, hi) = range(t.rows.iter().filter_map(value));
     let words = metric_label(&sweep.metric);
@@ -60,27 +66,23 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &LoadedSweep, actions: &mut Vec<Action
     let (rect, _) =
         ui.allocate_exact_size(egui::vec2(width, cell.y * ny as f32), egui::Sense::hover());
     let shift = ui.input(|i| i.modifiers.shift);
-    for (row, r) in t.rows.iter().enumerate() {
-        let Some(i) = xs.iter().position(|v| *v == &r[x_col]) else {
+    for (row, (r, text)) in t.rows.iter().zip(&texts).enumerate() {
+        let Some(i) = xs.iter().position(|v| *v == &text[x_col]) else {
             continue;
         };
         let j = y_col
-            .and_then(|c| ys.iter().position(|v| *v == &r[c]))
+            .and_then(|c| ys.iter().position(|v| *v == &text[c]))
             .unwrap_or(0);
         let min = rect.left_bottom() + egui::vec2(cell.x * i as f32, -cell.y * (j + 1) as f32);
         let cell_rect = egui::Rect::from_min_size(min, cell);
-        let diverged = t
-            .column("diverged")
-            .and_then(|c| r.get(c))
-            .is_some_and(|s| s == "true");
         let fill = match value(r) {
-            _ if diverged => egui::Color32::from_gray(20),
+            _ if r.diverged() => egui::Color32::from_gray(20),
             Some(v) if hi > lo => viridis((v - lo) / (hi - lo)),
             Some(_) => viridis(0.0),
             None => egui::Color32::from_gray(200),
         };
         ui.painter().rect_filled(cell_rect.shrink(0.5), 0.0, fill);
-        let label = format!("sweep point {}", r[0]);
+        let label = format!("sweep point {}", r.point);
         let response = ui
             .interact(
                 cell_rect,
@@ -116,8 +118,8 @@ pub fn sweep_ui(ui: &mut egui::Ui, sweep: &LoadedSweep, actions: &mut Vec<Action
         };
         format!("{arrow} {}{ends}", key_label(key))
     };
-    ui.label(axis("→", &sweep.keys[0], &xs));
-    if let Some(y_key) = sweep.keys.get(1) {
+    ui.label(axis("→", &keys[0], &xs));
+    if let Some(y_key) = keys.get(1) {
         ui.label(axis("↑", y_key, &ys));
     }
     if lo.is_finite() {

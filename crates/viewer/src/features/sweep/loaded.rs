@@ -2,8 +2,8 @@
 //! point's values as settings, and in words.
 
 use mecanum_core::sweep::manifest::SweepManifest;
+use mecanum_core::sweep::rows::SweepTable;
 use mecanum_core::sweep::spec::Vary;
-use mecanum_core::sweep::table::Table;
 use mecanum_scene::labels::{metric_label, value_text};
 use std::path::Path;
 
@@ -18,10 +18,8 @@ pub struct SweepOpenError(pub String);
 /// A sweep loaded into the viewer.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LoadedSweep {
-    /// The table.
-    pub table: Table,
-    /// The varied keys, in order.
-    pub keys: Vec<String>,
+    /// Its rows, typed (the varied keys are `table.columns.keys`).
+    pub table: SweepTable,
     /// The metric coloured.
     pub metric: String,
 }
@@ -46,26 +44,8 @@ impl LoadedSweep {
         };
         let text = mecanum_core::input::read_text(&csv, TABLE_LIMIT_BYTES, "sweep table")
             .map_err(|e| SweepOpenError(format!("open sweep {}: {e}", csv.display())))?;
-        let table = Table::parse(&text);
-        if table.header.first().map(String::as_str) != Some("point") {
-            return Err(SweepOpenError(format!(
-                "open sweep {}: not a sweep table (its first column is not `point`)",
-                csv.display()
-            )));
-        }
-        if let Some(row) = table
-            .rows
-            .iter()
-            .position(|r| r.len() != table.header.len())
-        {
-            return Err(SweepOpenError(format!(
-                "open sweep {}: row {} has {} cells, the table has {} columns (cut or edited?)",
-                csv.display(),
-                row + 1,
-                table.rows[row].len(),
-                table.header.len()
-            )));
-        }
+        let table = SweepTable::parse(&text)
+            .map_err(|e| SweepOpenError(format!("open sweep {}: {e}", csv.display())))?;
         let manifest_path = csv.with_file_name("manifest.json");
         let manifest: SweepManifest = mecanum_core::input::read_text(
             &manifest_path,
@@ -80,40 +60,37 @@ impl LoadedSweep {
                 manifest_path.display()
             ))
         })?;
-        let keys = manifest.keys;
         let metric = manifest
             .metrics
             .into_iter()
             .next()
             .unwrap_or_else(|| mecanum_core::sweep::DEFAULT_METRIC.to_string());
-        if keys.is_empty() || keys.iter().any(|k| table.column(k).is_none()) {
+        if manifest.keys.is_empty() || manifest.keys != table.columns.keys {
             return Err(SweepOpenError(format!(
-                "open sweep {}: the manifest's keys are not columns of the table",
-                csv.display()
+                "open sweep {}: the manifest's keys ({}) are not the table's ({})",
+                csv.display(),
+                manifest.keys.join(", "),
+                table.columns.keys.join(", ")
             )));
         }
-        Ok(Self {
-            table,
-            keys,
-            metric,
-        })
+        Ok(Self { table, metric })
+    }
+
+    /// The varied keys, in order.
+    pub fn keys(&self) -> &[String] {
+        &self.table.columns.keys
     }
 
     /// The `--vary`-like keys and the TOML values of row `row`.
     pub fn point(&self, row: usize) -> Option<(Vec<Vary>, Vec<toml::Value>)> {
-        let cells = self.table.rows.get(row)?;
-        let mut varies = Vec::new();
-        let mut values = Vec::new();
-        for key in &self.keys {
-            let text = &cells[self.table.column(key)?];
-            let value = format!("v = {text}")
-                .parse::<toml::Table>()
-                .ok()?
-                .remove("v")?;
-            varies.push(Vary::parse(&format!("{key}=list:{text}")).ok()?);
-            values.push(value);
-        }
-        Some((varies, values))
+        let row = self.table.rows.get(row)?;
+        let varies = self
+            .keys()
+            .iter()
+            .zip(&row.values)
+            .map(|(key, value)| Vary::parse(&format!("{key}=list:{value}")).ok())
+            .collect::<Option<Vec<_>>>()?;
+        Some((varies, row.values.clone()))
     }
 
     /// The settings that give a robot the values of row `row` (a vector's element set within the robot's
@@ -134,30 +111,21 @@ impl LoadedSweep {
     /// The values of row `row` as `key = value` text, the metric in words ("settling time of y to 5 cm (s) =
     /// 2.19").
     pub fn describe(&self, row: usize) -> String {
-        let Some(cells) = self.table.rows.get(row) else {
+        let Some(r) = self.table.rows.get(row) else {
             return String::new();
         };
         let mut parts: Vec<String> = self
-            .keys
+            .keys()
             .iter()
-            .filter_map(|k| {
-                Some(format!(
-                    "{k} = {}",
-                    value_text(&cells[self.table.column(k)?])
-                ))
-            })
+            .zip(&r.values)
+            .map(|(k, v)| format!("{k} = {}", value_text(&v.to_string())))
             .collect();
-        if let Some(c) = self.table.column(&self.metric) {
-            let value = cells.get(c).map_or("", String::as_str);
-            parts.push(format!(
-                "{} = {}",
-                metric_label(&self.metric).long,
-                if value.is_empty() {
-                    "never".to_string()
-                } else {
-                    value_text(value)
-                }
-            ));
+        if let Some(m) = self.table.columns.metric(&self.metric) {
+            let value = match r.metrics.get(m) {
+                Some(Some(scalar)) => value_text(&scalar.text()),
+                _ => "never".to_string(),
+            };
+            parts.push(format!("{} = {value}", metric_label(&self.metric).long));
         }
         parts.join(", ")
     }
