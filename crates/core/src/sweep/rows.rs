@@ -20,7 +20,50 @@ pub enum RowsError {
         /// The row, from 1 (the line after the header).
         row: usize,
         /// Why.
-        why: String,
+        why: CellError,
+    },
+}
+
+/// Why a row's cells do not read.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum CellError {
+    /// Not as many cells as the table has columns.
+    #[error("{cells} cells, the table has {columns} columns")]
+    Width {
+        /// Cells in the row.
+        cells: usize,
+        /// Columns in the table.
+        columns: usize,
+    },
+    /// The first cell is not a point index.
+    #[error("`{0}` is not a point index")]
+    Point(String),
+    /// A varied key's cell is not a TOML value.
+    #[error("{key} = `{text}` is not a TOML value")]
+    Value {
+        /// The key.
+        key: String,
+        /// Its cell.
+        text: String,
+    },
+    /// `diverged` and `invalid` do not say one outcome.
+    #[error(
+        "diverged = `{diverged}` with invalid = `{invalid}` (a computed point has true or false and no \
+         reason; an invalid one the reverse)"
+    )]
+    Outcome {
+        /// The `diverged` cell.
+        diverged: String,
+        /// The `invalid` cell.
+        invalid: String,
+    },
+    /// A metric's cell is not a scalar.
+    #[error("{metric}: `{cell}` is not a number, true, false or empty")]
+    Scalar {
+        /// The metric's column ("" when the cell is read alone).
+        metric: String,
+        /// Its cell.
+        cell: String,
     },
 }
 
@@ -54,7 +97,7 @@ impl Scalar {
     ///
     /// # Errors
     /// A cell that is not a number, `true`, `false` or empty.
-    pub fn parse(cell: &str) -> Result<Option<Self>, String> {
+    pub fn parse(cell: &str) -> Result<Option<Self>, CellError> {
         match cell {
             "" => Ok(None),
             "true" => Ok(Some(Self::Flag(true))),
@@ -69,7 +112,10 @@ impl Scalar {
                         .and_then(Number::from_f64)
                 })
                 .map(|n| Some(Self::Number(n)))
-                .ok_or_else(|| format!("`{cell}` is not a number, true, false or empty")),
+                .ok_or_else(|| CellError::Scalar {
+                    metric: String::new(),
+                    cell: cell.to_string(),
+                }),
         }
     }
 }
@@ -226,17 +272,16 @@ impl SweepRow {
     ///
     /// # Errors
     /// The cell that does not read, named.
-    pub fn from_cells(columns: &Columns, cells: &[String]) -> Result<Self, String> {
+    pub fn from_cells(columns: &Columns, cells: &[String]) -> Result<Self, CellError> {
         if cells.len() != columns.len() {
-            return Err(format!(
-                "{} cells, the table has {} columns",
-                cells.len(),
-                columns.len()
-            ));
+            return Err(CellError::Width {
+                cells: cells.len(),
+                columns: columns.len(),
+            });
         }
         let point = cells[0]
             .parse::<u64>()
-            .map_err(|_| format!("`{}` is not a point index", cells[0]))?;
+            .map_err(|_| CellError::Point(cells[0].clone()))?;
         let keys = columns.keys.len();
         let values = columns
             .keys
@@ -247,7 +292,10 @@ impl SweepRow {
                     .parse::<toml::Table>()
                     .ok()
                     .and_then(|mut t| t.remove("v"))
-                    .ok_or_else(|| format!("{key} = `{text}` is not a TOML value"))
+                    .ok_or_else(|| CellError::Value {
+                        key: key.clone(),
+                        text: text.clone(),
+                    })
             })
             .collect::<Result<Vec<_>, _>>()?;
         let outcome = match (cells[keys + 1].as_str(), cells[keys + 2].as_str()) {
@@ -255,17 +303,22 @@ impl SweepRow {
             ("false", "") => Outcome::Computed { diverged: false },
             ("", reason) if !reason.is_empty() => Outcome::Invalid(reason.to_string()),
             (diverged, invalid) => {
-                return Err(format!(
-                    "diverged = `{diverged}` with invalid = `{invalid}` (a computed point has true or false \
-                     and no reason; an invalid one the reverse)"
-                ));
+                return Err(CellError::Outcome {
+                    diverged: diverged.to_string(),
+                    invalid: invalid.to_string(),
+                });
             }
         };
         let metrics = columns
             .metrics
             .iter()
             .zip(&cells[keys + LEAD.len()..])
-            .map(|(name, cell)| Scalar::parse(cell).map_err(|why| format!("{name}: {why}")))
+            .map(|(name, cell)| {
+                Scalar::parse(cell).map_err(|_| CellError::Scalar {
+                    metric: name.clone(),
+                    cell: cell.clone(),
+                })
+            })
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Self {
             point,
@@ -420,6 +473,7 @@ mod tests {
         let Err(RowsError::Row { row: 1, why }) = SweepTable::parse(&word) else {
             panic!("refused");
         };
+        let why = why.to_string();
         assert!(why.contains("rms_m") && why.contains("`fast`"), "{why}");
     }
 }

@@ -66,7 +66,7 @@ pub enum RowProblem {
     Inconsistent(String),
     /// The cells pass every check and still do not read as a row.
     #[error("{0}")]
-    Unreadable(String),
+    Unreadable(super::rows::CellError),
 }
 
 /// Checks rows of one sweep (or one shard of it) against its plan.
