@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """The whole `simulate` process against the scipy user path, interleaved in one sitting.
 
-    python3 benches/scipy_ratio.py [BINARY] [ROUNDS]      # BINARY defaults to target/release/mecanum-mrac
+    python3 benches/scipy_ratio.py [BINARY] [ROUNDS] [--set KEY=VALUE ...]   # BINARY: target/release/mecanum-mrac
+
+Any `--set` is passed to `simulate` (e.g. `--set 'sim.integrator="dopri5"' --set sim.dt=0.01`).
 
 Per round: two runs of the scipy user path, twenty of `BINARY simulate -s paper-slope --out /dev/null`
 (40 s at 1 ms, CSV at 100 Hz with rho and info_min; no metrics, which nothing reads there) and twenty of the
@@ -53,9 +55,12 @@ def scipy_process():
 METRICS_DIR = None  # made by main(), removed at exit
 
 
+SETS = []  # `--set KEY=VALUE` for simulate, from the command line
+
+
 def simulate_process(binary, metrics=False):
     extra = ["--metrics", os.path.join(METRICS_DIR, "m.json")] if metrics else []
-    subprocess.run([binary, "simulate", "-s", "paper-slope", "--out", "/dev/null", *extra], check=True,
+    subprocess.run([binary, "simulate", "-s", "paper-slope", *SETS, "--out", "/dev/null", *extra], check=True,
                    stdout=subprocess.DEVNULL)
 
 
@@ -72,8 +77,13 @@ def main():
     global METRICS_DIR
     METRICS_DIR = tempfile.mkdtemp(prefix="scipy-ratio-")
     atexit.register(shutil.rmtree, METRICS_DIR, True)
-    binary = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "target/release/mecanum-mrac")
-    rounds = int(sys.argv[2]) if len(sys.argv) > 2 else 5
+    args = sys.argv[1:]
+    while "--set" in args:
+        k = args.index("--set")
+        SETS.extend(args[k:k + 2])
+        del args[k:k + 2]
+    binary = args[0] if args else os.path.join(ROOT, "target/release/mecanum-mrac")
+    rounds = int(args[1]) if len(args) > 1 else 5
     scipy_process()  # warm the page cache
     simulate_process(binary)
     scipy_s, solve_s, ours_s, metrics_s = [], [], [], []

@@ -1,6 +1,7 @@
 //! The viewer's recording of an hour at 100 Hz, with a second robot and edits along the way, measured by the
-//! bytes it allocates (a counting allocator wraps the system's in this test binary): at most 90 MB, and at
-//! least what its moments need (so that the count is of the recording, not of nothing).
+//! bytes it allocates (a counting allocator wraps the system's in this test binary): at most 90 MB with RK4 and
+//! 120 MB with the adaptive integrator, and at least what its moments need (so that the count is of the
+//! recording, not of nothing).
 
 use mecanum_mrac::scenario::Scenario;
 use mecanum_mrac::sim::Simulation;
@@ -40,10 +41,12 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static ALLOCATOR: Counting = Counting;
 
-#[test]
-fn an_hour_with_a_second_robot_allocates_at_most_90_mb() {
-    // dt = 10 ms: every step is a recorded moment, so an hour is 360,000 steps of each robot.
-    let scenario = Scenario::load("circle-slope", &["sim.dt=0.01".to_string()]).expect("scenario");
+/// Bytes an hour of `circle-slope` on a 10 ms grid allocates in the timeline, with a second robot and an
+/// edit every 36 s, with `overrides` on both robots.
+fn an_hour(overrides: &[&str]) -> isize {
+    let mut all = vec!["sim.dt=0.01".to_string()];
+    all.extend(overrides.iter().map(|s| s.to_string()));
+    let scenario = Scenario::load("circle-slope", &all).expect("scenario");
     let mut robot = Simulation::new(scenario.config.clone()).expect("robot");
     let mut second = Simulation::new(scenario.config.clone()).expect("second");
     let mut timeline = Timeline::new(scenario.config.dt_s);
@@ -75,5 +78,20 @@ fn an_hour_with_a_second_robot_allocates_at_most_90_mb() {
         bytes >= floor,
         "{bytes} bytes counted, below the moments' {floor}"
     );
+    bytes
+}
+
+// One test: the counter is the whole process's, so the two hours must not overlap.
+#[test]
+fn an_hour_with_a_second_robot_allocates_at_most_90_mb_and_120_mb_adaptive() {
+    // dt = 10 ms: every step is a recorded moment, so an hour is 360,000 steps of each robot.
+    let bytes = an_hour(&[]);
     assert!(bytes <= 90_000_000, "{bytes} bytes for an hour");
+    // An adaptive run's key moments (every tenth, and at each edit) also hold the substeps that cover them
+    // (measured 108,579,744 bytes, 2026-12-24).
+    let adaptive = an_hour(&["sim.integrator=\"dopri5\""]);
+    assert!(
+        adaptive <= 120_000_000,
+        "{adaptive} bytes for an hour of dopri5"
+    );
 }

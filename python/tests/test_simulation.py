@@ -32,6 +32,24 @@ def test_checkpoint_and_restore_continue_bit_for_bit():
     assert np.array_equal(first.theta_hat, again.theta_hat) and np.array_equal(first.pose, again.pose)
 
 
+def test_the_adaptive_integrator_from_python_continues_bit_for_bit_and_is_accurate():
+    scenario = mm.Scenario.load("paper-slope", ['sim.integrator="dopri5"', "sim.dt=0.01"])
+    sim = mm.Simulation(scenario)
+    sim.run_until(1.27)
+    mark = sim.checkpoint()
+    sim.run_until(3.0)
+    first = sim.snapshot()
+    sim.restore(mark)
+    sim.run_until(3.0)
+    again = sim.snapshot()
+    assert np.array_equal(first.pose, again.pose) and np.array_equal(first.theta_hat, again.theta_hat)
+    # Against RK4 at 1 ms (1.2e-8 m from the independent solution): the two agree far inside a micrometre.
+    adaptive = mm.simulate(scenario)
+    fixed = mm.simulate("paper-slope", sample_hz=100)
+    assert len(adaptive.t) == len(fixed.t) == 4001
+    assert np.max(np.abs(adaptive.x - fixed.x)) < 1e-7 and np.max(np.abs(adaptive.y - fixed.y)) < 1e-7
+
+
 def test_live_edits_follow_the_viewers_rules():
     sim = mm.Simulation("paper-slope")
     with pytest.raises(mm.ParamError, match="mass"):

@@ -1,5 +1,11 @@
 //! Summary numbers of a run, accumulated at every integration step: settling times, peak and saturated wheel
 //! forces, final errors and estimates, and the Lyapunov function's behaviour.
+//!
+//! Times are counted in steps of dt. With the adaptive integrator (whose grid is usually coarser, 10 ms) the
+//! times that depend on the resolution are located between the grid's states instead: a settling time or an
+//! event's recovery where the error crosses its threshold, and `saturated_s` and `infeasible_s` as the part
+//! of each step the margin (|u_i| − μN_i, ρ − 1) is positive, each crossing found by linear interpolation of
+//! the two states around it.
 
 use crate::sim::information::WINDOW_S as INFORMATION_WINDOW_S;
 use crate::sim::params::WHEEL_NAMES;
@@ -184,10 +190,66 @@ struct EndState {
     info_min: f64,
 }
 
+/// Where an error last stood at or above its threshold, located between that state and the next.
+#[derive(Debug, Clone, Copy, Default)]
+struct LastAbove {
+    /// The time of the last state at or above the threshold, s (`None` = never).
+    t_s: Option<f64>,
+    /// How far above the threshold it was.
+    excess: f64,
+    /// How far above (negative: below) the state after it was, once one came.
+    after: Option<f64>,
+}
+
+impl LastAbove {
+    fn add(&mut self, t_s: f64, excess: f64) {
+        if excess >= 0.0 {
+            *self = Self {
+                t_s: Some(t_s),
+                excess,
+                after: None,
+            };
+        } else if self.t_s.is_some() && self.after.is_none() {
+            self.after = Some(excess);
+        }
+    }
+
+    /// When it went below for good: the step after the last state above, or (`located`) the crossing.
+    fn below_from_s(&self, dt_s: f64, located: bool) -> Option<f64> {
+        let t = self.t_s?;
+        Some(match self.after {
+            Some(after) if located => t + dt_s * self.excess / (self.excess - after),
+            _ => t + dt_s,
+        })
+    }
+}
+
+/// The part of a step a margin (positive: saturated, infeasible) was positive, by linear interpolation
+/// between its values at the step's two ends.
+fn positive_part(before: f64, after: f64) -> f64 {
+    match (before > 0.0, after > 0.0) {
+        (true, true) => 1.0,
+        (false, false) => 0.0,
+        (true, false) => before / (before - after),
+        (false, true) => after / (after - before),
+    }
+}
+
 /// Accumulates [`Metrics`] one snapshot at a time, in constant memory.
 #[derive(Debug, Clone)]
 pub struct MetricsAccumulator {
     dt_s: f64,
+    /// Locate times between states (the adaptive integrator), rather than count steps.
+    located: bool,
+    /// The settling thresholds' crossings, located (with `located`).
+    settle_crossings: [LastAbove; 5],
+    /// Per event, the recovery threshold's crossing, located.
+    recovery_crossings: Vec<LastAbove>,
+    /// The latest state's saturation margins |u_i| − μN_i and its ρ − 1.
+    latest_margins: Option<([f64; 4], f64)>,
+    /// Saturated and infeasible seconds, located.
+    saturated_located_s: [f64; 4],
+    infeasible_located_s: f64,
     states: u64,
     /// Time of the last state violating each threshold (`None` = never).
     last_violation_s: [Option<f64>; 5],
@@ -216,6 +278,12 @@ impl MetricsAccumulator {
     pub fn new(dt_s: f64, events: &[Event]) -> Self {
         Self {
             dt_s,
+            located: false,
+            settle_crossings: [LastAbove::default(); 5],
+            recovery_crossings: vec![LastAbove::default(); events.len()],
+            latest_margins: None,
+            saturated_located_s: [0.0; 4],
+            infeasible_located_s: 0.0,
             states: 0,
             last_violation_s: [None; 5],
             last: None,
@@ -239,9 +307,19 @@ impl MetricsAccumulator {
         }
     }
 
+    /// Locates the times that depend on the resolution between states, instead of counting steps (for the
+    /// adaptive integrator; the module's documentation says how).
+    pub fn located(mut self) -> Self {
+        self.located = true;
+        self
+    }
+
     /// Adds the next state (they must come in time order, one per step).
     pub fn add(&mut self, s: &Snapshot) {
         let t = s.t_s;
+        if self.located {
+            self.add_located(s);
+        }
         for (slot, (_, axis, threshold)) in self.last_violation_s.iter_mut().zip(SETTLE_THRESHOLDS)
         {
             if s.pose_error[axis].abs() >= threshold {
@@ -309,6 +387,30 @@ impl MetricsAccumulator {
         self.states += 1;
     }
 
+    /// The crossings and positive parts [`MetricsAccumulator::located`] reads.
+    fn add_located(&mut self, s: &Snapshot) {
+        for (crossing, (_, axis, threshold)) in
+            self.settle_crossings.iter_mut().zip(SETTLE_THRESHOLDS)
+        {
+            crossing.add(s.t_s, s.pose_error[axis].abs() - threshold);
+        }
+        let position_error = s.pose_error.x.hypot(s.pose_error.y);
+        for ((at, _, _), crossing) in self.events.iter().zip(&mut self.recovery_crossings) {
+            if s.t_s >= *at {
+                crossing.add(s.t_s, position_error - RECOVERY_THRESHOLD_M);
+            }
+        }
+        let margins: [f64; 4] = std::array::from_fn(|i| s.command_n[i].abs() - s.limits_n[i]);
+        let infeasible = s.rho - 1.0;
+        if let Some((before, infeasible_before)) = self.latest_margins {
+            for i in 0..4 {
+                self.saturated_located_s[i] += self.dt_s * positive_part(before[i], margins[i]);
+            }
+            self.infeasible_located_s += self.dt_s * positive_part(infeasible_before, infeasible);
+        }
+        self.latest_margins = Some((margins, infeasible));
+    }
+
     /// The metrics so far.
     pub fn finish(&self) -> Metrics {
         let end = self.last;
@@ -316,6 +418,7 @@ impl MetricsAccumulator {
         let settle = |k: usize| match self.last_violation_s[k] {
             None => Some(0.0),
             Some(t) if t >= end_time_s => None,
+            Some(_) if self.located => self.settle_crossings[k].below_from_s(self.dt_s, true),
             Some(t) => Some(t + self.dt_s),
         };
         let wheels = (0..4)
@@ -325,7 +428,11 @@ impl MetricsAccumulator {
                 peak_abs_applied_n: self.peak_applied[i].0,
                 peak_time_s: self.peak_applied[i].1,
                 peak_abs_command_n: self.peak_command[i],
-                saturated_s: self.saturated_steps[i] as f64 * self.dt_s,
+                saturated_s: if self.located {
+                    self.saturated_located_s[i]
+                } else {
+                    self.saturated_steps[i] as f64 * self.dt_s
+                },
                 limit_n: end.map_or(f64::NAN, |s| s.limits_n[i]),
             })
             .collect();
@@ -360,13 +467,17 @@ impl MetricsAccumulator {
             events: self
                 .events
                 .iter()
-                .filter(|(at, _, _)| *at <= end_time_s)
-                .map(|(at, label, last)| EventMetrics {
+                .zip(&self.recovery_crossings)
+                .filter(|((at, _, _), _)| *at <= end_time_s)
+                .map(|((at, label, last), crossing)| EventMetrics {
                     at_s: *at,
                     label: label.clone(),
                     recovery_s: match last {
                         None => Some(0.0),
                         Some(t) if *t >= end_time_s => None,
+                        Some(_) if self.located => crossing
+                            .below_from_s(self.dt_s, true)
+                            .map(|below| below - at),
                         Some(t) => Some(t + self.dt_s - at),
                     },
                 })
@@ -374,7 +485,11 @@ impl MetricsAccumulator {
             feasibility: FeasibilityMetrics {
                 peak_rho: self.peak_rho.0,
                 peak_rho_time_s: self.peak_rho.1,
-                infeasible_s: self.infeasible_steps as f64 * self.dt_s,
+                infeasible_s: if self.located {
+                    self.infeasible_located_s
+                } else {
+                    self.infeasible_steps as f64 * self.dt_s
+                },
             },
             information: InformationMetrics {
                 window_s: INFORMATION_WINDOW_S,

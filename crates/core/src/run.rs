@@ -85,7 +85,11 @@ impl StepMetrics for MetricsAccumulator {
     type Output = Metrics;
     const EVERY_STEP: bool = true;
     fn start(sim: &Simulation) -> Self {
-        MetricsAccumulator::new(sim.dt_s(), sim.events())
+        let metrics = MetricsAccumulator::new(sim.dt_s(), sim.events());
+        match sim.integrator() {
+            crate::sim::Integrator::Rk4 => metrics,
+            crate::sim::Integrator::Dopri5 { .. } => metrics.located(),
+        }
     }
     fn add(&mut self, snapshot: &Snapshot) {
         MetricsAccumulator::add(self, snapshot);

@@ -2,6 +2,9 @@
 //! dt = 1 ms), with the plant and controller each had then, so that any recorded moment can be shown again or
 //! continued from, bit for bit. Bounded: past [`MAX_FRAMES`] the oldest moments are dropped.
 
+use mecanum_core::sim::Integrator;
+use mecanum_core::sim::adaptive::Resume;
+use mecanum_core::sim::simulation::State;
 use mecanum_core::sim::{
     Checkpoint, ControllerConfig, ParamError, PlantParams, Simulation, Snapshot,
 };
@@ -25,16 +28,49 @@ pub struct Configuration {
     pub second: Option<(PlantParams, ControllerConfig)>,
 }
 
-/// One recorded moment.
+/// One recorded moment: both robots' checkpoints, kept in parts so that a fixed-step run's moment is no
+/// larger than its states. An adaptive run keeps the substeps that cover a moment only at key moments (every
+/// [`KEY_EVERY`]th, and wherever the integration started again); a moment between is restored from the key
+/// before it and stepped on, which gives the same bits.
 #[derive(Debug, Clone)]
 pub struct Moment {
+    /// Steps since the start.
+    pub step: u64,
     /// The robot's exact state.
-    pub robot: Checkpoint,
+    pub robot: State,
     /// The second robot's, when there is one.
-    pub second: Option<Checkpoint>,
+    pub second: Option<State>,
+    /// At a key moment of an adaptive run, the substeps that cover it (robot, second robot; either may be
+    /// none, right after a start); `None` at every other moment, and in a fixed-step run.
+    resumes: Option<Box<Resumes>>,
     /// Both robots' parameters then.
     pub configuration: Arc<Configuration>,
 }
+
+type Resumes = [Option<Arc<Resume<13>>>; 2];
+
+impl Moment {
+    /// The robot's checkpoint.
+    pub fn robot_checkpoint(&self) -> Checkpoint {
+        Checkpoint {
+            step: self.step,
+            state: self.robot,
+            resume: self.resumes.as_ref().and_then(|r| r[0].clone()),
+        }
+    }
+
+    /// The second robot's checkpoint, when there is one.
+    pub fn second_checkpoint(&self) -> Option<Checkpoint> {
+        self.second.map(|state| Checkpoint {
+            step: self.step,
+            state,
+            resume: self.resumes.as_ref().and_then(|r| r[1].clone()),
+        })
+    }
+}
+
+/// An adaptive run's key moments come at least this often (a restore between steps on from the key before).
+pub const KEY_EVERY: usize = 10;
 
 /// The recorded moments of a run, oldest first.
 #[derive(Debug, Clone)]
@@ -43,6 +79,13 @@ pub struct Timeline {
     dt_s: f64,
     moments: VecDeque<Moment>,
     max_moments: usize,
+    /// Moments recorded since the last key moment, and both robots' restart counts then.
+    since_key: usize,
+    key_restarts: Option<(u64, Option<u64>)>,
+}
+
+fn adaptive(sim: &Simulation) -> bool {
+    matches!(sim.integrator(), Integrator::Dopri5 { .. })
 }
 
 fn configuration(robot: &Simulation, second: Option<&Simulation>) -> Configuration {
@@ -65,7 +108,9 @@ impl Timeline {
             every_steps: ((1.0 / FRAMES_PER_S) / dt_s).round().max(1.0) as u64,
             dt_s,
             moments: VecDeque::new(),
-            max_moments: max_moments.max(2),
+            max_moments: max_moments.max(KEY_EVERY + 2),
+            since_key: 0,
+            key_restarts: None,
         }
     }
 
@@ -77,7 +122,7 @@ impl Timeline {
         if self
             .moments
             .back()
-            .is_some_and(|m| m.robot.step >= robot.step_count())
+            .is_some_and(|m| m.step >= robot.step_count())
         {
             return;
         }
@@ -90,6 +135,14 @@ impl Timeline {
         // holds more slots than `max_moments`.
         while self.moments.len() >= self.max_moments {
             self.moments.pop_front();
+            // A moment cannot be restored without the key before it: the oldest kept is always a key.
+            while self
+                .moments
+                .front()
+                .is_some_and(|m| m.resumes.is_none() && self.key_restarts.is_some())
+            {
+                self.moments.pop_front();
+            }
         }
         if self.moments.len() == self.moments.capacity() {
             let extra = self
@@ -99,9 +152,29 @@ impl Timeline {
                 .min(self.max_moments - self.moments.len());
             self.moments.reserve_exact(extra);
         }
+        let restarts = (robot.restarts(), second.map(Simulation::restarts));
+        let key = (adaptive(robot) || second.is_some_and(adaptive))
+            && (self.key_restarts != Some(restarts)
+                || self.since_key + 1 >= KEY_EVERY
+                || self.moments.is_empty()
+                || !self
+                    .moments
+                    .back()
+                    .is_some_and(|m| Arc::ptr_eq(&m.configuration, &configuration)));
+        let (robot, second) = (robot.checkpoint(), second.map(Simulation::checkpoint));
+        let resumes =
+            key.then(|| Box::new([robot.resume, second.as_ref().and_then(|s| s.resume.clone())]));
+        if key {
+            self.since_key = 0;
+            self.key_restarts = Some(restarts);
+        } else {
+            self.since_key += 1;
+        }
         self.moments.push_back(Moment {
-            robot: robot.checkpoint(),
-            second: second.map(Simulation::checkpoint),
+            step: robot.step,
+            robot: robot.state,
+            second: second.map(|s| s.state),
+            resumes,
             configuration,
         });
     }
@@ -128,9 +201,7 @@ impl Timeline {
 
     /// The simulated time of moment `index`, s.
     pub fn time_s(&self, index: usize) -> Option<f64> {
-        self.moments
-            .get(index)
-            .map(|m| m.robot.step as f64 * self.dt_s)
+        self.moments.get(index).map(|m| m.step as f64 * self.dt_s)
     }
 
     /// The recorded span (first, last), s.
@@ -142,18 +213,26 @@ impl Timeline {
     pub fn index_at(&self, t_s: f64) -> usize {
         let step = (t_s / self.dt_s).round().max(0.0) as u64;
         self.moments
-            .partition_point(|m| m.robot.step <= step)
+            .partition_point(|m| m.step <= step)
             .saturating_sub(1)
     }
 
     /// Drops the moments after `index` (the run continues from there).
     pub fn truncate_after(&mut self, index: usize) {
         self.moments.truncate(index + 1);
+        self.since_key = self
+            .moments
+            .iter()
+            .rev()
+            .position(|m| m.resumes.is_some())
+            .unwrap_or(0);
     }
 
     /// Drops everything.
     pub fn clear(&mut self) {
         self.moments.clear();
+        self.since_key = 0;
+        self.key_restarts = None;
     }
 
     /// Puts `robot` (and `second`) back at moment `index`, with the parameters they had then.
@@ -169,12 +248,34 @@ impl Timeline {
         let Some(moment) = self.moments.get(index) else {
             return Ok(());
         };
-        let c = &moment.configuration;
-        robot.restore(&moment.robot, c.plant.clone(), c.controller.clone())?;
-        if let (Some(sim), Some(checkpoint), Some((plant, controller))) =
-            (second, &moment.second, &c.second)
+        // Between an adaptive run's key moments: from the key before, stepped on to this one.
+        if moment.resumes.is_none()
+            && adaptive(robot)
+            && let Some(key) = (0..index)
+                .rev()
+                .find(|&k| self.moments[k].resumes.is_some())
         {
-            sim.restore(checkpoint, plant.clone(), controller.clone())?;
+            let mut second = second;
+            self.restore(key, robot, second.as_deref_mut())?;
+            for _ in key..index {
+                // The recorded run went on past this moment, so these steps are finite as they were then.
+                let _ = robot.step();
+                if let Some(sim) = second.as_deref_mut() {
+                    let _ = sim.step();
+                }
+            }
+            return Ok(());
+        }
+        let c = &moment.configuration;
+        robot.restore(
+            &moment.robot_checkpoint(),
+            c.plant.clone(),
+            c.controller.clone(),
+        )?;
+        if let (Some(sim), Some(checkpoint), Some((plant, controller))) =
+            (second, moment.second_checkpoint(), &c.second)
+        {
+            sim.restore(&checkpoint, plant.clone(), controller.clone())?;
         }
         Ok(())
     }

@@ -12,7 +12,7 @@ pub mod schema;
 
 use crate::sim::{
     AdaptationLaw, AllocationMethod, AxisReference, ControllerConfig, CoriolisModel, Gains,
-    ParamError, PlantParams, Reference, RegressorVariant, SimulationConfig, SineTerm,
+    Integrator, ParamError, PlantParams, Reference, RegressorVariant, SimulationConfig, SineTerm,
 };
 use crate::text::{clip, clip_message, format_list, number};
 use nalgebra::{SVector, Vector3, Vector4};
@@ -337,12 +337,14 @@ impl Scenario {
     ///
     /// # Errors
     /// Out-of-range values.
-    pub fn from_file(slug: &str, file: ScenarioFile) -> Result<Self, ScenarioError> {
+    pub fn from_file(slug: &str, mut file: ScenarioFile) -> Result<Self, ScenarioError> {
+        resolve_integrator(&mut file.sim)?;
         let mut config = to_config(&file)?;
         // Validates plant, gains and initial state the same way a live change would be.
         crate::sim::Simulation::new(config.clone())?;
         let (duration_s, steps) = check_timing(file.sim.duration, file.sim.dt)?;
         config.events = events::resolve(&file, duration_s)?;
+        config.end_s = Some(steps as f64 * file.sim.dt);
         let mut scenario = Self {
             slug: slug.to_string(),
             file,
@@ -637,6 +639,8 @@ const DEPENDS_ON: &[(&str, &[&str])] = &[
     ("robot.cog", &["robot.half_width", "robot.half_length"]),
     ("sim.dt", &["sim.duration"]),
     ("sim.duration", &["sim.dt"]),
+    ("sim.rtol", &["sim.integrator"]),
+    ("sim.atol", &["sim.integrator"]),
 ];
 
 /// Re-addresses `error` to the field the user changed: the overrides first (latest first), then the file.
@@ -811,8 +815,40 @@ fn to_config(file: &ScenarioFile) -> Result<SimulationConfig, ParamError> {
         initial_pose: Vector3::from(file.initial.pose),
         initial_velocity_b: Vector3::from(file.initial.velocity),
         dt_s: file.sim.dt,
+        integrator: match file.sim.integrator {
+            schema::IntegratorName::Rk4 => Integrator::Rk4,
+            schema::IntegratorName::Dopri5 => Integrator::Dopri5 {
+                rtol: file.sim.rtol.unwrap_or(crate::sim::adaptive::DEFAULT_RTOL),
+                atol: file.sim.atol.unwrap_or(crate::sim::adaptive::DEFAULT_ATOL),
+            },
+        },
+        end_s: None,
         events: Vec::new(),
     })
+}
+
+/// Fills in `dopri5`'s default tolerances, so that a stored scenario says the ones it ran with; refuses
+/// tolerances given to `rk4`, which has none.
+fn resolve_integrator(sim: &mut schema::SimSection) -> Result<(), ParamError> {
+    use crate::sim::adaptive::{DEFAULT_ATOL, DEFAULT_RTOL};
+    match sim.integrator {
+        schema::IntegratorName::Rk4 => {
+            for (field, value) in [("sim.rtol", sim.rtol), ("sim.atol", sim.atol)] {
+                if let Some(value) = value {
+                    return Err(ParamError::new(
+                        field,
+                        value,
+                        "applies only with sim.integrator = \"dopri5\" (rk4 has a fixed step, sim.dt)",
+                    ));
+                }
+            }
+        }
+        schema::IntegratorName::Dopri5 => {
+            sim.rtol.get_or_insert(DEFAULT_RTOL);
+            sim.atol.get_or_insert(DEFAULT_ATOL);
+        }
+    }
+    Ok(())
 }
 
 /// Checks duration and dt; returns the duration and the whole number of steps.

@@ -214,8 +214,37 @@ pub struct AxisSection {
 pub struct SimSection {
     /// Simulated duration, s.
     pub duration: f64,
-    /// Fixed step, s.
+    /// The step, s: RK4's fixed step, or the grid the adaptive integrator's substeps land on (events, samples
+    /// and the projection box sit on it).
     pub dt: f64,
+    /// How the closed loop is integrated (absent: `rk4`, so that a file written before it keeps its meaning
+    /// and `rk4` its bytes).
+    #[serde(default, skip_serializing_if = "IntegratorName::is_rk4")]
+    pub integrator: IntegratorName,
+    /// `dopri5`'s relative tolerance (dimensionless); filled in with the default when a scenario loads.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<f64>,
+    /// `dopri5`'s absolute tolerance, in each state component's unit; filled in like `rtol`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub atol: Option<f64>,
+}
+
+/// `sim.integrator`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum IntegratorName {
+    /// Classical RK4 at the fixed step `sim.dt`.
+    #[default]
+    Rk4,
+    /// Dormand–Prince 5(4), adaptive substeps within each step of `sim.dt`.
+    Dopri5,
+}
+
+impl IntegratorName {
+    /// Whether it is `rk4` (left out when a scenario is written).
+    pub fn is_rk4(&self) -> bool {
+        *self == Self::Rk4
+    }
 }
 
 /// `robot.coriolis`.
@@ -321,6 +350,9 @@ pub const FIELDS: &[(&str, FieldKind)] = &[
     ("sim", FieldKind::Table),
     ("sim.duration", FieldKind::Value),
     ("sim.dt", FieldKind::Value),
+    ("sim.integrator", FieldKind::Value),
+    ("sim.rtol", FieldKind::Value),
+    ("sim.atol", FieldKind::Value),
     ("compare", FieldKind::Table),
     ("compare.label", FieldKind::Value),
     ("compare.set", FieldKind::Value),

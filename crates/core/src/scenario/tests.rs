@@ -178,6 +178,9 @@ phi = { poly = [0.0], sin = [[1.0, 1.0, 0.0]] }
 [sim]
 duration = 1.0
 dt = 0.001
+integrator = "dopri5"
+rtol = 1e-8
+atol = 1e-10
 [compare]
 label = "c"
 set = {}

@@ -1,8 +1,9 @@
-//! The simulation core: plant, regressor, controller, reference, integrator and the stepping API.
+//! The simulation core: plant, regressor, controller, reference, integrators and the stepping API.
 //!
 //! Pure numerics on nalgebra: no I/O, no graphics, no allocation per step.
 
 pub mod adaptation;
+pub mod adaptive;
 pub mod allocation;
 pub mod controller;
 pub mod events;
@@ -18,6 +19,7 @@ pub mod simulation;
 mod smallest_eigenvalue;
 
 pub use adaptation::AdaptationLaw;
+pub use adaptive::Integrator;
 pub use allocation::AllocationMethod;
 pub use events::{ControllerChange, Event, PlantChange, payload_moved};
 pub use param_error::ParamError;

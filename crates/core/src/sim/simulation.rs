@@ -1,10 +1,13 @@
-//! The stepping API: one closed-loop ODE (plant + controller + adaptation) integrated with RK4 at fixed dt.
+//! The stepping API: one closed-loop ODE (plant + controller + adaptation) advanced one step of dt at a time,
+//! with RK4 (one stage set per step) or Dormand–Prince 5(4) (adaptive substeps within the step, `adaptive.rs`).
 //!
-//! State x = [q (3), v_b (3), θ̂ (7)]. The controller is evaluated inside every RK4 stage. The evaluation at the
-//! current state is cached: it is both the first stage of the next step and the outputs a caller reads (the
-//! forces and limits "now"), so stepping costs four evaluations.
+//! State x = [q (3), v_b (3), θ̂ (7)]. The controller is evaluated inside every stage. The evaluation at the
+//! current state is cached: it is both RK4's first stage of the next step and the outputs a caller reads (the
+//! forces and limits "now"), so an RK4 step costs four evaluations. Events, the projection box, λ_min's window
+//! and the samples all sit on the grid of dt, whichever integrator runs between its points.
 
 use super::adaptation::{self, AdaptationLaw};
+use super::adaptive::{self, Dense, Integrator, Resume, Stalled, System, Work};
 use super::allocation;
 use super::controller::{ControlOutput, KnownPlant, Measured, control};
 use super::events::Event;
@@ -35,8 +38,13 @@ pub struct SimulationConfig {
     pub initial_pose: Vector3<f64>,
     /// Initial body velocity v_b(0) (m/s, m/s, rad/s).
     pub initial_velocity_b: Vector3<f64>,
-    /// Integration step dt, s (default 1 ms).
+    /// The step dt, s: RK4's step, or the grid Dormand–Prince's substeps land on (events, samples and the
+    /// projection box sit on it either way).
     pub dt_s: f64,
+    /// How the closed loop is integrated over each step.
+    pub integrator: Integrator,
+    /// The run's end, s, where the adaptive integrator's substeps stop exactly (`None`: no end).
+    pub end_s: Option<f64>,
     /// What happens during the run, in order of step.
     pub events: Vec<Event>,
 }
@@ -205,6 +213,15 @@ pub struct Simulation {
     initial_pose: Vector3<f64>,
     initial_velocity_b: Vector3<f64>,
     dt_s: f64,
+    integrator: Integrator,
+    /// Right-hand sides evaluated and substeps taken since the start, a reset or a restore.
+    work: Work,
+    /// The run's end, s.
+    end_s: Option<f64>,
+    /// The Dormand–Prince integration under way (none with RK4, or right after an edit or an event).
+    dense: Option<Box<Dense<13>>>,
+    /// How many times the integration started again from the state (an edit, an event, a restore).
+    restarts: u64,
     step_count: u64,
     state: State,
     current: Evaluation,
@@ -224,12 +241,15 @@ pub struct Simulation {
 
 /// The exact state of a simulation at one step: restoring it (with the plant and controller it had then)
 /// continues the run bit for bit.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Checkpoint {
     /// Steps since the start.
     pub step: u64,
     /// The closed-loop state [q, v_b, θ̂].
     pub state: State,
+    /// The adaptive substep that covers this step, when one does: a restore takes it again, so that the
+    /// integration goes on as it went (shared, since one substep covers many steps).
+    pub resume: Option<std::sync::Arc<Resume<13>>>,
 }
 
 fn check_vector3(field: &str, v: &Vector3<f64>, limit: f64, unit: &str) -> Result<(), ParamError> {
@@ -273,6 +293,18 @@ impl Simulation {
                 "must be positive (> 0 s)",
             ));
         }
+        if let Integrator::Dopri5 { rtol, atol } = config.integrator {
+            let (lowest, highest) = adaptive::TOLERANCE_RANGE;
+            for (field, value) in [("sim.rtol", rtol), ("sim.atol", atol)] {
+                if !(lowest..=highest).contains(&value) {
+                    return Err(ParamError::new(
+                        field,
+                        value,
+                        format!("must be between {lowest:e} and {highest:e}"),
+                    ));
+                }
+            }
+        }
         let state = Self::initial_state(
             &config.initial_pose,
             &config.initial_velocity_b,
@@ -294,6 +326,11 @@ impl Simulation {
             initial_pose: config.initial_pose,
             initial_velocity_b: config.initial_velocity_b,
             dt_s: config.dt_s,
+            integrator: config.integrator,
+            work: Work::default(),
+            end_s: config.end_s,
+            dense: None,
+            restarts: 0,
             step_count: 0,
             state,
             current,
@@ -373,25 +410,23 @@ impl Simulation {
         }
         let t = self.time_s();
         let t_end = (self.step_count + 1) as f64 * self.dt_s;
-        let mid = self.reference.sample(t + 0.5 * self.dt_s);
         let end = self.reference.sample(t_end);
-        let (model, controller) = (&self.model, &self.controller);
-        // The stages' headings turn the step's own by a little: angle sums, not a sin_cos each.
-        let (start_phi, start_heading) = (self.state[2], self.current.control.heading);
-        let next = rk4_step(
-            |stage, x| {
-                let desired = match stage {
-                    StageTime::Mid => &mid,
-                    StageTime::End => &end,
-                };
-                let heading = start_heading.turned(start_phi, x[2]);
-                closed_loop(model, controller, desired, x, heading).derivative
+        match self.integrator {
+            Integrator::Rk4 => self.state = self.rk4_step(t, &end),
+            Integrator::Dopri5 { rtol, atol } => match self.dense_step(t, t_end, (rtol, atol)) {
+                Ok(next) => self.state = next,
+                Err(stalled) => {
+                    let divergence = Divergence {
+                        t_s: stalled.t_s,
+                        quantity: "substep_s",
+                        value: stalled.substep_s,
+                        limit: self.dt_s * 1e-14,
+                    };
+                    self.divergence = Some(divergence.clone());
+                    return Err(divergence);
+                }
             },
-            &self.state,
-            &self.current.derivative,
-            self.dt_s,
-        );
-        self.state = next;
+        }
         if self.controller.adaptation == AdaptationLaw::Projection && self.controller.adapt {
             let theta_hat: Theta = self.state.fixed_rows::<7>(6).into();
             let clamped = adaptation::clamp_into_box(
@@ -412,6 +447,86 @@ impl Simulation {
         }
     }
 
+    /// One RK4 step from `t` (the reference at its end given).
+    fn rk4_step(&mut self, t: f64, end: &ReferenceSample) -> State {
+        let mid = self.reference.sample(t + 0.5 * self.dt_s);
+        let (model, controller) = (&self.model, &self.controller);
+        // The stages' headings turn the step's own by a little: angle sums, not a sin_cos each.
+        let (start_phi, start_heading) = (self.state[2], self.current.control.heading);
+        self.work += Work {
+            accepted: 1,
+            rejected: 0,
+            evaluations: 4,
+        };
+        rk4_step(
+            |stage, x| {
+                let desired = match stage {
+                    StageTime::Mid => &mid,
+                    StageTime::End => end,
+                };
+                let heading = start_heading.turned(start_phi, x[2]);
+                closed_loop(model, controller, desired, x, heading).derivative
+            },
+            &self.state,
+            &self.current.derivative,
+            self.dt_s,
+        )
+    }
+
+    /// The state at `t_end` (one step of dt after `t`) from the Dormand–Prince integration, started here if
+    /// none is under way; its substeps stop at the next event's time and the run's end.
+    fn dense_step(&mut self, t: f64, t_end: f64, tolerances: (f64, f64)) -> Result<State, Stalled> {
+        let system = Loop {
+            model: &self.model,
+            controller: &self.controller,
+            reference: &self.reference,
+        };
+        let mut work = Work::default();
+        let mut dense = match self.dense.take() {
+            Some(dense) => dense,
+            // A start (or a restart after an event or an edit) first tries a substep of one step.
+            None => Box::new(Dense::start(
+                &system,
+                tolerances,
+                t,
+                &self.state,
+                self.dt_s,
+                &mut work,
+            )),
+        };
+        let next_event_s = self
+            .events
+            .get(self.next_event)
+            .map(|e| e.step as f64 * self.dt_s);
+        let stop_s = [next_event_s, self.end_s]
+            .into_iter()
+            .flatten()
+            .filter(|&s| s > t)
+            .reduce(f64::min);
+        let result = dense.advance_to(&system, t_end, stop_s, &mut work);
+        self.work += work;
+        self.dense = Some(dense);
+        result
+    }
+
+    /// How many times the integration started again from the state since the simulation was made (an edit,
+    /// an event, a restore, a reset): a recording of checkpoints keeps the adaptive integration's substep at
+    /// least at each such point (`mecanum-viewer`'s timeline).
+    pub fn restarts(&self) -> u64 {
+        self.restarts
+    }
+
+    /// How the closed loop is integrated.
+    pub fn integrator(&self) -> Integrator {
+        self.integrator
+    }
+
+    /// Right-hand sides evaluated and substeps taken since the start, the last reset or restore (RK4: four
+    /// and one a step; the evaluation of each step's outputs aside).
+    pub fn work(&self) -> Work {
+        self.work
+    }
+
     /// Fires the scheduled events whose step has come.
     fn fire_due_events(&mut self) {
         while let Some(event) = self.events.get(self.next_event) {
@@ -420,6 +535,9 @@ impl Simulation {
             }
             let event = event.clone();
             let index = self.next_event;
+            // The integration under way assumed the plant, controller and state before the event.
+            self.dense = None;
+            self.restarts += 1;
             self.next_event += 1;
             if self.before_events.is_none() {
                 self.before_events = Some((self.model.params().clone(), self.controller.clone()));
@@ -488,6 +606,11 @@ impl Simulation {
         Checkpoint {
             step: self.step_count,
             state: self.state,
+            resume: self
+                .dense
+                .as_ref()
+                .and_then(|d| d.resumption())
+                .map(std::sync::Arc::new),
         }
     }
 
@@ -517,6 +640,7 @@ impl Simulation {
         self.controller = controller;
         self.step_count = checkpoint.step;
         self.state = checkpoint.state;
+        self.work = Work::default();
         self.next_event = self.events.partition_point(|e| e.step <= checkpoint.step);
         self.last_event = self.next_event.checked_sub(1);
         self.refused_events.retain(|&i| i < self.next_event);
@@ -525,10 +649,22 @@ impl Simulation {
         }
         self.information.clear();
         self.refresh();
+        // The integration under way at the checkpoint: the run goes on as it went.
+        if let (Integrator::Dopri5 { .. }, Some(resume)) = (self.integrator, &checkpoint.resume) {
+            let system = Loop {
+                model: &self.model,
+                controller: &self.controller,
+                reference: &self.reference,
+            };
+            self.dense = Dense::resume(&system, resume, &mut self.work).map(Box::new);
+        }
         Ok(())
     }
 
     fn refresh(&mut self) {
+        // Whatever changed (a plant, a gain, the state), the integration starts again from here.
+        self.dense = None;
+        self.restarts += 1;
         self.current = self.evaluate_now(&self.reference.sample(self.time_s()));
         self.divergence = self.check_state();
     }
@@ -695,6 +831,7 @@ impl Simulation {
             &self.controller,
         );
         self.step_count = 0;
+        self.work = Work::default();
         self.next_event = 0;
         self.last_event = None;
         self.refused_events.clear();
@@ -702,6 +839,49 @@ impl Simulation {
         self.fire_due_events();
         self.refresh();
     }
+}
+
+/// The closed loop as the adaptive integrator sees it, for one call: the plant, controller and reference of the simulation now.
+#[derive(Clone, Copy)]
+struct Loop<'a> {
+    /// The plant.
+    pub model: &'a Model,
+    /// The controller (its projection box applies after each substep).
+    pub controller: &'a ControllerConfig,
+    /// The reference.
+    pub reference: &'a Reference,
+}
+
+impl System<13> for Loop<'_> {
+    fn f(&self, t_s: f64, x: &State) -> State {
+        closed_loop_derivative(self.model, self.controller, &self.reference.sample(t_s), x)
+    }
+
+    /// `x` with θ̂ clamped into the projection box, when that law is on and θ̂ is outside; else `None`.
+    fn clamped(&self, x: &State) -> Option<State> {
+        let c = self.controller;
+        if c.adaptation != AdaptationLaw::Projection || !c.adapt {
+            return None;
+        }
+        let theta_hat: Theta = x.fixed_rows::<7>(6).into();
+        let clamped = adaptation::clamp_into_box(&theta_hat, &c.theta_min, &c.theta_max);
+        (clamped != theta_hat).then(|| {
+            let mut y = *x;
+            y.fixed_rows_mut::<7>(6).copy_from(&clamped);
+            y
+        })
+    }
+}
+
+/// The closed-loop right-hand side at x with the reference `desired` sampled at x's time: what the adaptive
+/// integrator's stages evaluate.
+fn closed_loop_derivative(
+    model: &Model,
+    controller: &ControllerConfig,
+    desired: &ReferenceSample,
+    x: &State,
+) -> State {
+    closed_loop(model, controller, desired, x, Heading::new(x[2])).derivative
 }
 
 /// The closed-loop right-hand side at x with the reference sampled at the same time, with the intermediate
