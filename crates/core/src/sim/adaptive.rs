@@ -3,7 +3,7 @@
 //! `DOPRI5` code: its tableau, its error norm, its step-size control with Lund stabilisation, and its
 //! fourth-order continuous extension). Not taken from a crate: the `differential-equations` crate's
 //! Dormand–Prince, driven the same way, interpolated between substeps with a cubic Hermite polynomial only (its
-//! dense-output coefficients are stored in a row its stepper never reads), which cost 100× in accuracy here;
+//! dense-output coefficients are stored in a row its stepper never reads), which cost 34× in accuracy here;
 //! docs/upstream/differential-equations-dopri5-dense-output.md has the measurement and the fix.
 //!
 //! Substeps are as long as the tolerance allows, across several steps of `sim.dt`; the state at each step of
