@@ -427,14 +427,8 @@ impl Simulation {
                 }
             },
         }
-        if self.controller.adaptation == AdaptationLaw::Projection && self.controller.adapt {
-            let theta_hat: Theta = self.state.fixed_rows::<7>(6).into();
-            let clamped = adaptation::clamp_into_box(
-                &theta_hat,
-                &self.controller.theta_min,
-                &self.controller.theta_max,
-            );
-            self.state.fixed_rows_mut::<7>(6).copy_from(&clamped);
+        if let Some(projected) = projected(&self.controller, &self.state) {
+            self.state = projected;
         }
         self.step_count += 1;
         self.fire_due_events();
@@ -709,14 +703,12 @@ impl Simulation {
     /// what [`Simulation::step`] integrates, for checking it against another integrator (the projection box
     /// and events, applied between steps, are not part of it).
     pub fn derivative(&self, t_s: f64, x: &State) -> State {
-        closed_loop(
+        closed_loop_derivative(
             &self.model,
             &self.controller,
             &self.reference.sample(t_s),
             x,
-            Heading::new(x[2]),
         )
-        .derivative
     }
 
     /// The current instant: state, forces, limits, estimates and V.
@@ -857,24 +849,29 @@ impl System<13> for Loop<'_> {
         closed_loop_derivative(self.model, self.controller, &self.reference.sample(t_s), x)
     }
 
-    /// `x` with θ̂ clamped into the projection box, when that law is on and θ̂ is outside; else `None`.
     fn clamped(&self, x: &State) -> Option<State> {
-        let c = self.controller;
-        if c.adaptation != AdaptationLaw::Projection || !c.adapt {
-            return None;
-        }
-        let theta_hat: Theta = x.fixed_rows::<7>(6).into();
-        let clamped = adaptation::clamp_into_box(&theta_hat, &c.theta_min, &c.theta_max);
-        (clamped != theta_hat).then(|| {
-            let mut y = *x;
-            y.fixed_rows_mut::<7>(6).copy_from(&clamped);
-            y
-        })
+        projected(self.controller, x)
     }
 }
 
 /// The closed-loop right-hand side at x with the reference `desired` sampled at x's time: what the adaptive
 /// integrator's stages evaluate.
+/// `x` with θ̂ clamped into the projection box, when that law is on and θ̂ is outside; else `None`: what RK4
+/// applies after each step and the adaptive integrator after each substep.
+fn projected(controller: &ControllerConfig, x: &State) -> Option<State> {
+    if controller.adaptation != AdaptationLaw::Projection || !controller.adapt {
+        return None;
+    }
+    let theta_hat: Theta = x.fixed_rows::<7>(6).into();
+    let clamped =
+        adaptation::clamp_into_box(&theta_hat, &controller.theta_min, &controller.theta_max);
+    (clamped != theta_hat).then(|| {
+        let mut y = *x;
+        y.fixed_rows_mut::<7>(6).copy_from(&clamped);
+        y
+    })
+}
+
 fn closed_loop_derivative(
     model: &Model,
     controller: &ControllerConfig,
